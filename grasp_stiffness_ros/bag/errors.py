@@ -1,0 +1,73 @@
+"""
+Exceptions of the bag tools.
+
+Every error names the bag file, the topic when one is concerned, and where in the bag it broke,
+for example ``bags/x/x.mcap: /f1/wrench: message 5012 of /f1/wrench: CDR string too long``.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+__all__ = ['BagError', 'BagTopicError', 'BagTruncatedError']
+
+
+class BagError(Exception):
+    """
+    A bag cannot be read (or written) as asked.
+
+    Parameters
+    ----------
+    path : str or Path
+        The bag directory or storage file concerned.
+    problem : str
+        What went wrong, in words.
+    topic : str, optional
+        The topic concerned, if any.
+    where : str, optional
+        Where in the bag it happened, e.g. ``'chunk at byte offset 123456'`` or
+        ``'message 5012 of /f1/wrench'``.
+    """
+
+    def __init__(self, path: str | Path, problem: str, *, topic: str | None = None,
+                 where: str | None = None) -> None:
+        self.path = Path(path)
+        self.problem = problem
+        self.topic = topic
+        self.where = where
+        parts = [str(self.path)]
+        if topic:
+            parts.append(topic)
+        if where:
+            parts.append(where)
+        parts.append(problem)
+        super().__init__(': '.join(parts))
+
+
+class BagTruncatedError(BagError):
+    """
+    The bag breaks part-way (truncated file, corrupt chunk, CRC mismatch, undecodable message).
+
+    ``partial`` carries what was read before the break (for :func:`read_wrenches` a
+    ``WrenchRecords``; for raw iteration ``None``, the messages before it were already yielded),
+    ``where`` says where it broke.
+    """
+
+    def __init__(self, path: str | Path, problem: str, *, partial: Any = None,
+                 topic: str | None = None, where: str | None = None) -> None:
+        super().__init__(path, problem, topic=topic, where=where)
+        self.partial = partial
+
+
+class BagTopicError(BagError):
+    """
+    A requested topic is missing from the bag or has another message type.
+
+    The message lists every topic of the bag with its type; ``available`` holds them as a dict.
+    """
+
+    def __init__(self, path: str | Path, problem: str, *, topic: str,
+                 available: dict[str, str]) -> None:
+        self.available = dict(available)
+        listing = ', '.join(f'{name} ({msgtype})' for name, msgtype in sorted(available.items()))
+        super().__init__(path, f'{problem}; the bag has: {listing or "no topics"}', topic=topic)

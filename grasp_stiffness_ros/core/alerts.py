@@ -1,0 +1,119 @@
+"""
+Alert conditions, the active alert set with hysteresis, the level and the alert message.
+
+Raising is immediate; clearing needs the release condition on ``alert_clear_samples`` consecutive
+samples, and for the threshold kinds the release condition sits beyond a relative band
+``alert_hysteresis`` (DESIGN.md section 5). Levels per kind: :data:`conventions.ALERT_LEVELS`.
+
+=====================  ======  ==============================================================
+kind                   level   raised when / released when
+=====================  ======  ==============================================================
+unstable               WARN    index < stability_threshold / index > threshold * (1 + h)
+not_positive_definite  ERROR   K not positive definite / K positive definite
+slip_risk (finger)     WARN    friction use > slip_warning_ratio / < ratio * (1 - h) or no contact
+contact_lost (finger)  ERROR   was in contact, now below min_contact_force while another finger
+                               holds / back in contact, or no finger in contact
+stale (finger)         STALE   silent for stale_timeout / publishing again
+bad_input (finger)     WARN    a message rejected (NaN/Inf/absurd, wrong frame, out of order) or
+                               an inconsistent reading since the last sample / none
+sign_inverted (finger) ERROR   the wrench fits the fingertip only with the opposite sign / a
+                               consistent reading
+hertz_validity         WARN    a / min(R1, abs(R2)) > hertz_validity_ratio / below it * (1 - h)
+(finger)                       or no contact
+=====================  ======  ==============================================================
+"""
+from __future__ import annotations
+
+from typing import Iterable
+
+from .conventions import ALERT_KINDS, ALERT_LEVELS, Level
+
+AlertKey = tuple[str, str]  # (kind, finger or '')
+
+_KIND_ORDER = {kind: i for i, kind in enumerate(ALERT_KINDS)}
+
+
+class AlertTracker:
+    """
+    Active alert set with clearing hysteresis.
+
+    Parameters
+    ----------
+    fingers : sequence of str
+        Finger names, for the canonical ordering of messages.
+    clear_samples : int
+        Consecutive release samples needed to clear an active alert.
+    """
+
+    def __init__(self, fingers: Iterable[str], clear_samples: int) -> None:
+        self._finger_order = {name: i + 1 for i, name in enumerate(fingers)}
+        self.clear_samples = max(1, int(clear_samples))
+        self._active: dict[AlertKey, int] = {}  # key -> consecutive release samples
+        self._sorted: tuple[AlertKey, ...] = ()
+
+    @property
+    def active(self) -> tuple[AlertKey, ...]:
+        """Active alerts in canonical order (kind order of DESIGN.md, then finger order)."""
+        return self._sorted
+
+    def step(self, raised: Iterable[AlertKey], released: Iterable[AlertKey]) -> bool:
+        """
+        Advance one sample; return True when the active set changed.
+
+        Parameters
+        ----------
+        raised : iterable of (kind, finger)
+            Conditions true at this sample.
+        released : iterable of (kind, finger)
+            Release conditions true at this sample (keys neither raised nor released hold).
+        """
+        raised = set(raised)
+        changed = False
+        active = self._active
+        for key in raised:
+            if key not in active:
+                changed = True
+            active[key] = 0
+        if len(active) > len(raised):
+            released = set(released)
+            for key in [k for k in active if k not in raised]:
+                if key in released:
+                    active[key] += 1
+                    if active[key] >= self.clear_samples:
+                        del active[key]
+                        changed = True
+                else:
+                    active[key] = 0
+        if changed:
+            self._sorted = tuple(sorted(active, key=self._order))
+        return changed
+
+    def reset(self) -> None:
+        """Forget every active alert."""
+        self._active.clear()
+        self._sorted = ()
+
+    def _order(self, key: AlertKey) -> tuple[int, int]:
+        return _KIND_ORDER[key[0]], self._finger_order.get(key[1], 0)
+
+
+def alert_level(active: Iterable[AlertKey]) -> Level:
+    """Highest level among the active alerts (OK when there are none)."""
+    return max((ALERT_LEVELS[kind] for kind, _ in active), default=Level.OK)
+
+
+def alert_message(active: Iterable[AlertKey]) -> str:
+    """
+    The alert message: every active kind verbatim with its fingers, e.g.
+
+    ``'stale: f2; hertz_validity: f1, f3'``; grasp-level kinds stand alone (``'unstable'``).
+    """
+    parts: list[str] = []
+    fingers_of: dict[str, list[str]] = {}
+    for kind, finger in active:
+        if kind not in fingers_of:
+            fingers_of[kind] = []
+            parts.append(kind)
+        if finger:
+            fingers_of[kind].append(finger)
+    return '; '.join(f'{k}: {", ".join(fingers_of[k])}' if fingers_of[k] else k for k in parts)

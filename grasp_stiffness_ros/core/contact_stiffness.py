@@ -1,0 +1,764 @@
+"""
+Contact stiffness coefficients: Hertz (normal), Mindlin (tangential), Lubkin (torsional).
+
+Every formula is the corrected form of ``shared/docs/CONTACT_MECHANICS.md`` (paper eq. 29-59
+checked against Johnson 1985 *Contact Mechanics*, Mindlin 1949, Lubkin 1951, Deresiewicz 1954).
+SI units throughout: m, N, Pa, N/m, N m/rad.
+
+Every function accepts Python floats or numpy arrays. With only scalar arguments it runs pure
+float arithmetic (no numpy call) and returns a Python ``float``; with any array argument the
+arguments broadcast and an ``ndarray`` is returned. A normal load ``P <= 0`` (no contact) gives
+zero size and zero stiffness, never an error; NaN inputs propagate as NaN.
+
+Radii are signed: convex > 0, concave < 0, flat = ``inf``. Hertz theory needs ``Rc > 0``, i.e.
+``|R2| > R1`` for a concave object; the configuration layer rejects conforming contacts.
+"""
+from __future__ import annotations
+
+from bisect import bisect_right
+import math
+
+import numpy as np
+from scipy.special import ellipe
+
+__all__ = [
+    'contact_modulus',
+    'contact_radius',
+    'friction_use',
+    'hertz_load',
+    'hertz_validity',
+    'max_spin_moment',
+    'normal_approach',
+    'normal_stiffness',
+    'relative_radius',
+    'stick_radius_ratio_torsion',
+    'tangential_compliance',
+    'tangential_stiffness',
+    'torsional_modulus',
+    'torsional_stiffness',
+]
+
+_SCALAR_TYPES = (float, int, np.floating, np.integer)
+_FLOAT_ERRORS = (ZeroDivisionError, OverflowError, ValueError)
+_THIRD = 1.0 / 3.0
+_INF = math.inf
+_NAN = math.nan
+#: Mz,max / (mu P a) = 3 pi / 16 (full-slip spin moment, CONTACT_MECHANICS §1.5).
+_SPIN = 3.0 * math.pi / 16.0
+
+
+def _scalars(*args) -> bool:
+    for arg in args:
+        if not isinstance(arg, _SCALAR_TYPES):
+            return False
+    return True
+
+
+def _arrays(*args) -> list[np.ndarray]:
+    return [np.asarray(arg, dtype=float) for arg in args]
+
+
+# --------------------------------------------------------------------------------------------
+# Geometry and moduli
+# --------------------------------------------------------------------------------------------
+
+def _relative_radius_a(R1, R2):
+    R1, R2 = _arrays(R1, R2)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        return 1.0 / (1.0 / R1 + 1.0 / R2)
+
+
+def relative_radius(R1, R2):
+    """
+    Return the relative radius of curvature ``Rc`` with ``1/Rc = 1/R1 + 1/R2`` (paper eq. 29).
+
+    Radii are signed: convex > 0, concave < 0, flat = ``inf``. One flat body gives the other
+    radius; ``Rc = inf`` only for two flat bodies (and for the exactly conforming, invalid
+    ``R2 = -R1``). ``Rc <= 0`` (concave with ``|R2| < R1``) is returned as is: it is outside
+    Hertz theory and must be rejected by the caller.
+
+    Parameters
+    ----------
+    R1, R2 : float or array_like, shape broadcastable
+        Signed principal radii of curvature of the two bodies at the contact, in m.
+
+    Returns
+    -------
+    float or numpy.ndarray, broadcast shape
+        ``Rc`` in m.
+
+    """
+    if _scalars(R1, R2):
+        try:
+            R1, R2 = float(R1), float(R2)
+            inv = 1.0 / R1 + 1.0 / R2
+            return 1.0 / inv if inv != 0.0 else _INF
+        except _FLOAT_ERRORS:
+            return float(_relative_radius_a(R1, R2))
+    return _relative_radius_a(R1, R2)
+
+
+def _contact_modulus_a(E1, nu1, E2, nu2):
+    E1, nu1, E2, nu2 = _arrays(E1, nu1, E2, nu2)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        return 1.0 / ((1.0 - nu1 * nu1) / E1 + (1.0 - nu2 * nu2) / E2)
+
+
+def contact_modulus(E1, nu1, E2, nu2):
+    """
+    Return the contact modulus ``E*``, ``1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2`` (paper eq. 32).
+
+    Johnson 1985, eq. (4.3). A rigid body has ``E = inf``.
+
+    Parameters
+    ----------
+    E1, E2 : float or array_like, shape broadcastable
+        Young's moduli of the two bodies, in Pa.
+    nu1, nu2 : float or array_like, shape broadcastable
+        Poisson's ratios (dimensionless).
+
+    Returns
+    -------
+    float or numpy.ndarray, broadcast shape
+        ``E*`` in Pa.
+
+    """
+    if _scalars(E1, nu1, E2, nu2):
+        try:
+            E1, nu1, E2, nu2 = float(E1), float(nu1), float(E2), float(nu2)
+            return 1.0 / ((1.0 - nu1 * nu1) / E1 + (1.0 - nu2 * nu2) / E2)
+        except _FLOAT_ERRORS:
+            return float(_contact_modulus_a(E1, nu1, E2, nu2))
+    return _contact_modulus_a(E1, nu1, E2, nu2)
+
+
+def _tangential_compliance_a(G1, nu1, G2, nu2):
+    G1, nu1, G2, nu2 = _arrays(G1, nu1, G2, nu2)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        return (2.0 - nu1) / G1 + (2.0 - nu2) / G2
+
+
+def tangential_compliance(G1, nu1, G2, nu2):
+    """
+    Return Mindlin's tangential compliance ``S = (2-nu1)/G1 + (2-nu2)/G2`` (paper eq. 47/48).
+
+    Mindlin 1949; Johnson 1985, eq. (7.30): the no-slip tangential displacement of a circular
+    contact of radius ``a`` under a force ``Q`` is ``Q S / (8 a)``.
+
+    Parameters
+    ----------
+    G1, G2 : float or array_like, shape broadcastable
+        Shear moduli of the two bodies, in Pa.
+    nu1, nu2 : float or array_like, shape broadcastable
+        Poisson's ratios (dimensionless).
+
+    Returns
+    -------
+    float or numpy.ndarray, broadcast shape
+        ``S`` in 1/Pa.
+
+    """
+    if _scalars(G1, nu1, G2, nu2):
+        try:
+            G1, nu1, G2, nu2 = float(G1), float(nu1), float(G2), float(nu2)
+            return (2.0 - nu1) / G1 + (2.0 - nu2) / G2
+        except _FLOAT_ERRORS:
+            return float(_tangential_compliance_a(G1, nu1, G2, nu2))
+    return _tangential_compliance_a(G1, nu1, G2, nu2)
+
+
+def _torsional_modulus_a(G1, G2):
+    G1, G2 = _arrays(G1, G2)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        return 1.0 / (1.0 / G1 + 1.0 / G2)
+
+
+def torsional_modulus(G1, G2):
+    """
+    Return the torsional contact modulus ``G*``, ``1/G* = 1/G1 + 1/G2`` (paper eq. 58/59).
+
+    Lubkin 1951; Johnson 1985, §7.3 (twist ``beta = 3 Mz / (16 G* a^3)``).
+
+    Parameters
+    ----------
+    G1, G2 : float or array_like, shape broadcastable
+        Shear moduli of the two bodies, in Pa.
+
+    Returns
+    -------
+    float or numpy.ndarray, broadcast shape
+        ``G*`` in Pa.
+
+    """
+    if _scalars(G1, G2):
+        try:
+            G1, G2 = float(G1), float(G2)
+            return 1.0 / (1.0 / G1 + 1.0 / G2)
+        except _FLOAT_ERRORS:
+            return float(_torsional_modulus_a(G1, G2))
+    return _torsional_modulus_a(G1, G2)
+
+
+# --------------------------------------------------------------------------------------------
+# Hertz normal contact
+# --------------------------------------------------------------------------------------------
+
+def _positive_load_cbrt_a(P, base):
+    """Cube root of ``base`` where ``P > 0``; 0 where ``P <= 0``; NaN for NaN / negative base."""
+    with np.errstate(invalid='ignore'):
+        root = np.where(base >= 0.0, np.cbrt(np.abs(base)), _NAN)
+        return np.where(P > 0.0, root, np.where(P <= 0.0, 0.0, _NAN))
+
+
+def _positive_load_cbrt_f(P, base):
+    if P > 0.0:
+        return base ** _THIRD if base >= 0.0 else _NAN
+    return 0.0 if P <= 0.0 else _NAN
+
+
+def _contact_radius_a(P, Rc, Estar):
+    P, Rc, Estar = _arrays(P, Rc, Estar)
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+        return _positive_load_cbrt_a(P, 0.75 * P * Rc / Estar)
+
+
+def contact_radius(P, Rc, Estar):
+    """
+    Return the Hertz contact radius ``a = (3 P Rc / (4 E*))^(1/3)`` (paper eq. 37).
+
+    Johnson 1985, eq. (4.22). ``P <= 0`` gives ``a = 0``.
+
+    Parameters
+    ----------
+    P : float or array_like, shape broadcastable
+        Normal load, in N.
+    Rc : float or array_like, shape broadcastable
+        Relative radius (:func:`relative_radius`), in m; must be > 0 (else NaN).
+    Estar : float or array_like, shape broadcastable
+        Contact modulus (:func:`contact_modulus`), in Pa.
+
+    Returns
+    -------
+    float or numpy.ndarray, broadcast shape
+        ``a`` in m.
+
+    """
+    if _scalars(P, Rc, Estar):
+        try:
+            P, Rc, Estar = float(P), float(Rc), float(Estar)
+            if not P > 0.0:
+                return 0.0 if P <= 0.0 else _NAN
+            return _positive_load_cbrt_f(P, 0.75 * P * Rc / Estar)
+        except _FLOAT_ERRORS:
+            return float(_contact_radius_a(P, Rc, Estar))
+    return _contact_radius_a(P, Rc, Estar)
+
+
+def _normal_approach_a(P, Rc, Estar):
+    P, Rc, Estar = _arrays(P, Rc, Estar)
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+        return _positive_load_cbrt_a(P, 9.0 * P * P / (16.0 * Rc * Estar * Estar))
+
+
+def normal_approach(P, Rc, Estar):
+    """
+    Return the Hertz approach ``delta = a^2 / Rc = (9 P^2 / (16 Rc E*^2))^(1/3)`` (paper eq. 38).
+
+    Johnson 1985, eq. (4.23). ``P <= 0`` gives ``delta = 0``.
+
+    Parameters
+    ----------
+    P : float or array_like, shape broadcastable
+        Normal load, in N.
+    Rc : float or array_like, shape broadcastable
+        Relative radius, in m (> 0).
+    Estar : float or array_like, shape broadcastable
+        Contact modulus, in Pa.
+
+    Returns
+    -------
+    float or numpy.ndarray, broadcast shape
+        Approach of distant points ``delta`` in m.
+
+    """
+    if _scalars(P, Rc, Estar):
+        try:
+            P, Rc, Estar = float(P), float(Rc), float(Estar)
+            if not P > 0.0:
+                return 0.0 if P <= 0.0 else _NAN
+            return _positive_load_cbrt_f(P, 9.0 * P * P / (16.0 * Rc * Estar * Estar))
+        except _FLOAT_ERRORS:
+            return float(_normal_approach_a(P, Rc, Estar))
+    return _normal_approach_a(P, Rc, Estar)
+
+
+def _hertz_load_a(delta, Rc, Estar):
+    delta, Rc, Estar = _arrays(delta, Rc, Estar)
+    with np.errstate(invalid='ignore', over='ignore'):
+        load = (4.0 / 3.0) * Estar * np.sqrt(Rc) * np.abs(delta) ** 1.5
+        return np.where(delta > 0.0, load, np.where(delta <= 0.0, 0.0, _NAN))
+
+
+def hertz_load(delta, Rc, Estar):
+    """
+    Return the Hertz load ``P(delta) = (4/3) E* sqrt(Rc) delta^(3/2)`` (inverse of paper eq. 38).
+
+    Johnson 1985, eq. (4.23) solved for ``P``. ``delta <= 0`` (separation) gives 0.
+
+    Parameters
+    ----------
+    delta : float or array_like, shape broadcastable
+        Normal approach, in m.
+    Rc : float or array_like, shape broadcastable
+        Relative radius, in m (> 0).
+    Estar : float or array_like, shape broadcastable
+        Contact modulus, in Pa.
+
+    Returns
+    -------
+    float or numpy.ndarray, broadcast shape
+        Normal load ``P`` in N.
+
+    """
+    if _scalars(delta, Rc, Estar):
+        try:
+            delta, Rc, Estar = float(delta), float(Rc), float(Estar)
+            if not delta > 0.0:
+                return 0.0 if delta <= 0.0 else _NAN
+            return (4.0 / 3.0) * Estar * math.sqrt(Rc) * delta ** 1.5
+        except _FLOAT_ERRORS:
+            return float(_hertz_load_a(delta, Rc, Estar))
+    return _hertz_load_a(delta, Rc, Estar)
+
+
+_NORMAL_KINDS = {'tangent': 6.0, 'secant': 16.0 / 9.0}
+
+
+def _normal_stiffness_a(P, Rc, Estar, c):
+    P, Rc, Estar = _arrays(P, Rc, Estar)
+    with np.errstate(invalid='ignore', over='ignore'):
+        return _positive_load_cbrt_a(P, c * P * Rc * Estar * Estar)
+
+
+def normal_stiffness(P, Rc, Estar, kind: str = 'tangent'):
+    """
+    Return the Hertz normal contact stiffness.
+
+    ``kind='tangent'`` (default, the stiffness ``dP/d delta``; CONTACT_MECHANICS §1.3, Johnson
+    1985 eq. 4.23 differentiated): ``kn = 2 a E* = (6 P Rc E*^2)^(1/3)``.
+    ``kind='secant'`` (the paper's eq. 39, which is ``P / delta``, not the stiffness):
+    ``kn = (4/3) a E* = (16 P Rc E*^2 / 9)^(1/3)``, i.e. the tangent is 1.5 x the secant.
+    ``P <= 0`` gives 0.
+
+    Parameters
+    ----------
+    P : float or array_like, shape broadcastable
+        Normal load, in N.
+    Rc : float or array_like, shape broadcastable
+        Relative radius, in m (> 0).
+    Estar : float or array_like, shape broadcastable
+        Contact modulus, in Pa.
+    kind : {'tangent', 'secant'}, optional
+        Which stiffness to return.
+
+    Returns
+    -------
+    float or numpy.ndarray, broadcast shape
+        ``kn`` in N/m.
+
+    Raises
+    ------
+    ValueError
+        For any other ``kind``.
+
+    """
+    c = _NORMAL_KINDS.get(kind) if isinstance(kind, str) else None
+    if c is None:
+        raise ValueError(f"kind must be 'tangent' or 'secant' (got {kind!r})")
+    if _scalars(P, Rc, Estar):
+        try:
+            P, Rc, Estar = float(P), float(Rc), float(Estar)
+            return _positive_load_cbrt_f(P, c * P * Rc * Estar * Estar)
+        except _FLOAT_ERRORS:
+            return float(_normal_stiffness_a(P, Rc, Estar, c))
+    return _normal_stiffness_a(P, Rc, Estar, c)
+
+
+# --------------------------------------------------------------------------------------------
+# Tangential (Mindlin) stiffness
+# --------------------------------------------------------------------------------------------
+
+def _capacity_a(mu, P):
+    """``mu P`` where both are > 0, else 0 (avoids ``inf * 0``); NaN propagates."""
+    with np.errstate(invalid='ignore', over='ignore'):
+        cap = np.where((mu > 0.0) & (P > 0.0), mu * P, 0.0)
+        return np.where(np.isnan(mu) | np.isnan(P), _NAN, cap)
+
+
+def _tangential_stiffness_a(a, S, Q, mu, P, partial_slip):
+    a, S, Q, mu, P = _arrays(a, S, Q, mu, P)
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+        kt0 = np.where(a > 0.0, 8.0 * a / S, np.where(a <= 0.0, 0.0, _NAN))
+        if not partial_slip:
+            return kt0 + np.zeros_like(Q + mu + P)
+        cap = _capacity_a(mu, P)
+        ratio = np.where(cap > 0.0, np.abs(Q) / cap, np.where(np.isnan(cap), _NAN, _INF))
+        factor = np.where(ratio >= 1.0, 0.0, np.cbrt(1.0 - np.minimum(ratio, 1.0)))
+        return np.where(a > 0.0, kt0 * factor, kt0)
+
+
+def tangential_stiffness(a, S, Q=0.0, mu=_INF, P=_INF, partial_slip: bool = True):
+    """
+    Return the tangential contact stiffness ``kt``.
+
+    No slip (Mindlin 1949; paper eq. 48): ``kt0 = 8 a / S``. With partial slip under a monotonic
+    tangential load ``Q`` at constant ``P`` (Cattaneo-Mindlin; Johnson 1985, eq. 7.44
+    differentiated, CONTACT_MECHANICS §1.4): ``kt = dQ/d delta_t = kt0 (1 - |Q|/(mu P))^(1/3)``
+    (``= 8 b / S`` with the stick radius ``b``), and 0 at or beyond gross slip
+    (``|Q| >= mu P``). ``a <= 0``, ``P <= 0`` or ``mu <= 0`` with partial slip give 0.
+
+    Parameters
+    ----------
+    a : float or array_like, shape broadcastable
+        Contact radius, in m.
+    S : float or array_like, shape broadcastable
+        Tangential compliance (:func:`tangential_compliance`), in 1/Pa.
+    Q : float or array_like, shape broadcastable, optional
+        Tangential force magnitude, in N (the sign is ignored). Default 0.
+    mu : float or array_like, shape broadcastable, optional
+        Friction coefficient (dimensionless). Default ``inf`` (no slip).
+    P : float or array_like, shape broadcastable, optional
+        Normal load, in N. Default ``inf``.
+    partial_slip : bool, optional
+        Apply the partial-slip reduction (default True); False returns ``kt0``.
+
+    Returns
+    -------
+    float or numpy.ndarray, broadcast shape
+        ``kt`` in N/m.
+
+    """
+    if _scalars(a, S, Q, mu, P):
+        try:
+            a, S, Q, mu, P = float(a), float(S), float(Q), float(mu), float(P)
+            if not a > 0.0:
+                return 0.0 if a <= 0.0 else _NAN
+            kt0 = 8.0 * a / S
+            if not partial_slip:
+                return kt0
+            if mu != mu or P != P:
+                return _NAN
+            if mu <= 0.0 or P <= 0.0:
+                return 0.0
+            ratio = abs(Q) / (mu * P)
+            if ratio >= 1.0:
+                return 0.0
+            return kt0 * (1.0 - ratio) ** _THIRD
+        except _FLOAT_ERRORS:
+            return float(_tangential_stiffness_a(a, S, Q, mu, P, partial_slip))
+    return _tangential_stiffness_a(a, S, Q, mu, P, partial_slip)
+
+
+# --------------------------------------------------------------------------------------------
+# Torsional (Lubkin) stiffness with the exact partial-slip law
+# --------------------------------------------------------------------------------------------
+
+_TABLE_INTERVALS = 8192
+
+
+def _build_torsion_table(n: int = _TABLE_INTERVALS) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Tabulate the stick ratio ``x = b/a`` against ``u = (1 - Mz/Mz,max)^(1/3)``.
+
+    CONTACT_MECHANICS §1.6: ``Mz(x)/Mz,max = (64/(3 pi^2)) int_x^1 y^2 E(sqrt(1-y^2)) dy``, so
+    ``1 - Mz/Mz,max = (64/(3 pi^2)) F(x)`` with ``F(x) = int_0^x y^2 E(k_y) dy``,
+    ``k_y^2 = 1 - y^2`` (scipy's ``ellipe`` takes the parameter ``m = k^2 = 1 - y^2``).
+    ``F`` is accumulated with 6-point Gauss-Legendre on ``n`` equal intervals of ``x`` (the
+    total reproduces ``3 pi^2 / 64`` to ~1e-16). ``u`` is smooth and monotone in ``x`` at both
+    ends (``u ~ x`` near full slip, where ``1 - Mz/Mz,max ~ (64/(9 pi^2)) x^3``), so linear
+    interpolation of ``x(u)`` is accurate to ~5e-10 with ``n = 8192``.
+
+    Returns
+    -------
+    u : numpy.ndarray, shape [n + 1]
+        Strictly increasing from 0 to 1.
+    x : numpy.ndarray, shape [n + 1]
+        Stick ratios from 0 to 1.
+
+    """
+    x = np.linspace(0.0, 1.0, n + 1)
+    nodes, weights = np.polynomial.legendre.leggauss(6)
+    half = 0.5 * np.diff(x)
+    y = (0.5 * (x[:-1] + x[1:]))[:, None] + half[:, None] * nodes[None, :]
+    f = y * y * ellipe(1.0 - y * y)
+    F = np.concatenate(([0.0], np.cumsum(half * (f @ weights))))
+    u = np.cbrt(np.clip(F * (64.0 / (3.0 * math.pi ** 2)), 0.0, 1.0))
+    u[0], u[-1] = 0.0, 1.0
+    if not np.all(np.diff(u) > 0.0):  # pragma: no cover - a build error, not a runtime case
+        raise RuntimeError('torsion stick-ratio table is not monotone')
+    return u, x
+
+
+_TORSION_U, _TORSION_X = _build_torsion_table()
+_TORSION_U_LIST = _TORSION_U.tolist()
+_TORSION_X_LIST = _TORSION_X.tolist()
+_TORSION_LAST = len(_TORSION_U_LIST) - 1
+
+
+def _stick_ratio_f(r: float) -> float:
+    r = abs(r)
+    if r >= 1.0:
+        return 0.0
+    if r <= 0.0:
+        return 1.0
+    if r != r:
+        return _NAN
+    u = (1.0 - r) ** _THIRD
+    i = bisect_right(_TORSION_U_LIST, u)
+    if i > _TORSION_LAST:
+        return 1.0
+    u0, u1 = _TORSION_U_LIST[i - 1], _TORSION_U_LIST[i]
+    x0, x1 = _TORSION_X_LIST[i - 1], _TORSION_X_LIST[i]
+    return x0 + (u - u0) * (x1 - x0) / (u1 - u0)
+
+
+def _stick_ratio_a(r):
+    r = np.abs(np.asarray(r, dtype=float))
+    u = np.cbrt(1.0 - np.clip(r, 0.0, 1.0))
+    return np.interp(u, _TORSION_U, _TORSION_X)
+
+
+def stick_radius_ratio_torsion(moment_ratio):
+    """
+    Return the torsional stick-zone ratio ``x = b/a`` for a spin moment ratio ``Mz/Mz,max``.
+
+    Exact partial-slip torsion of a Hertz contact (CONTACT_MECHANICS §1.6, re-derived from the
+    Reissner-Sagoci building block; agrees qualitatively with Lubkin 1951 and Deresiewicz 1954):
+    ``x`` solves ``Mz/Mz,max = (64/(3 pi^2)) int_x^1 y^2 E(sqrt(1-y^2)) dy``, with
+    ``Mz,max = (3 pi/16) mu P a``. Inverted from a table built once at import (accuracy ~1e-9).
+
+    Parameters
+    ----------
+    moment_ratio : float or array_like, shape [...]
+        ``|Mz| / Mz,max`` (dimensionless; the sign is ignored). ``0`` gives 1 (full stick),
+        ``>= 1`` gives 0 (full slip).
+
+    Returns
+    -------
+    float or numpy.ndarray, shape [...]
+        ``b/a`` in [0, 1] (dimensionless).
+
+    """
+    if _scalars(moment_ratio):
+        return _stick_ratio_f(float(moment_ratio))
+    return _stick_ratio_a(moment_ratio)
+
+
+def _spin_capacity_a(mu, P, a):
+    with np.errstate(invalid='ignore', over='ignore'):
+        cap = np.where((mu > 0.0) & (P > 0.0) & (a > 0.0), _SPIN * mu * P * a, 0.0)
+        return np.where(np.isnan(mu) | np.isnan(P) | np.isnan(a), _NAN, cap)
+
+
+def _spin_capacity_f(mu, P, a):
+    if mu != mu or P != P or a != a:
+        return _NAN
+    if mu <= 0.0 or P <= 0.0 or a <= 0.0:
+        return 0.0
+    return _SPIN * mu * P * a
+
+
+def max_spin_moment(mu, P, a):
+    """
+    Return the full-slip spin moment ``Mz,max = (3 pi / 16) mu P a``.
+
+    CONTACT_MECHANICS §1.5: ``int_0^a mu p(r) r 2 pi r dr`` for the Hertz pressure
+    ``p = p0 sqrt(1 - r^2/a^2)``, ``p0 = 3 P / (2 pi a^2)`` (Johnson 1985, §7.3; Lubkin 1951).
+    0 if any of ``mu``, ``P``, ``a`` is <= 0.
+
+    Parameters
+    ----------
+    mu : float or array_like, shape broadcastable
+        Friction coefficient (dimensionless).
+    P : float or array_like, shape broadcastable
+        Normal load, in N.
+    a : float or array_like, shape broadcastable
+        Contact radius, in m.
+
+    Returns
+    -------
+    float or numpy.ndarray, broadcast shape
+        ``Mz,max`` in N m.
+
+    """
+    if _scalars(mu, P, a):
+        return _spin_capacity_f(float(mu), float(P), float(a))
+    mu, P, a = _arrays(mu, P, a)
+    return _spin_capacity_a(mu, P, a)
+
+
+def _torsional_stiffness_a(a, Gstar, Mz, mu, P, partial_slip):
+    a, Gstar, Mz, mu, P = _arrays(a, Gstar, Mz, mu, P)
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+        kt0 = np.where(a > 0.0, (16.0 / 3.0) * Gstar * a ** 3, np.where(a <= 0.0, 0.0, _NAN))
+        if not partial_slip:
+            return kt0 + np.zeros_like(Mz + mu + P)
+        cap = _spin_capacity_a(mu, P, a)
+        ratio = np.where(cap > 0.0, np.abs(Mz) / cap, np.where(np.isnan(cap), _NAN, _INF))
+        x = _stick_ratio_a(ratio)
+        return np.where(a > 0.0, kt0 * x ** 3, kt0)
+
+
+def torsional_stiffness(a, Gstar, Mz=0.0, mu=_INF, P=_INF, partial_slip: bool = True):
+    """
+    Return the torsional (spin) contact stiffness ``ktau``.
+
+    No slip (Lubkin 1951; paper eq. 59 corrected, CONTACT_MECHANICS §1.5):
+    ``ktau0 = (16/3) G* a^3`` ``(= 4 (G*/E*) P Rc)``. With partial slip under a monotonic spin
+    moment (CONTACT_MECHANICS §1.6): ``ktau = dMz/d beta = ktau0 (b/a)^3`` with the stick ratio
+    ``b/a`` of :func:`stick_radius_ratio_torsion` at ``|Mz| / Mz,max``,
+    ``Mz,max = (3 pi/16) mu P a``; 0 at or beyond full slip. ``a <= 0``, ``P <= 0`` or
+    ``mu <= 0`` with partial slip give 0.
+
+    Parameters
+    ----------
+    a : float or array_like, shape broadcastable
+        Contact radius, in m.
+    Gstar : float or array_like, shape broadcastable
+        Torsional modulus (:func:`torsional_modulus`), in Pa.
+    Mz : float or array_like, shape broadcastable, optional
+        Spin moment about the contact normal, in N m (the sign is ignored). Default 0.
+    mu : float or array_like, shape broadcastable, optional
+        Friction coefficient (dimensionless). Default ``inf`` (no slip).
+    P : float or array_like, shape broadcastable, optional
+        Normal load, in N. Default ``inf``.
+    partial_slip : bool, optional
+        Apply the partial-slip reduction (default True); False returns ``ktau0``.
+
+    Returns
+    -------
+    float or numpy.ndarray, broadcast shape
+        ``ktau`` in N m/rad.
+
+    """
+    if _scalars(a, Gstar, Mz, mu, P):
+        try:
+            a, Gstar, Mz, mu, P = float(a), float(Gstar), float(Mz), float(mu), float(P)
+            if not a > 0.0:
+                return 0.0 if a <= 0.0 else _NAN
+            kt0 = (16.0 / 3.0) * Gstar * a * a * a
+            if not partial_slip:
+                return kt0
+            cap = _spin_capacity_f(mu, P, a)
+            if cap != cap:
+                return _NAN
+            if cap <= 0.0:
+                return 0.0
+            x = _stick_ratio_f(abs(Mz) / cap)
+            return kt0 * x * x * x
+        except _FLOAT_ERRORS:
+            return float(_torsional_stiffness_a(a, Gstar, Mz, mu, P, partial_slip))
+    return _torsional_stiffness_a(a, Gstar, Mz, mu, P, partial_slip)
+
+
+# --------------------------------------------------------------------------------------------
+# Friction use and Hertz validity
+# --------------------------------------------------------------------------------------------
+
+def _use_f(load: float, cap: float) -> float:
+    load = abs(load)
+    if load != load or cap != cap:
+        return _NAN
+    if load == 0.0:
+        return 0.0
+    if cap <= 0.0:
+        return _INF
+    return load / cap
+
+
+def _use_a(load, cap):
+    load = np.abs(load)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        use = np.where(cap > 0.0, load / cap, _INF)
+        use = np.where(load == 0.0, 0.0, use)
+        return np.where(np.isnan(load) | np.isnan(cap), _NAN, use)
+
+
+def friction_use(Q, Mz, mu, P, a):
+    """
+    Return the friction use ``max(|Q| / (mu P), |Mz| / Mz,max)`` of a contact.
+
+    DESIGN.md §3: sliding use ``|f_t| / (mu P)`` (Coulomb) and spin use ``|tau| / Mz,max`` with
+    ``Mz,max = (3 pi/16) mu P a`` (:func:`max_spin_moment`); 1 is the onset of gross slip. With
+    no capacity (``P <= 0``, ``mu <= 0`` or ``a <= 0``) a non-zero load gives ``inf`` and a zero
+    load gives 0. The two modes share the same friction, so the maximum is not conservative
+    under combined load (CONTACT_MECHANICS §1.6).
+
+    Parameters
+    ----------
+    Q : float or array_like, shape broadcastable
+        Tangential force magnitude, in N.
+    Mz : float or array_like, shape broadcastable
+        Spin moment about the normal, in N m.
+    mu : float or array_like, shape broadcastable
+        Friction coefficient (dimensionless).
+    P : float or array_like, shape broadcastable
+        Normal load, in N.
+    a : float or array_like, shape broadcastable
+        Contact radius, in m.
+
+    Returns
+    -------
+    float or numpy.ndarray, broadcast shape
+        Friction use (dimensionless, >= 0).
+
+    """
+    if _scalars(Q, Mz, mu, P, a):
+        Q, Mz, mu, P, a = float(Q), float(Mz), float(mu), float(P), float(a)
+        if mu != mu or P != P:
+            slide = _NAN
+        else:
+            slide = _use_f(Q, mu * P if (mu > 0.0 and P > 0.0) else 0.0)
+        spin = _use_f(Mz, _spin_capacity_f(mu, P, a))
+        if slide != slide or spin != spin:
+            return _NAN
+        return slide if slide >= spin else spin
+    Q, Mz, mu, P, a = _arrays(Q, Mz, mu, P, a)
+    slide = _use_a(Q, _capacity_a(mu, P))
+    spin = _use_a(Mz, _spin_capacity_a(mu, P, a))
+    return np.maximum(slide, spin)
+
+
+def _hertz_validity_a(a, R1, R2):
+    a, R1, R2 = _arrays(a, R1, R2)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        return a / np.minimum(np.abs(R1), np.abs(R2))
+
+
+def hertz_validity(a, R1, R2):
+    """
+    Return the Hertz validity ratio ``a / min(R1, |R2|)`` (CONTACT_MECHANICS §1.8).
+
+    Hertz theory needs ``a << R1, |R2|``; DESIGN.md §3 flags a ratio above
+    ``hertz_validity_ratio`` (default 0.2). A flat body (``inf``) drops out of the minimum.
+
+    Parameters
+    ----------
+    a : float or array_like, shape broadcastable
+        Contact radius, in m.
+    R1, R2 : float or array_like, shape broadcastable
+        Signed radii of curvature of the two bodies, in m (their magnitudes are used).
+
+    Returns
+    -------
+    float or numpy.ndarray, broadcast shape
+        The ratio (dimensionless).
+
+    """
+    if _scalars(a, R1, R2):
+        try:
+            a, R1, R2 = float(a), float(R1), float(R2)
+            return a / min(abs(R1), abs(R2))
+        except _FLOAT_ERRORS:
+            return float(_hertz_validity_a(a, R1, R2))
+    return _hertz_validity_a(a, R1, R2)

@@ -1,0 +1,57 @@
+"""
+Conventions of the whole package, stated once.
+
+- SI units everywhere: m, N, N*m, Pa, N/m, N*m/rad; stamps are integer nanoseconds.
+- Wrench order ``[f; m]`` (force first), twist order ``[translation; rotation]``; a stiffness
+  matrix ``K`` maps a twist to a wrench.
+- Quaternions are ROS order ``(x, y, z, w)``.
+- A measured wrench is expressed in the sensor frame with the moment about the sensor origin.
+  ``wrench_sign`` (+1.0 default) turns it into the wrench the *object applies on the fingertip*.
+- Contact frame: z is the outward fingertip normal at the contact (pointing into the object), x
+  along the tangential force when it is well defined; R is always a proper rotation built from
+  vectors, never from the paper's eq. (18) Euler angles.
+- The grasp stiffness is assembled about the origin of ``grasp_frame`` (the nominal object centre of
+  mass): ``K = sum_i Ad_i K_c,i Ad_i^T`` with ``Ad = [[R, 0], [[p]x R, R]]`` (paper eq. 10, 19, A-31).
+"""
+from __future__ import annotations
+
+from enum import IntEnum
+from typing import Final
+
+
+class Level(IntEnum):
+    """Diagnostic levels, numerically equal to diagnostic_msgs/DiagnosticStatus."""
+
+    OK = 0
+    WARN = 1
+    ERROR = 2
+    STALE = 3
+
+
+#: Alert kinds (DESIGN.md section 5) and the level each one raises.
+ALERT_LEVELS: Final[dict[str, Level]] = {
+    'unstable': Level.WARN,
+    'not_positive_definite': Level.ERROR,
+    'slip_risk': Level.WARN,
+    'contact_lost': Level.ERROR,
+    'stale': Level.STALE,
+    'bad_input': Level.WARN,
+    'sign_inverted': Level.ERROR,
+    'hertz_validity': Level.WARN,
+}
+ALERT_KINDS: Final[tuple[str, ...]] = tuple(ALERT_LEVELS)
+
+#: Reasons a message or a finger's reading is rejected (DESIGN.md section 5; `unmatched` and
+#: `incomplete` extend it: a message that found no partner within sync_slop).
+REJECT_REASONS: Final[tuple[str, ...]] = (
+    'bad_input', 'wrong_frame', 'out_of_order', 'no_contact', 'inconsistent', 'sign_inverted',
+    'unmatched',
+)
+
+#: Contact-sensing status codes, shared by the scalar and the batch path.
+STATUS_CODES: Final[dict[str, int]] = {
+    'ok': 0, 'no_contact': 1, 'inconsistent': 2, 'sign_inverted': 3, 'bad_input': 4,
+}
+STATUS_NAMES: Final[tuple[str, ...]] = tuple(STATUS_CODES)
+
+NS_PER_S: Final[int] = 1_000_000_000

@@ -1,0 +1,369 @@
+"""
+Ellipsoidal fingertip geometry in the sensor frame.
+
+The fingertip surface is the ellipsoid ``S(x) = (x - o)^T A^2 (x - o) - 1 = 0`` with centre ``o``
+and ``A = diag(1/r_x, 1/r_y, 1/r_z)``: semi-axes ``r`` along the sensor axes (a sphere has equal
+radii). This is the quadric of paper eq. (7)-(8), ``x^T A^T A x = R^2`` with semi-axes
+``R alpha, R beta, R gamma`` (Bicchi, Salisbury & Brock 1993, IJRR 12(3)), written with the scale
+factor ``R`` folded into ``A``. Everything is in SI units (m) and ROS-free.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+from typing import Any
+
+import numpy as np
+
+__all__ = ['Fingertip']
+
+
+def _vector3(value: Any, name: str) -> tuple[float, float, float]:
+    """
+    Validate a finite 3-vector.
+
+    Parameters
+    ----------
+    value : array_like, shape (3,)
+        Candidate vector.
+    name : str
+        Field name used in the error message.
+
+    Returns
+    -------
+    tuple of float
+        The three components as Python floats.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not three finite numbers.
+    """
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f'{name}: expected three numbers (got {value!r})') from exc
+    if arr.shape != (3,):
+        raise ValueError(f'{name}: expected shape (3,) (got {arr.shape})')
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f'{name}: every component must be finite (got {arr.tolist()})')
+    return (float(arr[0]), float(arr[1]), float(arr[2]))
+
+
+@dataclass(frozen=True)
+class Fingertip:
+    """
+    Ellipsoidal fingertip, axis-aligned in the sensor frame.
+
+    Parameters
+    ----------
+    center : array_like, shape (3,)
+        Centre ``o`` of the ellipsoid in the sensor frame [m].
+    radii : array_like, shape (3,)
+        Semi-axes ``(r_x, r_y, r_z)`` along the sensor x, y, z axes [m]; all finite and > 0.
+        Equal radii give a sphere.
+
+    Raises
+    ------
+    ValueError
+        If ``center`` is not three finite numbers or a radius is not finite and > 0.
+
+    Notes
+    -----
+    Both fields are stored as tuples of three Python floats (hashable, immutable); use
+    :attr:`center_array` / :attr:`radii_array` for read-only numpy views. The surface is the
+    quadric of paper eq. (7)-(8) (Bicchi, Salisbury & Brock 1993, IJRR 12(3)).
+    """
+
+    center: tuple[float, float, float]
+    radii: tuple[float, float, float]
+
+    def __post_init__(self) -> None:
+        """
+        Validate and normalise the fields; cache the scalars of the contact-sensing fast path.
+
+        Raises
+        ------
+        ValueError
+            On a non-finite centre or a radius that is not finite and > 0.
+        """
+        center = _vector3(self.center, 'center')
+        radii = _vector3(self.radii, 'radii')
+        if not all(r > 0.0 for r in radii):
+            raise ValueError(f'radii: every radius must be > 0 (got {list(radii)})')
+        object.__setattr__(self, 'center', center)
+        object.__setattr__(self, 'radii', radii)
+        for name, value in (('_center_array', center), ('_radii_array', radii)):
+            arr = np.array(value, dtype=float)
+            arr.flags.writeable = False
+            object.__setattr__(self, name, arr)
+        ox, oy, oz = center
+        a, b, c = radii
+        # Cached scalars for grasp_stiffness_ros.core.contact_sensing (pure-Python fast path).
+        object.__setattr__(self, '_scalars', (
+            ox, oy, oz, a, b, c, b * c, a * c, a * b, 1.0 / a, 1.0 / b, 1.0 / c,
+            max(radii), math.sqrt(ox * ox + oy * oy + oz * oz),
+        ))
+
+    @classmethod
+    def sphere(cls, center: Any, radius: float) -> Fingertip:
+        """
+        Build a spherical fingertip.
+
+        Parameters
+        ----------
+        center : array_like, shape (3,)
+            Centre of the sphere in the sensor frame [m].
+        radius : float
+            Radius [m], finite and > 0.
+
+        Returns
+        -------
+        Fingertip
+            The sphere as an ellipsoid with three equal semi-axes.
+        """
+        r = float(radius)
+        return cls(center, (r, r, r))
+
+    @property
+    def center_array(self) -> np.ndarray:
+        """
+        Centre as a read-only array.
+
+        Returns
+        -------
+        numpy.ndarray, shape (3,)
+            Centre ``o`` in the sensor frame [m].
+        """
+        return self._center_array
+
+    @property
+    def radii_array(self) -> np.ndarray:
+        """
+        Semi-axes as a read-only array.
+
+        Returns
+        -------
+        numpy.ndarray, shape (3,)
+            Semi-axes along the sensor axes [m].
+        """
+        return self._radii_array
+
+    @property
+    def is_sphere(self) -> bool:
+        """
+        Whether the three semi-axes are equal.
+
+        Returns
+        -------
+        bool
+            True for a sphere.
+        """
+        return self.radii[0] == self.radii[1] == self.radii[2]
+
+    @property
+    def size(self) -> float:
+        """
+        Largest semi-axis, the length scale of the fingertip.
+
+        Returns
+        -------
+        float
+            ``max(radii)`` [m].
+        """
+        return max(self.radii)
+
+    def surface_value(self, x: Any) -> np.ndarray | float:
+        """
+        Evaluate the implicit surface function (paper eq. 2, 7).
+
+        ``S(x) = (x - o)^T A^2 (x - o) - 1`` with ``A = diag(1/radii)`` (Bicchi, Salisbury &
+        Brock 1993, IJRR 12(3)): negative inside, zero on the surface, positive outside.
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Points in the sensor frame [m].
+
+        Returns
+        -------
+        numpy.ndarray, shape (...) or float
+            ``S(x)`` (dimensionless).
+        """
+        u = (np.asarray(x, dtype=float) - self.center_array) / self.radii_array
+        return np.sum(u * u, axis=-1) - 1.0
+
+    def outward_normal(self, x: Any) -> np.ndarray:
+        """
+        Outward unit normal ``grad S / |grad S|`` (paper eq. 3).
+
+        ``grad S(x) = 2 A^2 (x - o)`` (Bicchi, Salisbury & Brock 1993, IJRR 12(3)). For a point
+        off the surface this is the normal of the level set of ``S`` through it (the same as at
+        its radial projection onto the surface).
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Points in the sensor frame [m]; the centre itself has no normal (NaN).
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 3)
+            Unit outward normals (dimensionless).
+        """
+        g = (np.asarray(x, dtype=float) - self.center_array) / self.radii_array ** 2
+        with np.errstate(invalid='ignore', divide='ignore'):
+            return g / np.linalg.norm(g, axis=-1, keepdims=True)
+
+    def _on_surface(self, x: Any) -> np.ndarray:
+        """
+        Radially project points onto the surface and return them relative to the centre.
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Points in the sensor frame [m].
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 3)
+            ``d = (x - o) / sqrt(S(x) + 1)``, with ``d^T A^2 d = 1`` [m].
+        """
+        d = np.asarray(x, dtype=float) - self.center_array
+        u = d / self.radii_array
+        with np.errstate(invalid='ignore', divide='ignore'):
+            return d / np.sqrt(np.sum(u * u, axis=-1, keepdims=True))
+
+    def gaussian_curvature(self, x: Any) -> np.ndarray | float:
+        """
+        Gaussian curvature of the ellipsoid at a surface point.
+
+        Closed form for ``x^2/a^2 + y^2/b^2 + z^2/c^2 = 1`` about the centre:
+        ``K_G = 1 / (a^2 b^2 c^2 (x^2/a^4 + y^2/b^4 + z^2/c^4)^2)``; for the fingertip quadric of
+        paper eq. (7)-(8) (Bicchi, Salisbury & Brock 1993, IJRR 12(3)). A point off the surface
+        is first projected radially (along the ray from the centre) onto it.
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Points in the sensor frame [m].
+
+        Returns
+        -------
+        numpy.ndarray, shape (...) or float
+            Gaussian curvature ``1/(R_1 R_2)`` [1/m^2].
+        """
+        d = self._on_surface(x)
+        r = self.radii_array
+        q = np.sum(d * d / r ** 4, axis=-1)
+        return 1.0 / (float(np.prod(r)) ** 2 * q * q)
+
+    def principal_radii_of_curvature(self, x: Any) -> np.ndarray:
+        """
+        Both principal radii of curvature at a surface point.
+
+        The shape operator of the implicit surface is ``P H P / |grad S|`` with ``H = 2 A^2``,
+        ``grad S = 2 A^2 d`` and ``P = I - n n^T``; its two non-zero eigenvalues are the principal
+        curvatures (surface of paper eq. 7-8, Bicchi, Salisbury & Brock 1993, IJRR 12(3)).
+        A point off the surface is first projected radially onto it.
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Points in the sensor frame [m].
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 2)
+            Principal radii ``(R_min, R_max)`` in ascending order [m].
+        """
+        d = self._on_surface(x)
+        w = 1.0 / self.radii_array ** 2
+        g = d * w
+        gn = np.linalg.norm(g, axis=-1)
+        n = g / gn[..., None]
+        proj = np.eye(3) - n[..., :, None] * n[..., None, :]
+        shape_op = proj @ (w[:, None] * proj) / gn[..., None, None]
+        kappa = np.linalg.eigvalsh(shape_op)[..., 1:]
+        return (1.0 / kappa)[..., ::-1]
+
+    def mean_radius_of_curvature(self, x: Any) -> np.ndarray | float:
+        """
+        Geometric mean of the two principal radii, ``1 / sqrt(K_G)``.
+
+        This is the fingertip radius ``R1`` used for Hertz contact with an ellipsoidal fingertip
+        (DESIGN.md section 3); about the centre it equals ``a b c (x^2/a^4 + y^2/b^4 + z^2/c^4)``
+        on the quadric of paper eq. (7)-(8) (Bicchi, Salisbury & Brock 1993, IJRR 12(3)). A point
+        off the surface is first projected radially onto it.
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Points in the sensor frame [m].
+
+        Returns
+        -------
+        numpy.ndarray, shape (...) or float
+            ``sqrt(R_1 R_2)`` [m].
+        """
+        d = self._on_surface(x)
+        r = self.radii_array
+        return float(np.prod(r)) * np.sum(d * d / r ** 4, axis=-1)
+
+    def max_radius_of_curvature(self) -> float:
+        """
+        Largest principal radius of curvature anywhere on the ellipsoid.
+
+        Reached at the end of the shortest semi-axis: ``max(r)^2 / min(r)`` (surface of paper
+        eq. 7-8, Bicchi, Salisbury & Brock 1993, IJRR 12(3)).
+
+        Returns
+        -------
+        float
+            ``max(radii)^2 / min(radii)`` [m].
+        """
+        return max(self.radii) ** 2 / min(self.radii)
+
+    def point_from_normal(self, n: Any) -> np.ndarray:
+        """
+        Surface point whose outward normal is along ``n``.
+
+        From ``n ∝ A^2 d`` and ``d^T A^2 d = 1``: ``x = o + A^-2 n / |A^-1 n|`` (inverse of
+        paper eq. 3 on the quadric of eq. 7-8, Bicchi, Salisbury & Brock 1993, IJRR 12(3)).
+
+        Parameters
+        ----------
+        n : array_like, shape (..., 3)
+            Normal directions (any non-zero length; dimensionless).
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 3)
+            Surface points in the sensor frame [m]; NaN for a zero direction.
+        """
+        v = np.asarray(n, dtype=float) * self.radii_array
+        with np.errstate(invalid='ignore', divide='ignore'):
+            return self.center_array + v * self.radii_array / np.linalg.norm(
+                v, axis=-1, keepdims=True)
+
+    def point_from_direction(self, u: Any) -> np.ndarray:
+        """
+        Surface point on the ray from the centre along ``u``.
+
+        ``x = o + u / |A u|`` on the quadric of paper eq. (7)-(8) (Bicchi, Salisbury & Brock
+        1993, IJRR 12(3)); used by the simulator to place contacts.
+
+        Parameters
+        ----------
+        u : array_like, shape (..., 3)
+            Directions from the centre (any non-zero length; dimensionless).
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 3)
+            Surface points in the sensor frame [m]; NaN for a zero direction.
+        """
+        u = np.asarray(u, dtype=float)
+        with np.errstate(invalid='ignore', divide='ignore'):
+            return self.center_array + u / np.linalg.norm(
+                u / self.radii_array, axis=-1, keepdims=True)

@@ -1,0 +1,117 @@
+"""
+Stability indices of a grasp stiffness matrix.
+
+* Raw index: the minimum eigenvalue of K in SI units (the paper's criterion, section V). It mixes
+  N/m and N*m/rad and depends on the reference point (CONTACT_MECHANICS.md section 4.6).
+* Scaled index (default): ``lambda_min(S K S)`` with ``S = diag(I, I/L)`` and a characteristic length
+  L, in N/m (CONTACT_MECHANICS.md section 4.6, recommendation 1).
+* Reference-point-invariant pair: ``k_trans = lambda_min(K_tt)`` and
+  ``k_rot = lambda_min(K_rr - K_rt K_tt^-1 K_tr) = 1 / lambda_max(C_rr)``.
+* Grasp area index of the paper's reference [28]: the area of the contact polygon.
+
+Positive definiteness is the same for K and S K S (Sylvester's law of inertia), so it is read off
+whichever matrix was decomposed.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.spatial import ConvexHull, QhullError
+
+#: K counts as positive definite when lambda_min > PD_RTOL * lambda_max (round-off floor).
+PD_RTOL = 1e-9
+
+
+def scaling_vector(L: ArrayLike) -> NDArray[np.float64]:
+    """
+    Diagonal of ``S = diag(I3, I3 / L)`` (shape (..., 6)) for characteristic length(s) L in m.
+    """
+    L = np.asarray(L, dtype=float)
+    one = np.ones(L.shape + (3,))
+    return np.concatenate([one, one / L[..., None]], axis=-1)
+
+
+def scaled_stiffness(K: ArrayLike, L: ArrayLike) -> NDArray[np.float64]:
+    """
+    ``S K S`` with ``S = diag(I3, I3 / L)`` (CONTACT_MECHANICS.md section 4.6), all blocks in N/m.
+
+    Parameters
+    ----------
+    K : array-like, shape (..., 6, 6)
+        Grasp stiffness in SI units.
+    L : array-like, shape (...)
+        Characteristic length, m (> 0).
+    """
+    s = scaling_vector(L)
+    return np.asarray(K, dtype=float) * s[..., :, None] * s[..., None, :]
+
+
+def positive_definite(eigenvalues: ArrayLike) -> NDArray[np.bool_]:
+    """
+    True where ascending eigenvalues (..., 6) have lambda_min > PD_RTOL * lambda_max > 0.
+    """
+    w = np.asarray(eigenvalues, dtype=float)
+    top = w[..., -1]
+    return (top > 0.0) & (w[..., 0] > PD_RTOL * top)
+
+
+def rms_contact_distance(points: ArrayLike) -> float:
+    """
+    RMS distance of contact points (F, 3) from the grasp origin, m (0.0 when there are none).
+    """
+    p = np.asarray(points, dtype=float).reshape(-1, 3)
+    if p.shape[0] == 0:
+        return 0.0
+    return float(np.sqrt(np.mean(np.sum(p * p, axis=1))))
+
+
+def invariant_pair(K: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """
+    Reference-point-invariant stiffness pair (CONTACT_MECHANICS.md section 4.6, item 3).
+
+    Parameters
+    ----------
+    K : array-like, shape (..., 6, 6)
+
+    Returns
+    -------
+    k_trans : ndarray, shape (...)
+        ``lambda_min(K_tt)``, N/m.
+    k_rot : ndarray, shape (...)
+        ``lambda_min`` of the Schur complement ``K_rr - K_rt K_tt^+ K_tr``, N*m/rad (the
+        rotational stiffness when the object may translate freely; 1/lambda_max(C_rr)).
+    """
+    K = np.asarray(K, dtype=float)
+    Ktt = K[..., :3, :3]
+    Ktr = K[..., :3, 3:]
+    Krr = K[..., 3:, 3:]
+    k_trans = np.linalg.eigvalsh(Ktt)[..., 0]
+    schur = Krr - np.swapaxes(Ktr, -1, -2) @ np.linalg.pinv(Ktt, hermitian=True) @ Ktr
+    k_rot = np.linalg.eigvalsh(0.5 * (schur + np.swapaxes(schur, -1, -2)))[..., 0]
+    return k_trans, k_rot
+
+
+def grasp_area(points: ArrayLike) -> float:
+    """
+    Grasp area index of the paper's reference [28]: area of the contact polygon, m^2.
+
+    Three contacts give the triangle area; n > 3 the area of the convex hull of the points
+    projected on their best-fit plane; fewer than three give 0.
+
+    Parameters
+    ----------
+    points : array-like, shape (n, 3)
+        Contact points, m.
+    """
+    p = np.asarray(points, dtype=float).reshape(-1, 3)
+    if p.shape[0] < 3:
+        return 0.0
+    if p.shape[0] == 3:
+        return 0.5 * float(np.linalg.norm(np.cross(p[1] - p[0], p[2] - p[0])))
+    centred = p - p.mean(axis=0)
+    _, _, vt = np.linalg.svd(centred)
+    planar = centred @ vt[:2].T
+    try:
+        return float(ConvexHull(planar).volume)  # in 2-D, 'volume' is the area
+    except QhullError:
+        return 0.0

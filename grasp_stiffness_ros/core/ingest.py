@@ -1,0 +1,134 @@
+"""
+Per-finger message gate: the checks and corrections a wrench gets before synchronisation.
+
+In order: finite and plausible (``bad_input``), expected ``frame_id`` (``wrong_frame``), stamp newer
+than the finger's previous one (``out_of_order``); then the correction
+``w = wrench_sign * (w_raw - bias)`` (bias from ``~/tare``) and an optional first-order low-pass on
+the stamps (``wrench_filter_cutoff``). Rejected messages are counted and dropped; nothing here
+raises on bad data.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import math
+from typing import Sequence
+
+from .conventions import NS_PER_S
+
+Wrench = tuple[float, float, float, float, float, float]
+
+
+def wrench_problem(wrench: Sequence[float], max_force: float, max_torque: float) -> str | None:
+    """
+    Return ``'bad_input'`` when a raw wrench is not finite or absurdly large, else None.
+
+    Parameters
+    ----------
+    wrench : sequence of 6 floats
+        ``[fx, fy, fz, tx, ty, tz]`` in N and N*m.
+    max_force, max_torque : float
+        Plausibility limits on ``|f|`` (N) and ``|m|`` (N*m).
+    """
+    fx, fy, fz, tx, ty, tz = wrench
+    f2 = fx * fx + fy * fy + fz * fz
+    m2 = tx * tx + ty * ty + tz * tz
+    # NaN fails every comparison, Inf exceeds every limit: one test covers both.
+    if not (f2 <= max_force * max_force and m2 <= max_torque * max_torque):
+        return 'bad_input'
+    return None
+
+
+@dataclass
+class FingerGate:
+    """
+    State of one finger's input gate.
+
+    Parameters
+    ----------
+    expected_frame : str
+        Required ``header.frame_id``; '' accepts any.
+    wrench_sign : float
+        +1.0 when the driver reports the object-on-fingertip wrench, -1.0 for the reaction.
+    """
+
+    expected_frame: str = ''
+    wrench_sign: float = 1.0
+    max_force: float = 2000.0
+    max_torque: float = 200.0
+    filter_cutoff_hz: float = 0.0
+    bias: Wrench = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    last_stamp_ns: int | None = None
+    rejected: dict[str, int] = field(default_factory=dict)
+    accepted: int = 0
+    _filtered: list[float] | None = None
+    _filter_stamp: int | None = None
+    _tare_left: int = 0
+    _tare_sum: list[float] = field(default_factory=lambda: [0.0] * 6)
+    _tare_count: int = 0
+
+    def admit(self, stamp_ns: int, frame_id: str, wrench: Sequence[float]) -> str | None:
+        """
+        Check one raw message; return the rejection reason, or None when it is accepted.
+
+        An accepted message advances the finger's last stamp (and feeds a running tare).
+        """
+        reason = wrench_problem(wrench, self.max_force, self.max_torque)
+        if reason is None and self.expected_frame and frame_id != self.expected_frame:
+            reason = 'wrong_frame'
+        if reason is None and self.last_stamp_ns is not None and stamp_ns <= self.last_stamp_ns:
+            reason = 'out_of_order'
+        if reason is not None:
+            self.rejected[reason] = self.rejected.get(reason, 0) + 1
+            return reason
+        self.last_stamp_ns = stamp_ns
+        self.accepted += 1
+        if self._tare_left:
+            self._collect_tare(wrench)
+        return None
+
+    def correct(self, stamp_ns: int, wrench: Sequence[float]) -> Wrench:
+        """
+        Apply tare, wrench_sign and the low-pass filter to an admitted raw wrench.
+
+        Returns the wrench the object applies on the fingertip (sensor frame, N and N*m).
+        """
+        b = self.bias
+        s = self.wrench_sign
+        w = [s * (wrench[i] - b[i]) for i in range(6)]
+        if self.filter_cutoff_hz > 0.0:
+            w = self._low_pass(stamp_ns, w)
+        return (w[0], w[1], w[2], w[3], w[4], w[5])
+
+    def start_tare(self, samples: int) -> None:
+        """Average the next ``samples`` admitted raw wrenches and use the mean as bias."""
+        self._tare_left = int(samples)
+        self._tare_sum = [0.0] * 6
+        self._tare_count = 0
+
+    @property
+    def taring(self) -> bool:
+        """True while a tare is collecting samples."""
+        return self._tare_left > 0
+
+    def _collect_tare(self, wrench: Sequence[float]) -> None:
+        for i in range(6):
+            self._tare_sum[i] += wrench[i]
+        self._tare_count += 1
+        self._tare_left -= 1
+        if self._tare_left == 0:
+            n = self._tare_count
+            self.bias = tuple(v / n for v in self._tare_sum)  # type: ignore[assignment]
+
+    def _low_pass(self, stamp_ns: int, w: list[float]) -> list[float]:
+        # Exact discretisation of a first-order low-pass for the actual stamp step:
+        # y += (1 - exp(-2 pi fc dt)) (x - y).
+        if self._filtered is None or self._filter_stamp is None:
+            self._filtered = list(w)
+        else:
+            dt = (stamp_ns - self._filter_stamp) / NS_PER_S
+            alpha = 1.0 - math.exp(-2.0 * math.pi * self.filter_cutoff_hz * dt)
+            y = self._filtered
+            for i in range(6):
+                y[i] += alpha * (w[i] - y[i])
+        self._filter_stamp = stamp_ns
+        return list(self._filtered)

@@ -1,0 +1,169 @@
+"""
+MonitorCore: the whole online logic without ROS (gate -> sync -> pipeline -> alerts).
+
+The node feeds it each received message; the offline analysis feeds it the bag's messages in
+recorded order. Both therefore produce the same samples, numbers and alerts.
+"""
+from __future__ import annotations
+
+from collections import Counter
+from typing import Sequence
+
+import numpy as np
+
+from .config import GraspConfig
+from .conventions import NS_PER_S
+from .ingest import FingerGate
+from .pipeline import GraspPipeline, GraspState, MISSING, STALE
+from .sync import Sample, StampSynchronizer
+
+
+def _seconds_to_ns(seconds: float) -> int:
+    return int(round(seconds * NS_PER_S))
+
+
+class MonitorCore:
+    """
+    Gate, synchronise and evaluate per-finger wrenches.
+
+    Parameters
+    ----------
+    config : GraspConfig
+        Validated configuration.
+    """
+
+    def __init__(self, config: GraspConfig) -> None:
+        self.config = config
+        self.names = tuple(config.fingers)
+        self._index = {name: j for j, name in enumerate(self.names)}
+        self.gates = [self._make_gate(f, config) for f in config.contacts]
+        self.sync = StampSynchronizer(len(self.names), _seconds_to_ns(config.sync_slop),
+                                      _seconds_to_ns(config.stale_timeout))
+        self.pipeline = GraspPipeline(config)
+        self.rejected: Counter[str] = Counter()
+        self.finger_rejected: list[Counter[str]] = [Counter() for _ in self.names]
+        self.samples = 0
+        self.last_state: GraspState | None = None
+        self._rejected_since = [False] * len(self.names)
+        self._unmatched_seen = [0] * len(self.names)
+        self._sync_ooo_seen = [0] * len(self.names)
+
+    @staticmethod
+    def _make_gate(finger, config: GraspConfig) -> FingerGate:
+        return FingerGate(expected_frame=finger.frame_id, wrench_sign=finger.wrench_sign,
+                          max_force=config.max_force, max_torque=config.max_torque,
+                          filter_cutoff_hz=config.wrench_filter_cutoff)
+
+    def finger_index(self, finger: int | str) -> int:
+        """Index of a finger given by name or index."""
+        return finger if isinstance(finger, int) else self._index[finger]
+
+    # -------------------------------------------------------------- streaming interface
+    def ingest(self, finger: int | str, stamp_ns: int, frame_id: str,
+               wrench: Sequence[float]) -> list[Sample]:
+        """Gate one raw message and return the samples it completes (no evaluation)."""
+        j = self.finger_index(finger)
+        gate = self.gates[j]
+        reason = gate.admit(stamp_ns, frame_id, wrench)
+        if reason is not None:
+            self._reject(j, reason)
+            return []
+        samples = self.sync.push(j, stamp_ns, gate.correct(stamp_ns, wrench))
+        self._collect_sync_counts()
+        return samples or []
+
+    def evaluate(self, sample: Sample) -> GraspState:
+        """Run the pipeline and alerts on one sample."""
+        rejected = self._rejected_since
+        self._rejected_since = [False] * len(self.names)
+        state = self.pipeline.update(sample.stamp_ns, sample.wrenches, sample.stale, rejected)
+        for j, f in enumerate(state.fingers):
+            if f.status not in ('ok', STALE, MISSING):
+                self._reject(j, f.status, flag=False)
+        self.samples += 1
+        self.last_state = state
+        return state
+
+    def on_wrench(self, finger: int | str, stamp_ns: int, frame_id: str,
+                  wrench: Sequence[float]) -> list[GraspState]:
+        """Gate, synchronise and evaluate one raw message."""
+        return [self.evaluate(s) for s in self.ingest(finger, stamp_ns, frame_id, wrench)]
+
+    def flush(self) -> list[GraspState]:
+        """Evaluate every sample still waiting (end of a recording)."""
+        samples = self.sync.flush()
+        self._collect_sync_counts()
+        return [self.evaluate(s) for s in samples]
+
+    # -------------------------------------------------------------- control
+    def tare(self, samples: int | None = None) -> None:
+        """Start averaging the next ``samples`` (default ``tare_samples``) raw wrenches."""
+        n = self.config.tare_samples if samples is None else int(samples)
+        for gate in self.gates:
+            gate.start_tare(n)
+
+    @property
+    def taring(self) -> bool:
+        """True while any finger is still collecting its tare."""
+        return any(g.taring for g in self.gates)
+
+    def reconfigure(self, config: GraspConfig) -> None:
+        """Apply a new configuration with the same fingers, keeping biases and state."""
+        self.pipeline.reconfigure(config)
+        for gate, finger in zip(self.gates, config.contacts):
+            gate.wrench_sign = finger.wrench_sign
+            gate.max_force = config.max_force
+            gate.max_torque = config.max_torque
+            gate.filter_cutoff_hz = config.wrench_filter_cutoff
+        self.sync.set_timing(_seconds_to_ns(config.sync_slop),
+                             _seconds_to_ns(config.stale_timeout))
+        self.config = config
+
+    # -------------------------------------------------------------- counters
+    def _reject(self, j: int, reason: str, flag: bool = True) -> None:
+        self.rejected[reason] += 1
+        self.finger_rejected[j][reason] += 1
+        if flag:
+            self._rejected_since[j] = True
+
+    def _collect_sync_counts(self) -> None:
+        for j in range(len(self.names)):
+            new = self.sync.unmatched[j] - self._unmatched_seen[j]
+            if new:
+                self._unmatched_seen[j] += new
+                self.rejected['unmatched'] += new
+                self.finger_rejected[j]['unmatched'] += new
+            ooo = self.sync.out_of_order[j] - self._sync_ooo_seen[j]
+            if ooo:
+                self._sync_ooo_seen[j] += ooo
+                self.rejected['out_of_order'] += ooo
+                self.finger_rejected[j]['out_of_order'] += ooo
+                self._rejected_since[j] = True
+
+    def rejected_summary(self) -> dict[str, int]:
+        """Rejection counts by reason (every reason present, zeros included)."""
+        from .conventions import REJECT_REASONS
+        return {reason: int(self.rejected.get(reason, 0)) for reason in REJECT_REASONS}
+
+
+def stack_samples(samples: Sequence[Sample], finger_count: int
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """
+    Samples as arrays for :meth:`GraspPipeline.update_batch`.
+
+    Returns
+    -------
+    stamps : ndarray int64 (N,)
+    wrenches : ndarray (N, F, 6), NaN rows for absent fingers
+    stale : ndarray bool (N, F)
+    """
+    n = len(samples)
+    stamps = np.fromiter((s.stamp_ns for s in samples), dtype=np.int64, count=n)
+    wrenches = np.full((n, finger_count, 6), np.nan)
+    stale = np.zeros((n, finger_count), bool)
+    for i, s in enumerate(samples):
+        for j, w in enumerate(s.wrenches):
+            if w is not None:
+                wrenches[i, j] = w
+        stale[i] = s.stale
+    return stamps, wrenches, stale

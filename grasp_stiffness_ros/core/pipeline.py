@@ -1,0 +1,585 @@
+"""
+The per-sample grasp pipeline and its vectorised batch twin.
+
+For one synchronised sample (one corrected wrench per finger, or none):
+
+1. intrinsic contact sensing per finger (:mod:`contact_sensing`, paper eq. 1-8);
+2. contact stiffness from Hertz, Mindlin and Lubkin (:mod:`contact_stiffness`, eq. 29-59);
+3. contact frame from vectors (:mod:`contact_frame`) and the fingertip pose into the grasp frame;
+4. grasp stiffness ``K = W diag(k) W^T`` (:mod:`grasp_stiffness`, eq. 19/A-31), optionally plus the
+   geometric term (:mod:`geometric_stiffness`);
+5. indices (:mod:`indices`) and alert conditions (:mod:`alerts`).
+
+:meth:`GraspPipeline.update` is the scalar fast path the node runs at 1 kHz; it evaluates the
+per-finger parts in pure Python floats and only the 6x6 algebra in numpy.
+:meth:`GraspPipeline.update_batch` evaluates N samples at once with numpy and gives the same
+numbers (``test/test_pipeline.py``); the offline analysis uses it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+import math
+from typing import Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import contact_stiffness as cs
+from .alerts import alert_level, alert_message, AlertKey, AlertTracker
+from .config import FingerConfig, GraspConfig
+from .contact_frame import contact_frame, contact_frames
+from .contact_sensing import sense_contact, sense_contacts
+from .conventions import Level, STATUS_CODES, STATUS_NAMES
+from .fingertip import Fingertip
+from .geometric_stiffness import geometric_stiffness
+from .grasp_stiffness import stiffness_from_springs
+from .indices import grasp_area, invariant_pair, positive_definite, PD_RTOL
+
+_NAN3 = (math.nan, math.nan, math.nan)
+#: |f_t| below this (N) leaves the contact x axis to the continuity fallback.
+TANGENT_EPS = 1e-6
+#: Extra finger statuses besides the sensing ones.
+STALE = 'stale'
+MISSING = 'missing'
+
+
+@dataclass(frozen=True)
+class FingerModel:
+    """Per-finger constants derived from the configuration (materials, geometry, pose)."""
+
+    name: str
+    fingertip: Fingertip
+    sphere_radius: float  # > 0 for a spherical tip (R1 constant), 0.0 for an ellipsoid
+    object_radius: float
+    contact_modulus: float
+    tangential_compliance: float
+    torsional_modulus: float
+    rotation: tuple[tuple[float, float, float], ...]  # sensor -> grasp, rows
+    position: tuple[float, float, float]
+    facing: tuple[float, float, float]
+    half_angle: float
+
+    @classmethod
+    def from_config(cls, finger: FingerConfig, config: GraspConfig) -> 'FingerModel':
+        """Derive the constants of one finger."""
+        tip = finger.fingertip_material
+        obj = config.object_material
+        radii = tuple(float(r) for r in finger.fingertip_radii)
+        sphere = radii[0] if radii[0] == radii[1] == radii[2] else 0.0
+        R = np.asarray(finger.sensor_rotation, dtype=float)
+        return cls(
+            name=finger.name,
+            fingertip=Fingertip(np.asarray(finger.fingertip_center, dtype=float),
+                                np.asarray(radii, dtype=float)),
+            sphere_radius=sphere,
+            object_radius=float(finger.object_radius),
+            contact_modulus=cs.contact_modulus(tip.youngs_modulus, tip.poisson_ratio,
+                                               obj.youngs_modulus, obj.poisson_ratio),
+            tangential_compliance=cs.tangential_compliance(
+                tip.shear_modulus, tip.poisson_ratio, obj.shear_modulus, obj.poisson_ratio),
+            torsional_modulus=cs.torsional_modulus(tip.shear_modulus, obj.shear_modulus),
+            rotation=tuple(tuple(float(v) for v in row) for row in R),
+            position=tuple(float(v) for v in finger.sensor_position),
+            facing=tuple(float(v) for v in finger.facing),
+            half_angle=float(finger.half_angle),
+        )
+
+    def fingertip_radius(self, point: Sequence[float]) -> float:
+        """R1 at a sensed point: the sphere radius, or the ellipsoid's geometric-mean radius."""
+        if self.sphere_radius > 0.0:
+            return self.sphere_radius
+        return float(self.fingertip.mean_radius_of_curvature(np.asarray(point, dtype=float)))
+
+
+@dataclass
+class FingerState:
+    """
+    One finger's reading at a sample.
+
+    Geometry (``point``, ``normal``, ``tangential``) is in the finger's sensor frame and NaN when
+    the finger is not in contact; ``point_grasp`` and ``frame_grasp`` (columns x, y, z) are in the
+    grasp frame. Forces in N, torsion in N*m (signed about the outward normal), stiffness in N/m
+    and N*m/rad.
+    """
+
+    name: str
+    status: str
+    in_contact: bool
+    stale: bool
+    point: tuple[float, float, float] = _NAN3
+    normal: tuple[float, float, float] = _NAN3
+    normal_force: float = 0.0
+    tangential: tuple[float, float, float] = _NAN3
+    tangential_force: float = math.nan
+    torsion: float = math.nan
+    friction_use: float = math.nan
+    contact_radius: float = math.nan
+    hertz_ratio: float = math.nan
+    normal_stiffness: float = 0.0
+    tangential_stiffness: float = 0.0
+    torsional_stiffness: float = 0.0
+    point_grasp: tuple[float, float, float] = _NAN3
+    frame_grasp: tuple[tuple[float, float, float], ...] | None = None
+
+
+@dataclass
+class GraspState:
+    """
+    Everything computed for one sample.
+
+    ``index`` is the configured index (scaled N/m or raw SI); ``eigenvalues`` (ascending, 6) and
+    ``weakest`` (unit eigenvector of the smallest) belong to the matrix that index decomposes
+    (``S K S`` or ``K``). ``stiffness`` is K in SI, about the grasp-frame origin.
+    """
+
+    stamp_ns: int
+    fingers: list[FingerState]
+    stiffness: NDArray[np.float64]
+    index: float
+    eigenvalues: NDArray[np.float64]
+    weakest: NDArray[np.float64]
+    positive_definite: bool
+    characteristic_length: float
+    alerts: tuple[AlertKey, ...] = ()
+    alerts_changed: bool = False
+    level: Level = Level.OK
+    raw_is_index: bool = False
+
+    @cached_property
+    def raw_min_eigenvalue(self) -> float:
+        """lambda_min(K) in SI units (the paper's index)."""
+        if self.raw_is_index:
+            return self.index
+        return float(np.linalg.eigvalsh(self.stiffness)[0])
+
+    @cached_property
+    def invariant_pair(self) -> tuple[float, float]:
+        """(k_trans N/m, k_rot N*m/rad), independent of the reference point."""
+        kt, kr = invariant_pair(self.stiffness)
+        return float(kt), float(kr)
+
+    @cached_property
+    def grasp_area(self) -> float:
+        """Area of the polygon of the in-contact contact points, m^2 (index of [28])."""
+        pts = [f.point_grasp for f in self.fingers if f.in_contact]
+        return grasp_area(np.asarray(pts, dtype=float).reshape(-1, 3))
+
+    @property
+    def message(self) -> str:
+        """Alert message naming every active kind with its fingers ('' when OK)."""
+        return alert_message(self.alerts)
+
+
+@dataclass
+class BatchResult:
+    """
+    Arrays for N samples and F fingers (same meaning as :class:`GraspState` fields).
+
+    Per-finger arrays have shape (N, F) or (N, F, 3); ``status`` holds
+    :data:`conventions.STATUS_CODES` plus 5 = stale and 6 = missing.
+    """
+
+    stamp_ns: NDArray[np.int64]
+    stiffness: NDArray[np.float64]
+    index: NDArray[np.float64]
+    raw_min_eigenvalue: NDArray[np.float64]
+    eigenvalues: NDArray[np.float64]
+    weakest: NDArray[np.float64]
+    positive_definite: NDArray[np.bool_]
+    characteristic_length: NDArray[np.float64]
+    status: NDArray[np.int8]
+    in_contact: NDArray[np.bool_]
+    stale: NDArray[np.bool_]
+    point: NDArray[np.float64]
+    normal: NDArray[np.float64]
+    normal_force: NDArray[np.float64]
+    tangential_force: NDArray[np.float64]
+    torsion: NDArray[np.float64]
+    friction_use: NDArray[np.float64]
+    hertz_ratio: NDArray[np.float64]
+    point_grasp: NDArray[np.float64]
+    frame_grasp: NDArray[np.float64]
+    level: NDArray[np.int8]
+    alerts: list[tuple[AlertKey, ...]]
+    alerts_changed: NDArray[np.bool_]
+
+
+STATUS_STALE = 5
+STATUS_MISSING = 6
+FINGER_STATUS_NAMES = STATUS_NAMES + (STALE, MISSING)
+
+
+def _rotate(R: tuple[tuple[float, float, float], ...], v: Sequence[float]
+            ) -> tuple[float, float, float]:
+    r0, r1, r2 = R
+    return (r0[0] * v[0] + r0[1] * v[1] + r0[2] * v[2],
+            r1[0] * v[0] + r1[1] * v[1] + r1[2] * v[2],
+            r2[0] * v[0] + r2[1] * v[1] + r2[2] * v[2])
+
+
+def _cross(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, float]:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _canonical_sign(v: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Flip eigenvectors (..., 6) so their largest-magnitude component is positive."""
+    idx = np.argmax(np.abs(v), axis=-1)
+    s = np.sign(np.take_along_axis(v, idx[..., None], axis=-1))
+    s[s == 0] = 1.0
+    return v * s
+
+
+class GraspPipeline:
+    """
+    Contact sensing -> contact stiffness -> grasp stiffness -> index -> alerts, per sample.
+
+    Parameters
+    ----------
+    config : GraspConfig
+        The validated configuration (:func:`config.load_config` or the node's parameters).
+    """
+
+    def __init__(self, config: GraspConfig) -> None:
+        self.config = config
+        self.fingers = [FingerModel.from_config(f, config) for f in config.contacts]
+        self.names = tuple(f.name for f in self.fingers)
+        self.tracker = AlertTracker(self.names, config.alert_clear_samples)
+        self._previous_x: list[tuple[float, float, float] | None] = [None] * len(self.fingers)
+        self._was_in_contact = [False] * len(self.fingers)
+
+    def reconfigure(self, config: GraspConfig) -> None:
+        """Apply a new configuration with the same fingers (keeps the alert and frame state)."""
+        if tuple(f.name for f in config.contacts) != self.names:
+            raise ValueError('reconfigure cannot change the fingers')
+        self.config = config
+        self.fingers = [FingerModel.from_config(f, config) for f in config.contacts]
+        self.tracker.clear_samples = max(1, int(config.alert_clear_samples))
+
+    # ------------------------------------------------------------------ per-sample fast path
+    def update(self, stamp_ns: int, wrenches: Sequence[Sequence[float] | None],
+               stale: Sequence[bool] | None = None,
+               rejected: Sequence[bool] | None = None) -> GraspState:
+        """
+        Evaluate one sample.
+
+        Parameters
+        ----------
+        stamp_ns : int
+            Sample stamp (latest input stamp), ns.
+        wrenches : sequence of F (6-sequence or None)
+            Per finger the corrected wrench ``[f; m]`` the object applies on the fingertip
+            (sensor frame, N and N*m, moment about the sensor origin), None when absent.
+        stale : sequence of F bool, optional
+            Fingers silent for longer than ``stale_timeout``.
+        rejected : sequence of F bool, optional
+            Fingers with a message rejected since the previous sample (raises ``bad_input``).
+        """
+        cfg = self.config
+        count = len(self.fingers)
+        stale = stale or (False,) * count
+        states: list[FingerState] = []
+        cols: list[tuple[float, ...]] = []
+        ks: list[float] = []
+        contacts = []
+        paper = cfg.model == 'paper'
+        for j, fm in enumerate(self.fingers):
+            w = wrenches[j]
+            if w is None:
+                states.append(FingerState(fm.name, STALE if stale[j] else MISSING, False,
+                                          bool(stale[j])))
+                continue
+            est = sense_contact(w[:3], w[3:], fm.fingertip, min_force=cfg.min_contact_force,
+                                facing=fm.facing, half_angle=fm.half_angle,
+                                max_force=cfg.max_force, max_torque=cfg.max_torque)
+            if est.status != 'ok':
+                P = est.normal_force
+                states.append(FingerState(fm.name, est.status, False, False,
+                                          normal_force=P if P == P else 0.0))
+                continue
+            st = self._finger_state(j, fm, est.point, est.normal, est.normal_force,
+                                    est.tangential_force, est.torsion)
+            states.append(st)
+            xg, yg, zg = zip(*st.frame_grasp)  # columns
+            p = st.point_grasp
+            kn, kt, ktau = st.normal_stiffness, st.tangential_stiffness, st.torsional_stiffness
+            axes = ((xg, kt), (zg, kn)) if paper else ((xg, kt), (yg, kt), (zg, kn))
+            for u, k in axes:
+                cols.append(u + _cross(p, u))
+                ks.append(k)
+            cols.append((0.0, 0.0, 0.0) + zg)
+            ks.append(ktau)
+            contacts.append(st)
+        if cols:
+            W = np.array(cols).T
+            K = stiffness_from_springs(W, np.array(ks))
+            if cfg.geometric_stiffness:
+                K = K + self._geometric(contacts)
+        else:
+            K = np.zeros((6, 6))
+        L = self._length([c.point_grasp for c in contacts])
+        raw = cfg.index == 'raw'
+        M = K if raw else K * self._scale_outer(L)
+        w_, v_ = np.linalg.eigh(M)
+        weakest = _canonical_sign(v_[:, 0])
+        pd = bool(w_[-1] > 0.0 and w_[0] > PD_RTOL * w_[-1])
+        index = float(w_[0])
+        raised, released = self._conditions(index, pd, states, rejected)
+        changed = self.tracker.step(raised, released)
+        active = self.tracker.active
+        for j, s in enumerate(states):
+            if s.status in (STALE, MISSING):
+                continue  # contact state unknown: keep the memory
+            self._was_in_contact[j] = s.in_contact
+        return GraspState(stamp_ns, states, K, index, w_, weakest, pd, L, active, changed,
+                          alert_level(active), raw)
+
+    def _finger_state(self, j: int, fm: FingerModel, point, normal, P: float, ft, tau: float
+                      ) -> FingerState:
+        cfg = self.config
+        R1 = fm.fingertip_radius(point)
+        Rc = cs.relative_radius(R1, fm.object_radius)
+        a = cs.contact_radius(P, Rc, fm.contact_modulus)
+        Q = math.sqrt(ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2])
+        mu = cfg.friction_coefficient
+        slip = cfg.partial_slip
+        kn = cs.normal_stiffness(P, Rc, fm.contact_modulus, kind=cfg.normal_stiffness)
+        kt = cs.tangential_stiffness(a, fm.tangential_compliance, Q, mu, P, partial_slip=slip)
+        ktau = cs.torsional_stiffness(a, fm.torsional_modulus, tau, mu, P, partial_slip=slip)
+        previous = self._previous_x[j]
+        R = contact_frame(normal, ft, previous_x=previous, eps=TANGENT_EPS)
+        if Q > TANGENT_EPS:
+            self._previous_x[j] = (ft[0] / Q, ft[1] / Q, ft[2] / Q)
+        x = (R[0][0], R[1][0], R[2][0])
+        z = (R[0][2], R[1][2], R[2][2])
+        xg = _rotate(fm.rotation, x)
+        zg = _rotate(fm.rotation, z)
+        yg = _cross(zg, xg)
+        c = _rotate(fm.rotation, point)
+        pg = (fm.position[0] + c[0], fm.position[1] + c[1], fm.position[2] + c[2])
+        return FingerState(
+            fm.name, 'ok', True, False, tuple(point), tuple(normal), P, tuple(ft), Q, tau,
+            float(cs.friction_use(Q, tau, mu, P, a)), a,
+            float(cs.hertz_validity(a, R1, fm.object_radius)), float(kn), float(kt),
+            float(ktau), pg, tuple(zip(xg, yg, zg)))
+
+    def _geometric(self, contacts: list[FingerState]) -> NDArray[np.float64]:
+        by_name = {f.name: f for f in self.fingers}
+        total = np.zeros((6, 6))
+        for st in contacts:
+            fm = by_name[st.name]
+            z = np.array([row[2] for row in st.frame_grasp])
+            total += geometric_stiffness(st.normal_force, z, np.array(st.point_grasp),
+                                         fm.fingertip_radius(st.point), fm.object_radius)
+        return total
+
+    def _length(self, points: Sequence[Sequence[float]]) -> float:
+        L = self.config.characteristic_length
+        if L > 0.0:
+            return L
+        if not points:
+            return 1.0
+        return math.sqrt(sum(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] for p in points)
+                         / len(points))
+
+    @staticmethod
+    def _scale_outer(L: float) -> NDArray[np.float64]:
+        s = np.array([1.0, 1.0, 1.0, 1.0 / L, 1.0 / L, 1.0 / L])
+        return np.outer(s, s)
+
+    def _conditions(self, index: float, pd: bool, states: Sequence[FingerState],
+                    rejected: Sequence[bool] | None
+                    ) -> tuple[list[AlertKey], list[AlertKey]]:
+        cfg = self.config
+        h = cfg.alert_hysteresis
+        raised: list[AlertKey] = []
+        released: list[AlertKey] = []
+        (raised if index < cfg.stability_threshold else released
+         if index > cfg.stability_threshold * (1.0 + h) else []).append(('unstable', ''))
+        (released if pd else raised).append(('not_positive_definite', ''))
+        any_contact = any(s.in_contact for s in states)
+        for j, s in enumerate(states):
+            name = s.name
+            if s.in_contact:
+                use = s.friction_use
+                if use > cfg.slip_warning_ratio:
+                    raised.append(('slip_risk', name))
+                elif use < cfg.slip_warning_ratio * (1.0 - h):
+                    released.append(('slip_risk', name))
+                if s.hertz_ratio > cfg.hertz_validity_ratio:
+                    raised.append(('hertz_validity', name))
+                elif s.hertz_ratio < cfg.hertz_validity_ratio * (1.0 - h):
+                    released.append(('hertz_validity', name))
+                released.append(('contact_lost', name))
+            else:
+                released.append(('slip_risk', name))
+                released.append(('hertz_validity', name))
+                if s.status not in (STALE, MISSING):
+                    others = any(o.in_contact for i, o in enumerate(states) if i != j)
+                    if self._was_in_contact[j] and others:
+                        raised.append(('contact_lost', name))
+                    elif not any_contact:
+                        released.append(('contact_lost', name))
+            (raised if s.stale else released).append(('stale', name))
+            bad = s.status in ('bad_input', 'inconsistent') or bool(rejected and rejected[j])
+            (raised if bad else released).append(('bad_input', name))
+            if s.status == 'sign_inverted':
+                raised.append(('sign_inverted', name))
+            elif s.status == 'ok':
+                released.append(('sign_inverted', name))
+        return raised, released
+
+    # ------------------------------------------------------------------ batch path
+    def update_batch(self, stamps_ns: Sequence[int], wrenches: NDArray[np.float64],
+                     stale: NDArray[np.bool_] | None = None,
+                     rejected: NDArray[np.bool_] | None = None) -> BatchResult:
+        """
+        Evaluate N samples at once; same numbers as N calls of :meth:`update`.
+
+        Parameters
+        ----------
+        stamps_ns : array-like of int, shape (N,)
+        wrenches : ndarray, shape (N, F, 6)
+            Corrected wrenches; a row of NaN marks an absent finger (stale or missing).
+        stale : ndarray of bool, shape (N, F), optional
+        rejected : ndarray of bool, shape (N, F), optional
+        """
+        cfg = self.config
+        wrenches = np.asarray(wrenches, dtype=float)
+        N, F = wrenches.shape[:2]
+        stale = np.zeros((N, F), bool) if stale is None else np.asarray(stale, bool)
+        absent = np.isnan(wrenches).all(axis=2)
+        status = np.zeros((N, F), np.int8)
+        point = np.full((N, F, 3), np.nan)
+        normal = np.full((N, F, 3), np.nan)
+        tangential = np.full((N, F, 3), np.nan)
+        P = np.zeros((N, F))
+        Q = np.full((N, F), np.nan)
+        tau = np.full((N, F), np.nan)
+        use = np.full((N, F), np.nan)
+        hertz = np.full((N, F), np.nan)
+        kn = np.zeros((N, F))
+        kt = np.zeros((N, F))
+        ktau = np.zeros((N, F))
+        pg = np.full((N, F, 3), np.nan)
+        Rg = np.full((N, F, 3, 3), np.nan)
+        R1s = np.full((N, F), np.nan)
+        for j, fm in enumerate(self.fingers):
+            est = sense_contacts(wrenches[:, j, :3], wrenches[:, j, 3:], fm.fingertip,
+                                 min_force=cfg.min_contact_force, facing=fm.facing,
+                                 half_angle=fm.half_angle, max_force=cfg.max_force,
+                                 max_torque=cfg.max_torque)
+            st = est.status.astype(np.int8)
+            st[absent[:, j]] = np.where(stale[absent[:, j], j], STATUS_STALE, STATUS_MISSING)
+            status[:, j] = st
+            ok = st == STATUS_CODES['ok']
+            Pj = np.where(np.isnan(est.normal_force), 0.0, est.normal_force)
+            P[:, j] = np.where(absent[:, j], 0.0, Pj)
+            if not ok.any():
+                continue
+            c = est.point[ok]
+            n = est.normal[ok]
+            ft = est.tangential_force[ok]
+            Pk = est.normal_force[ok]
+            tk = est.torsion[ok]
+            if fm.sphere_radius > 0.0:
+                R1 = np.full(len(Pk), fm.sphere_radius)
+            else:
+                R1 = np.asarray(fm.fingertip.mean_radius_of_curvature(c), dtype=float)
+            R1s[ok, j] = R1
+            Rc = cs.relative_radius(R1, fm.object_radius)
+            a = cs.contact_radius(Pk, Rc, fm.contact_modulus)
+            Qk = np.sqrt(np.sum(ft * ft, axis=1))
+            mu = cfg.friction_coefficient
+            slip = cfg.partial_slip
+            kn[ok, j] = cs.normal_stiffness(Pk, Rc, fm.contact_modulus, kind=cfg.normal_stiffness)
+            kt[ok, j] = cs.tangential_stiffness(a, fm.tangential_compliance, Qk, mu, Pk,
+                                                partial_slip=slip)
+            ktau[ok, j] = cs.torsional_stiffness(a, fm.torsional_modulus, tk, mu, Pk,
+                                                 partial_slip=slip)
+            use[ok, j] = cs.friction_use(Qk, tk, mu, Pk, a)
+            hertz[ok, j] = cs.hertz_validity(a, R1, fm.object_radius)
+            frames = np.asarray(contact_frames(n, ft, eps=TANGENT_EPS))
+            Rs = np.asarray(fm.rotation)
+            Rg[ok, j] = Rs @ frames
+            pg[ok, j] = np.asarray(fm.position) + c @ Rs.T
+            point[ok, j], normal[ok, j], tangential[ok, j] = c, n, ft
+            Q[ok, j], tau[ok, j] = Qk, tk
+        in_contact = status == STATUS_CODES['ok']
+        K = self._batch_stiffness(in_contact, Rg, pg, kn, kt, ktau, P, R1s)
+        if cfg.characteristic_length > 0.0:
+            L = np.full(N, cfg.characteristic_length)
+        else:
+            d2 = np.where(in_contact, np.nansum(pg * pg, axis=2), 0.0)
+            cnt = in_contact.sum(axis=1)
+            L = np.where(cnt > 0, np.sqrt(d2.sum(axis=1) / np.maximum(cnt, 1)), 1.0)
+        raw_mode = cfg.index == 'raw'
+        if raw_mode:
+            M = K
+        else:
+            s = np.ones((N, 6))
+            s[:, 3:] = 1.0 / L[:, None]
+            M = K * s[:, :, None] * s[:, None, :]
+        w_, v_ = np.linalg.eigh(M)
+        raw_min = w_[:, 0] if raw_mode else np.linalg.eigvalsh(K)[:, 0]
+        pd = positive_definite(w_)
+        result = BatchResult(
+            np.asarray(stamps_ns, dtype=np.int64), K, w_[:, 0].copy(), raw_min, w_,
+            _canonical_sign(v_[:, :, 0]), pd, L, status, in_contact, stale, point, normal, P,
+            Q, tau, use, hertz, pg, Rg, np.zeros(N, np.int8), [], np.zeros(N, bool))
+        self._batch_alerts(result, rejected)
+        return result
+
+    def _batch_stiffness(self, in_contact, Rg, pg, kn, kt, ktau, P, R1
+                         ) -> NDArray[np.float64]:
+        cfg = self.config
+        N, F = in_contact.shape
+        R = np.where(in_contact[:, :, None, None], Rg, 0.0)
+        p = np.where(in_contact[:, :, None], pg, 0.0)
+        axes = (0, 2) if cfg.model == 'paper' else (0, 1, 2)
+        gains = {0: kt, 1: kt, 2: kn}
+        cols, ks = [], []
+        for ax in axes:
+            u = R[:, :, :, ax]
+            cols.append(np.concatenate([u, np.cross(p, u)], axis=2))
+            ks.append(gains[ax])
+        z = R[:, :, :, 2]
+        cols.append(np.concatenate([np.zeros_like(z), z], axis=2))
+        ks.append(ktau)
+        W = np.stack(cols, axis=2).reshape(N, -1, 6).swapaxes(1, 2)  # finger-major columns
+        k = np.stack(ks, axis=2).reshape(N, -1) * np.repeat(in_contact, len(cols), axis=1)
+        K = stiffness_from_springs(W, k)
+        if cfg.geometric_stiffness:
+            for j, fm in enumerate(self.fingers):
+                rows = in_contact[:, j]
+                if rows.any():
+                    K[rows] += geometric_stiffness(P[rows, j], R[rows, j, :, 2], p[rows, j],
+                                                   R1[rows, j], fm.object_radius)
+        return K
+
+    def _batch_alerts(self, r: BatchResult, rejected: NDArray[np.bool_] | None) -> None:
+        """Run the (sequential) alert logic over the batch, with the scalar path's code."""
+        names = self.names
+        F = len(names)
+        status_names = [[FINGER_STATUS_NAMES[c] for c in row] for row in r.status.tolist()]
+        use = r.friction_use.tolist()
+        hertz = r.hertz_ratio.tolist()
+        inc = r.in_contact.tolist()
+        stale = r.stale.tolist()
+        index = r.index.tolist()
+        pd = r.positive_definite.tolist()
+        rej = rejected.tolist() if rejected is not None else None
+        levels = r.level
+        for i in range(len(index)):
+            states = [FingerState(names[j], status_names[i][j], inc[i][j], stale[i][j],
+                                  friction_use=use[i][j], hertz_ratio=hertz[i][j])
+                      for j in range(F)]
+            raised, released = self._conditions(index[i], pd[i], states,
+                                                rej[i] if rej is not None else None)
+            r.alerts_changed[i] = self.tracker.step(raised, released)
+            active = self.tracker.active
+            r.alerts.append(active)
+            levels[i] = alert_level(active)
+            for j, s in enumerate(states):
+                if s.status not in (STALE, MISSING):
+                    self._was_in_contact[j] = s.in_contact

@@ -1,0 +1,165 @@
+"""
+Stamp-only grouping of one wrench per finger into grasp samples.
+
+The rule (DESIGN.md section 5) depends on header stamps only, never on arrival order, so the live
+node and the offline analysis produce the same samples:
+
+* The reference stamp ``r`` of the next sample is the earliest stamp waiting in any finger's queue.
+* A finger is *present* when its earliest waiting stamp lies within ``r + sync_slop`` (stamps older
+  than ``r`` cannot wait: ``r`` is the minimum). That wrench is the one nearest ``r``.
+* A finger is *stale* when it has no stamp in ``[r - stale_timeout, r + sync_slop]``: it counts as not
+  in contact and raises the ``stale`` alert.
+* Otherwise the finger is *missing* (a recent stamp exists, but none in the window): the sample is
+  incomplete, its wrenches are dropped and counted as ``unmatched``.
+
+A sample is emitted once every finger's situation is known: it has a wrench waiting (present, or
+a later stamp proves it absent), or it is silent and its last stamp is more than ``stale_timeout``
+behind the newest stamp of any finger. :meth:`StampSynchronizer.flush` settles the rest at the end
+of a recording. A stamp not newer than its finger's previous stamp, or older than the last emitted
+sample, is dropped as ``out_of_order``.
+"""
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+
+@dataclass(frozen=True)
+class Sample:
+    """
+    One synchronised grasp sample.
+
+    Attributes
+    ----------
+    stamp_ns : int
+        The latest input stamp in the sample (DESIGN.md section 5).
+    reference_ns : int
+        The earliest stamp, which defined the window.
+    wrenches : tuple
+        Per finger (in ``fingers`` order) the payload pushed with the stamp, or None when absent.
+    stale : tuple of bool
+        Per finger: silent for longer than ``stale_timeout`` at this sample.
+    """
+
+    stamp_ns: int
+    reference_ns: int
+    wrenches: tuple[Any, ...]
+    stale: tuple[bool, ...]
+
+
+class StampSynchronizer:
+    """
+    Group per-finger stamped payloads into samples, by stamps only.
+
+    Parameters
+    ----------
+    finger_count : int
+        Number of fingers F.
+    sync_slop_ns : int
+        Window half-width in nanoseconds (``sync_slop``).
+    stale_timeout_ns : int
+        Silence after which a finger is stale, in nanoseconds (``stale_timeout``).
+    """
+
+    def __init__(self, finger_count: int, sync_slop_ns: int, stale_timeout_ns: int) -> None:
+        if finger_count < 1:
+            raise ValueError('finger_count must be >= 1')
+        self._count = finger_count
+        self.sync_slop_ns = int(sync_slop_ns)
+        self.stale_timeout_ns = int(stale_timeout_ns)
+        self._queues: list[deque[tuple[int, Any]]] = [deque() for _ in range(finger_count)]
+        # Newest stamp seen per finger (accepted into the queue), and the one before the window.
+        self._last_pushed: list[int | None] = [None] * finger_count
+        self._last_consumed: list[int | None] = [None] * finger_count
+        self._newest: int | None = None  # newest stamp of any finger
+        self._first: int | None = None  # first stamp of any finger
+        self._emitted_reference: int | None = None
+        self.out_of_order = [0] * finger_count
+        self.unmatched = [0] * finger_count
+
+    def set_timing(self, sync_slop_ns: int, stale_timeout_ns: int) -> None:
+        """Change the window and the stale timeout (applies to samples not yet emitted)."""
+        self.sync_slop_ns = int(sync_slop_ns)
+        self.stale_timeout_ns = int(stale_timeout_ns)
+
+    def push(self, finger: int, stamp_ns: int, payload: Any) -> list[Sample] | None:
+        """
+        Add one stamped payload of finger ``finger``; return the samples it completes.
+
+        Returns None when the stamp is rejected as ``out_of_order`` (counted), else a list
+        (possibly empty) of completed samples in stamp order.
+        """
+        last = self._last_pushed[finger]
+        if (last is not None and stamp_ns <= last) or (
+                self._emitted_reference is not None and stamp_ns < self._emitted_reference):
+            self.out_of_order[finger] += 1
+            return None
+        self._last_pushed[finger] = stamp_ns
+        self._queues[finger].append((stamp_ns, payload))
+        if self._newest is None or stamp_ns > self._newest:
+            self._newest = stamp_ns
+        if self._first is None or stamp_ns < self._first:
+            self._first = stamp_ns
+        return self._drain(final=False)
+
+    def flush(self) -> list[Sample]:
+        """Emit every sample still waiting (end of a recording)."""
+        return self._drain(final=True)
+
+    def pending(self) -> int:
+        """Number of payloads waiting in the queues."""
+        return sum(len(q) for q in self._queues)
+
+    def _drain(self, final: bool) -> list[Sample]:
+        out: list[Sample] = []
+        queues = self._queues
+        while True:
+            heads = [q[0][0] if q else None for q in queues]
+            waiting = [h for h in heads if h is not None]
+            if not waiting:
+                return out
+            ref = min(waiting)
+            window_end = ref + self.sync_slop_ns
+            if not final:
+                for j, head in enumerate(heads):
+                    if head is None and not self._silent(j):
+                        return out  # finger j may still deliver a wrench for this window
+            sample = self._take(ref, window_end, heads)
+            if sample is not None:
+                out.append(sample)
+
+    def _silent(self, finger: int) -> bool:
+        # A finger that never published is silent once the others have run for stale_timeout.
+        last = self._last_pushed[finger]
+        if last is None:
+            last = self._first
+        return self._newest - last > self.stale_timeout_ns
+
+    def _take(self, ref: int, window_end: int, heads: Sequence[int | None]) -> Sample | None:
+        wrenches: list[Any] = [None] * self._count
+        stale = [False] * self._count
+        complete = True
+        latest = ref
+        for j, head in enumerate(heads):
+            if head is not None and head <= window_end:
+                stamp, payload = self._queues[j].popleft()
+                self._last_consumed[j] = stamp
+                wrenches[j] = payload
+                if stamp > latest:
+                    latest = stamp
+                continue
+            previous = self._last_consumed[j]
+            if previous is None:
+                previous = self._first  # the recording's start counts as a stamp of every finger
+            if previous is None or previous < ref - self.stale_timeout_ns:
+                stale[j] = True
+            else:
+                complete = False
+        self._emitted_reference = ref
+        if not complete:
+            for j, payload in enumerate(wrenches):
+                if payload is not None:
+                    self.unmatched[j] += 1
+            return None
+        return Sample(latest, ref, tuple(wrenches), tuple(stale))

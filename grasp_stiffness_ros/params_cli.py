@@ -1,0 +1,29 @@
+"""``grasp-stiffness params``: validate a params file, or print the parameter table."""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .core.config import load_config, parameter_table_markdown
+from .core.errors import GraspConfigError
+
+
+def add_params_arguments(parser: argparse.ArgumentParser) -> None:
+    """Arguments of ``grasp-stiffness params``."""
+    parser.add_argument('file', nargs='?', help='params YAML to validate')
+    parser.add_argument('--table', action='store_true',
+                        help='print the Markdown parameter table (generated from the spec)')
+
+
+def run_params(args: argparse.Namespace) -> int:
+    """Validate ``args.file`` (exit 2 with the parameter named) or print the table."""
+    if args.table or not args.file:
+        print(parameter_table_markdown())
+        return 0
+    try:
+        config = load_config(args.file)
+    except GraspConfigError as err:
+        print(f'error: {err}', file=sys.stderr)
+        return 2
+    print(f'{args.file}: valid ({len(config.fingers)} fingers: {", ".join(config.fingers)})')
+    return 0

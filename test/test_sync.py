@@ -1,0 +1,116 @@
+"""Stamp-only grouping: hand-made stamp sequences with known samples."""
+import itertools
+import random
+
+from grasp_stiffness_ros.core.sync import StampSynchronizer
+
+MS = 1_000_000
+SLOP = MS // 2
+STALE = 100 * MS
+
+
+def run(sync, events, final=True):
+    samples = []
+    for finger, stamp in events:
+        out = sync.push(finger, stamp, (finger, stamp))
+        samples.extend(out or [])
+    if final:
+        samples.extend(sync.flush())
+    return samples
+
+
+def test_aligned_fingers_make_one_sample_per_period():
+    sync = StampSynchronizer(3, SLOP, STALE)
+    events = [(f, 1000 * MS + k * MS + f * 100_000) for k in range(50) for f in range(3)]
+    samples = run(sync, events)
+    assert len(samples) == 50
+    for k, s in enumerate(samples):
+        assert s.reference_ns == 1000 * MS + k * MS
+        assert s.stamp_ns == 1000 * MS + k * MS + 200_000  # latest stamp in the sample
+        assert [w[0] for w in s.wrenches] == [0, 1, 2]
+        assert s.stale == (False, False, False)
+
+
+def test_result_does_not_depend_on_arrival_order():
+    rng = random.Random(3)
+    events = [(f, 5000 * MS + k * MS + rng.randrange(0, 300_000)) for k in range(200)
+              for f in range(3)]
+    reference = run(StampSynchronizer(3, SLOP, STALE), sorted(events, key=lambda e: e[1]))
+    # Each finger's own messages stay in order, but the topics interleave arbitrarily
+    # (bounded delay), as DDS delivers them.
+    for trial in range(5):
+        per_finger = [[e for e in events if e[0] == f] for f in range(3)]
+        shuffled = []
+        cursors = [0, 0, 0]
+        while any(c < len(p) for c, p in zip(cursors, per_finger)):
+            f = rng.choice([i for i in range(3) if cursors[i] < len(per_finger[i])])
+            # Deliver a burst of up to 5 messages from one finger (bounded reordering).
+            for _ in range(rng.randrange(1, 6)):
+                if cursors[f] < len(per_finger[f]):
+                    shuffled.append(per_finger[f][cursors[f]])
+                    cursors[f] += 1
+        got = run(StampSynchronizer(3, SLOP, STALE), shuffled)
+        assert [(s.stamp_ns, s.wrenches, s.stale) for s in got] == \
+               [(s.stamp_ns, s.wrenches, s.stale) for s in reference]
+
+
+def test_nearest_within_slop_and_unmatched_dropped():
+    sync = StampSynchronizer(2, SLOP, STALE)
+    t0 = 10_000 * MS
+    # finger 1 is 0.7 ms late: outside the slop for the first window.
+    events = [(0, t0), (1, t0 + 700_000), (0, t0 + MS), (1, t0 + MS + 700_000)]
+    samples = run(sync, events)
+    assert [(s.wrenches[0][1], s.wrenches[1][1]) for s in samples] == [
+        (t0 + MS, t0 + 700_000)]  # the 2nd window pairs f1@0.7 with f0@1.0
+    assert sync.unmatched == [1, 1]  # f0@0 alone (f1 not stale), f1@1.7 alone at the end
+
+
+def test_silent_finger_becomes_stale_and_resumes():
+    sync = StampSynchronizer(3, SLOP, STALE)
+    t0 = 0
+    events = []
+    for k in range(1000):
+        for f in range(3):
+            if f == 1 and 200 <= k < 500:
+                continue  # finger 1 silent for 300 ms
+            events.append((f, t0 + k * MS + f * 1000))
+    samples = run(sync, events, final=False)
+    by_ref = {s.reference_ns // MS: s for s in samples}
+    # Within stale_timeout of its last stamp the sample is incomplete (dropped, counted)...
+    assert all(k not in by_ref for k in range(200, 300))
+    assert sync.unmatched[0] == 100 and sync.unmatched[2] == 100
+    # ...then finger 1 is stale and the others go on without it...
+    for k in range(301, 500):
+        assert by_ref[k].stale == (False, True, False)
+        assert by_ref[k].wrenches[1] is None
+    # ...and it is back as soon as it publishes again.
+    assert by_ref[500].stale == (False, False, False)
+    assert by_ref[999 - 1].wrenches[1] is not None
+
+
+def test_out_of_order_and_duplicates_are_dropped():
+    sync = StampSynchronizer(1, SLOP, STALE)
+    samples = run(sync, [(0, s) for s in (5 * MS, 6 * MS, 6 * MS, 4 * MS, 7 * MS)])
+    assert sync.out_of_order == [2]
+    assert [s.stamp_ns for s in samples] == [5 * MS, 6 * MS, 7 * MS]
+
+
+def test_never_publishing_finger_does_not_block():
+    sync = StampSynchronizer(2, SLOP, STALE)
+    samples = run(sync, [(0, k * MS) for k in range(300)], final=False)
+    assert len(samples) > 150
+    assert all(s.stale == (False, True) for s in samples)
+
+
+def test_every_interleaving_of_small_case_agrees():
+    events = [(0, 0), (1, 100), (0, MS), (1, MS + 100), (2, 50), (2, MS + 50)]
+    results = set()
+    for perm in itertools.permutations(events):
+        per_finger_ordered = all(
+            [e[1] for e in perm if e[0] == f] == sorted(e[1] for e in perm if e[0] == f)
+            for f in range(3))
+        if not per_finger_ordered:
+            continue
+        got = run(StampSynchronizer(3, SLOP, STALE), perm)
+        results.add(tuple((s.stamp_ns, s.wrenches) for s in got))
+    assert len(results) == 1
