@@ -230,11 +230,9 @@ def contact_frames(normals: Any, tangential_forces: Any, eps: float = 1e-6,
         az = ez - zk * zz
         an = np.sqrt(ax * ax + ay * ay + az * az)
 
-        fallback = ~defined & ~use_prev
         xx = np.where(defined, px, np.where(use_prev, qx / qn, ax / an))
         xy = np.where(defined, py, np.where(use_prev, qy / qn, ay / an))
         xz = np.where(defined, pz, np.where(use_prev, qz / qn, az / an))
-        del fallback
         yx = zy * xz - zz * xy
         yy = zz * xx - zx * xz
         yz = zx * xy - zy * xx
@@ -316,8 +314,9 @@ def zyz_angles(rotation: Any) -> tuple[Any, Any, Any]:
         s = np.hypot(r[..., 0, 2], r[..., 1, 2])
         psi = np.arctan2(s, r[..., 2, 2])
         upper = r[..., 2, 2] >= 0.0
-        half = np.where(upper, np.arctan2(r[..., 1, 0] - r[..., 0, 1], r[..., 0, 0] + r[..., 1, 1]),
-                        np.arctan2(-(r[..., 1, 0] + r[..., 0, 1]), r[..., 1, 1] - r[..., 0, 0]))
+        r00, r01, r10, r11 = r[..., 0, 0], r[..., 0, 1], r[..., 1, 0], r[..., 1, 1]
+        half = np.where(upper, np.arctan2(r10 - r01, r00 + r11),
+                        np.arctan2(-(r10 + r01), r11 - r00))
         locked = ~(s > GIMBAL_LOCK_EPS)
         phi = np.arctan2(r[..., 1, 2], r[..., 0, 2])
         gamma = np.where(upper, half - phi, phi - half)

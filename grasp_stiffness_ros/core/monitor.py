@@ -72,10 +72,15 @@ class MonitorCore:
         self._collect_sync_counts()
         return samples or []
 
-    def evaluate(self, sample: Sample) -> GraspState:
-        """Run the pipeline and alerts on one sample."""
+    def take_rejected(self) -> list[bool]:
+        """Per finger: was a message rejected since the last call? (resets the flags)."""
         rejected = self._rejected_since
         self._rejected_since = [False] * len(self.names)
+        return rejected
+
+    def evaluate(self, sample: Sample) -> GraspState:
+        """Run the pipeline and alerts on one sample."""
+        rejected = self.take_rejected()
         state = self.pipeline.update(sample.stamp_ns, sample.wrenches, sample.stale, rejected)
         for j, f in enumerate(state.fingers):
             if f.status not in ('ok', STALE, MISSING):

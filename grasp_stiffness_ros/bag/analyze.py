@@ -1,0 +1,391 @@
+"""
+``grasp-stiffness analyze BAG --params FILE --out DIR``: the node's pipeline on a bag, no DDS.
+
+The messages are gated and synchronised by :class:`core.monitor.MonitorCore` in recorded order,
+exactly as the node does live, and the samples are evaluated by the vectorised
+:meth:`core.pipeline.GraspPipeline.update_batch` (same numbers as the node's per-sample path).
+Writes ``samples.csv``, ``summary.json``, ``results.mcap`` and ``index.png`` (DESIGN.md section 6).
+Exit status: 0 success, 1 the bag broke part-way (what came before is written), 2 bad arguments or
+parameters.
+"""
+from __future__ import annotations
+
+import argparse
+from dataclasses import dataclass, field
+import json
+import math
+from pathlib import Path
+import sys
+import time
+from typing import Any, Sequence
+
+import numpy as np
+
+from ..core.config import GraspConfig, load_config
+from ..core.conventions import ALERT_LEVELS, NS_PER_S
+from ..core.errors import GraspConfigError
+from ..core.monitor import MonitorCore, stack_samples
+from ..core.pipeline import BatchResult, FINGER_STATUS_NAMES
+from .errors import BagError, BagTruncatedError
+from .reader import read_wrenches
+
+PER_FINGER_COLUMNS = ('in_contact', 'contact_x', 'contact_y', 'contact_z', 'normal_x',
+                      'normal_y', 'normal_z', 'normal_force', 'tangential_force', 'torsion')
+EXTRA_FINGER_COLUMNS = ('status', 'friction_use', 'hertz_ratio')
+
+
+def resolve_topic(topic: str) -> str:
+    """A node in the root namespace resolves a relative topic ``f1/wrench`` to ``/f1/wrench``."""
+    return topic if topic.startswith('/') else '/' + topic
+
+
+@dataclass
+class Analysis:
+    """What one analysis produced (also what the tests inspect)."""
+
+    config: GraspConfig
+    result: BatchResult
+    core: MonitorCore
+    events: list[dict[str, Any]] = field(default_factory=list)
+    error: str | None = None
+    timings: dict[str, float] = field(default_factory=dict)
+    topics: tuple[str, ...] = ()
+
+
+def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
+                 progress: Any = None) -> tuple[BatchResult, MonitorCore]:
+    """
+    Gate, synchronise (recorded order) and evaluate every message of ``records``.
+
+    Parameters
+    ----------
+    config : GraspConfig
+    records : WrenchRecords
+        From :func:`bag.reader.read_wrenches`.
+    topics : sequence of str
+        Wrench topic of each finger, in ``fingers`` order.
+    """
+    core = MonitorCore(config)
+    per_topic = [records.topics[t] for t in topics]
+    stamps = [r.stamp_ns.tolist() for r in per_topic]
+    wrenches = [r.wrench.tolist() for r in per_topic]
+    frames = [r.frame_ids for r in per_topic]
+    topic_to_finger = {records.topic_names.index(t): j for j, t in enumerate(topics)}
+    order_topic = records.order_topic.tolist()
+    order_index = records.order_index.tolist()
+    samples = []
+    flags = []
+    ingest = core.ingest
+    total = len(order_topic)
+    for m, (ti, k) in enumerate(zip(order_topic, order_index)):
+        j = topic_to_finger.get(ti)
+        if j is None:
+            continue
+        out = ingest(j, stamps[j][k], frames[j][k], wrenches[j][k])
+        if out:
+            flags.append(core.take_rejected())
+            samples.extend(out)
+            flags.extend([[False] * len(topics)] * (len(out) - 1))
+        if progress is not None and (m & 0xFFFF) == 0:
+            progress(m, total)
+    tail = core.sync.flush()
+    core._collect_sync_counts()
+    if tail:
+        flags.append(core.take_rejected())
+        flags.extend([[False] * len(topics)] * (len(tail) - 1))
+        samples.extend(tail)
+    st, w, stale = stack_samples(samples, len(topics))
+    rejected = np.asarray(flags, dtype=bool).reshape(len(samples), len(topics))
+    result = core.pipeline.update_batch(st, w, stale, rejected)
+    core.samples = len(samples)
+    for j in range(len(topics)):
+        codes = result.status[:, j]
+        for code, name in enumerate(FINGER_STATUS_NAMES):
+            if name in ('ok', 'stale', 'missing'):
+                continue
+            n = int(np.count_nonzero(codes == code))
+            if n:
+                core.rejected[name] += n
+                core.finger_rejected[j][name] += n
+    if progress is not None:
+        progress(total, total)
+    return result, core
+
+
+def alert_events(result: BatchResult, fingers: Sequence[str]) -> list[dict[str, Any]]:
+    """Raise and clear events of every alert (kind, finger), in sample order."""
+    events: list[dict[str, Any]] = []
+    previous: tuple = ()
+    changed = np.flatnonzero(result.alerts_changed)
+    for i in changed.tolist():
+        active = result.alerts[i]
+        now = set(active)
+        before = set(previous)
+        from ..core.alerts import alert_message
+        message = alert_message(active)
+        stamp = int(result.stamp_ns[i])
+        for kind, finger in [k for k in active if k not in before]:
+            events.append({'stamp_ns': stamp, 'kind': kind, 'finger': finger,
+                           'level': int(ALERT_LEVELS[kind]), 'message': message,
+                           'event': 'raised'})
+        for kind, finger in [k for k in previous if k not in now]:
+            events.append({'stamp_ns': stamp, 'kind': kind, 'finger': finger,
+                           'level': int(ALERT_LEVELS[kind]), 'message': message,
+                           'event': 'cleared'})
+        previous = active
+    return events
+
+
+def _json_safe(value: Any) -> Any:
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(v) for v in value]
+    return value
+
+
+def summary_dict(analysis: Analysis) -> dict[str, Any]:
+    """summary.json content (DESIGN.md section 6 keys first)."""
+    r = analysis.result
+    n = len(r.stamp_ns)
+    index = r.index[np.isfinite(r.index)]
+    duration = float((r.stamp_ns[-1] - r.stamp_ns[0]) / NS_PER_S) if n > 1 else 0.0
+    summary = {
+        'samples': n,
+        'duration_s': duration,
+        'index': {
+            'min': float(index.min()) if index.size else None,
+            'median': float(np.median(index)) if index.size else None,
+            'max': float(index.max()) if index.size else None,
+        },
+        'alerts': analysis.events,
+        'rejected': analysis.core.rejected_summary() | {
+            k: int(v) for k, v in analysis.core.rejected.items()},
+        'index_mode': analysis.config.index,
+        'model': analysis.config.model,
+        'fingers': list(analysis.config.fingers),
+        'topics': list(analysis.topics),
+        'rejected_per_finger': {
+            name: dict(c) for name, c in zip(analysis.config.fingers,
+                                             analysis.core.finger_rejected)},
+        'error': analysis.error,
+        'timings_s': analysis.timings,
+    }
+    return _json_safe(summary)
+
+
+def write_samples_csv(path: Path, analysis: Analysis) -> None:
+    """samples.csv with the DESIGN.md section 6 columns, round-trip float precision."""
+    r = analysis.result
+    fingers = analysis.config.fingers
+    header = ['stamp_ns', 'index', 'raw_min_eigenvalue', 'level'] + [f'eig_{i}' for i in range(6)]
+    for f in fingers:
+        header += [f'{f}.{c}' for c in PER_FINGER_COLUMNS]
+    for f in fingers:
+        header += [f'{f}.{c}' for c in EXTRA_FINGER_COLUMNS]
+    header += ['alerts']
+    n = len(r.stamp_ns)
+    F = len(fingers)
+    # Columns as Python lists: repr(float) is the shortest round-trip form ('nan' for NaN).
+    cols: list[list[str]] = [list(map(str, r.stamp_ns.tolist())),
+                             list(map(repr, r.index.tolist())),
+                             list(map(repr, r.raw_min_eigenvalue.tolist())),
+                             list(map(str, r.level.tolist()))]
+    cols += [list(map(repr, r.eigenvalues[:, i].tolist())) for i in range(6)]
+    contact = r.in_contact
+    for j in range(F):
+        point = np.where(contact[:, j, None], r.point[:, j], np.nan)
+        normal = np.where(contact[:, j, None], r.normal[:, j], np.nan)
+        cols.append(list(map(str, contact[:, j].astype(int).tolist())))
+        cols += [list(map(repr, point[:, i].tolist())) for i in range(3)]
+        cols += [list(map(repr, normal[:, i].tolist())) for i in range(3)]
+        cols.append(list(map(repr, r.normal_force[:, j].tolist())))
+        cols.append(list(map(repr, np.where(contact[:, j], r.tangential_force[:, j],
+                                            np.nan).tolist())))
+        cols.append(list(map(repr, np.where(contact[:, j], r.torsion[:, j],
+                                            np.nan).tolist())))
+    for j in range(F):
+        cols.append([FINGER_STATUS_NAMES[c] for c in r.status[:, j].tolist()])
+        cols.append(list(map(repr, r.friction_use[:, j].tolist())))
+        cols.append(list(map(repr, r.hertz_ratio[:, j].tolist())))
+    from ..core.alerts import alert_message
+    messages: dict[tuple, str] = {}
+    alert_col = []
+    for active in r.alerts:
+        m = messages.get(active)
+        if m is None:
+            m = messages[active] = '"' + alert_message(active) + '"'
+        alert_col.append(m)
+    cols.append(alert_col)
+    with open(path, 'w', encoding='utf-8', newline='') as fh:
+        fh.write(','.join(header) + '\n')
+        rows = zip(*cols) if n else ()
+        fh.writelines(','.join(row) + '\n' for row in rows)
+
+
+def write_results_mcap(path: Path, analysis: Analysis) -> None:
+    """results.mcap: the node's output topics with log time = input stamp."""
+    from .results import write_node_outputs
+    write_node_outputs(path, analysis.config, analysis.result)
+
+
+def write_index_png(path: Path, analysis: Analysis) -> None:
+    """index.png: the index and per-finger normal force over time, alerts marked."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    r = analysis.result
+    cfg = analysis.config
+    n = len(r.stamp_ns)
+    fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(9, 5.5), dpi=90)
+    if n:
+        t = (r.stamp_ns - r.stamp_ns[0]) / NS_PER_S
+        step = max(1, n // 20000)
+        unit = 'N/m' if cfg.index == 'scaled' else 'SI'
+        ax1.plot(t[::step], r.index[::step], lw=1.0, label=f'index ({cfg.index}, {unit})')
+        ax1.axhline(cfg.stability_threshold, color='tab:red', ls='--', lw=0.8,
+                    label='stability_threshold')
+        for j, name in enumerate(cfg.fingers):
+            ax2.plot(t[::step], r.normal_force[::step, j], lw=0.8, label=f'{name} P')
+        ax2.axhline(cfg.min_contact_force, color='grey', ls=':', lw=0.8,
+                    label='min_contact_force')
+        colours = {1: 'gold', 2: 'tab:red', 3: 'tab:purple'}
+        level = r.level
+        edges = np.flatnonzero(np.diff(np.r_[0, level, 0]) != 0)
+        for a, b in zip(edges[:-1], edges[1:]):
+            lv = int(level[a]) if a < n else 0
+            if lv:
+                ax1.axvspan(t[a], t[min(b, n - 1)], color=colours[lv], alpha=0.25, lw=0)
+        for ev in analysis.events:
+            if ev['event'] == 'raised':
+                x = (ev['stamp_ns'] - r.stamp_ns[0]) / NS_PER_S
+                ax1.annotate(f"{ev['kind']} {ev['finger']}".strip(), (x, 1.0),
+                             xycoords=('data', 'axes fraction'), rotation=90, fontsize=6,
+                             va='top', ha='right')
+    ax1.set_ylabel('stability index')
+    ax1.legend(loc='lower right', fontsize=7)
+    ax2.set_ylabel('normal force P [N]')
+    ax2.set_xlabel('time from first sample [s]')
+    ax2.legend(loc='upper right', fontsize=7, ncol=2)
+    ax1.set_title('grasp-stiffness analyze (shaded: WARN yellow, ERROR red, STALE purple)',
+                  fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+class _Progress:
+    def __init__(self, enabled: bool) -> None:
+        self.enabled = enabled and sys.stderr.isatty()
+        self._last = -1
+
+    def __call__(self, done: int, total: int) -> None:
+        if not self.enabled or total <= 0:
+            return
+        pct = int(100 * done / total)
+        if pct != self._last:
+            self._last = pct
+            bar = '#' * (pct // 4)
+            sys.stderr.write(f'\ranalyze [{bar:<25}] {pct:3d}% ({done}/{total} messages)')
+            if done >= total:
+                sys.stderr.write('\n')
+            sys.stderr.flush()
+
+
+def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
+            start_s: float | None = None, end_s: float | None = None,
+            remap: dict[str, str] | None = None, quiet: bool = True) -> tuple[Analysis, int]:
+    """
+    Analyse a bag and write the four outputs; return the analysis and the exit status.
+
+    Raises
+    ------
+    GraspConfigError
+        Invalid params file (exit status 2 at the command line).
+    BagError
+        The bag cannot be read at all, or a topic is missing / of the wrong type.
+    """
+    config = load_config(params)
+    remap = remap or {}
+    topics = tuple(resolve_topic(remap.get(resolve_topic(f.wrench_topic),
+                                           remap.get(f.wrench_topic, f.wrench_topic)))
+                   for f in config.contacts)
+    timings: dict[str, float] = {}
+    t0 = time.perf_counter()
+    status = 0
+    error = None
+    try:
+        records = read_wrenches(Path(bag), list(topics), start_s=start_s, end_s=end_s)
+    except BagTruncatedError as err:
+        records = err.partial
+        status = 1
+        error = str(err)
+    timings['read_decode'] = time.perf_counter() - t0
+    t1 = time.perf_counter()
+    progress = _Progress(not quiet)
+    result, core = run_pipeline(config, records, topics, progress)
+    timings['compute'] = time.perf_counter() - t1
+    analysis = Analysis(config, result, core, alert_events(result, config.fingers), error,
+                        timings, topics)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    t2 = time.perf_counter()
+    write_samples_csv(out / 'samples.csv', analysis)
+    write_results_mcap(out / 'results.mcap', analysis)
+    write_index_png(out / 'index.png', analysis)
+    timings['write'] = time.perf_counter() - t2
+    (out / 'summary.json').write_text(json.dumps(summary_dict(analysis), indent=2) + '\n')
+    return analysis, status
+
+
+def add_analyze_arguments(parser: argparse.ArgumentParser) -> None:
+    """Arguments of ``grasp-stiffness analyze``."""
+    parser.add_argument('bag', help='rosbag2 directory or a bare .mcap / .db3 file')
+    parser.add_argument('--params', required=True, help='params YAML (DESIGN.md section 4)')
+    parser.add_argument('--out', required=True, help='output directory (created)')
+    parser.add_argument('--start', type=float, default=None,
+                        help='seconds from the bag start to begin at')
+    parser.add_argument('--end', type=float, default=None,
+                        help='seconds from the bag start to stop at')
+    parser.add_argument('--remap', action='append', default=[], metavar='OLD:=NEW',
+                        help='read topic NEW for the configured topic OLD (repeatable)')
+    parser.add_argument('--quiet', action='store_true', help='no progress bar or summary')
+
+
+def run_analyze(args: argparse.Namespace) -> int:
+    """Run ``analyze`` from parsed arguments; print a short summary; return the exit status."""
+    remap = {}
+    for item in args.remap:
+        if ':=' not in item:
+            print(f'error: --remap expects OLD:=NEW, got {item!r}', file=sys.stderr)
+            return 2
+        old, new = item.split(':=', 1)
+        remap[old] = new
+    try:
+        analysis, status = analyze(args.bag, args.params, args.out, start_s=args.start,
+                                   end_s=args.end, remap=remap, quiet=args.quiet)
+    except GraspConfigError as err:
+        print(f'error: {args.params}: {err}', file=sys.stderr)
+        return 2
+    except BagError as err:
+        print(f'error: {err}', file=sys.stderr)
+        return 2
+    except FileNotFoundError as err:
+        print(f'error: {err}', file=sys.stderr)
+        return 2
+    if analysis.error:
+        print(f'error: {analysis.error} (results up to the break are written)',
+              file=sys.stderr)
+    if not args.quiet:
+        s = summary_dict(analysis)
+        idx = s['index']
+        print(f"{s['samples']} samples over {s['duration_s']:.3f} s; index min/median/max = "
+              f"{idx['min']}/{idx['median']}/{idx['max']}")
+        for ev in s['alerts']:
+            print(f"  {ev['stamp_ns']}  {ev['event']:<7} {ev['kind']} {ev['finger']}")
+        print(f"rejected: { {k: v for k, v in s['rejected'].items() if v} }")
+        print(f'wrote {args.out}/samples.csv, summary.json, results.mcap, index.png')
+    return status

@@ -1,0 +1,193 @@
+"""
+The assembled pipeline: the paper's symmetric grasp against closed forms, frame invariance,
+batch == per-sample, and robustness of the hot path.
+"""
+import math
+
+from hypothesis import given, settings, strategies as st
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from grasp_stiffness_ros.core.config import config_from_parameters
+from grasp_stiffness_ros.core.monitor import MonitorCore
+from grasp_stiffness_ros.core.pipeline import GraspPipeline
+
+D = 0.040  # contact distance from the object centre, m
+R1 = 0.010  # fingertip radius, m
+THETAS = (math.pi / 2, 7 * math.pi / 6, 11 * math.pi / 6)
+
+
+def paper_grasp_parameters(model='soft_finger', object_radius=0.04, frame_rotation=None,
+                           **extra):
+    """The paper's section V grasp: sensors at the fingertip centres, 50 mm from the centre."""
+    rot = Rotation.identity() if frame_rotation is None else frame_rotation
+    values = {'fingers': ['f1', 'f2', 'f3'], 'model': model, 'object.material': 'aluminium',
+              'characteristic_length': 0.04}
+    for name, t in zip(('f1', 'f2', 'f3'), THETAS):
+        u = np.array([math.sin(t), 0.0, -math.cos(t)])
+        pos = rot.apply((D + R1) * u)
+        values.update({
+            f'contacts.{name}.sensor_position': pos.tolist(),
+            f'contacts.{name}.sensor_orientation': rot.as_quat().tolist(),
+            f'contacts.{name}.fingertip_center': [0.0, 0.0, 0.0],
+            f'contacts.{name}.fingertip_radii': [R1, R1, R1],
+            f'contacts.{name}.fingertip_material': 'rubber',
+            f'contacts.{name}.object_radius': object_radius,
+        })
+    values.update(extra)
+    return values
+
+
+def squeeze_wrenches(P, tangential=None, torsion=None):
+    """Object-on-fingertip wrenches (sensor frame = grasp-frame axes) for a pure squeeze."""
+    out = []
+    for j, t in enumerate(THETAS):
+        u = np.array([math.sin(t), 0.0, -math.cos(t)])
+        n = -u  # outward fingertip normal, towards the object centre
+        c = R1 * n
+        f = -P * n + (0 if tangential is None else tangential[j])
+        m = np.cross(c, f) + (0 if torsion is None else torsion[j]) * n
+        out.append(tuple(f) + tuple(m))
+    return out
+
+
+def test_symmetric_grasp_matches_closed_form_numbers():
+    # CONTACT_MECHANICS.md section 4.3, P = 5 N convex: [22.16, 22.16, 44.20 N m/rad;
+    # 27 623, 34 612, 34 612 N/m] (independent numbers, computed by hand there).
+    cfg = config_from_parameters(paper_grasp_parameters(index='raw'))
+    state = GraspPipeline(cfg).update(0, squeeze_wrenches(5.0))
+    assert all(f.in_contact for f in state.fingers)
+    eig = np.sort(np.linalg.eigvalsh(state.stiffness))
+    np.testing.assert_allclose(eig, [22.16, 22.16, 44.20, 27623, 34612, 34612], rtol=2e-3)
+    assert state.index == pytest.approx(eig[0], rel=1e-12)
+    assert state.positive_definite
+    k_trans, k_rot = state.invariant_pair
+    assert k_trans == pytest.approx(27623, rel=2e-3)
+    assert k_rot == pytest.approx(22.16, rel=2e-3)
+    # Contact points: at d along the in-plane directions; the triangle area of [28].
+    for f, t in zip(state.fingers, THETAS):
+        np.testing.assert_allclose(f.point_grasp, D * np.array([math.sin(t), 0, -math.cos(t)]),
+                                   atol=1e-12)
+    assert state.grasp_area == pytest.approx(3 * math.sqrt(3) / 4 * D ** 2, rel=1e-12)
+
+
+def test_symmetric_grasp_spectrum_closed_form_all_loads_and_curvatures():
+    for R2 in (0.04, math.inf, -0.04):
+        cfg = config_from_parameters(paper_grasp_parameters(object_radius=R2, index='raw'))
+        pipe = GraspPipeline(cfg)
+        for P in (0.5, 2.0, 10.0):
+            s = pipe.update(0, squeeze_wrenches(P))
+            kn, kt, ktau = (s.fingers[0].normal_stiffness, s.fingers[0].tangential_stiffness,
+                            s.fingers[0].torsional_stiffness)
+            closed = sorted([1.5 * (kn + kt)] * 2 + [3 * kt, 3 * kt * D ** 2]
+                            + [1.5 * (kt * D ** 2 + ktau)] * 2)
+            np.testing.assert_allclose(np.sort(np.linalg.eigvalsh(s.stiffness)), closed,
+                                       rtol=1e-9)
+
+
+def test_paper_model_is_singular_soft_finger_is_not():
+    # Eq. (20) taken literally: no stiffness along the grasp-plane normal (y), lambda_min == 0.
+    cfg = config_from_parameters(paper_grasp_parameters(model='paper'))
+    assert cfg.index == 'raw' and cfg.normal_stiffness == 'secant' and not cfg.partial_slip
+    s = GraspPipeline(cfg).update(0, squeeze_wrenches(5.0, tangential=[
+        np.array([0.0, 0.0, 0.1]), np.array([0.1, 0.0, 0.0]), np.array([0.05, 0.0, 0.05])]))
+    assert abs(s.index) < 1e-9 * s.eigenvalues[-1]
+    assert not s.positive_definite
+    assert abs(abs(s.weakest[1]) - 1.0) < 1e-9  # pure y translation
+    assert ('not_positive_definite', '') in s.alerts
+
+
+def test_eigenvalues_invariant_under_rotating_the_grasp_frame():
+    rng = np.random.default_rng(5)
+    base = config_from_parameters(paper_grasp_parameters(index='raw'))
+    tangential = [rng.normal(scale=0.3, size=3) for _ in range(3)]
+    w0 = squeeze_wrenches(4.0)
+    # add in-tangent-plane loads
+    for j, t in enumerate(THETAS):
+        u = np.array([math.sin(t), 0.0, -math.cos(t)])
+        tangential[j] -= tangential[j].dot(u) * u
+    w0 = squeeze_wrenches(4.0, tangential=tangential, torsion=[1e-3, -2e-3, 5e-4])
+    ref = np.linalg.eigvalsh(GraspPipeline(base).update(0, w0).stiffness)
+    for _ in range(5):
+        rot = Rotation.random(random_state=rng.integers(1 << 31))
+        cfg = config_from_parameters(paper_grasp_parameters(frame_rotation=rot, index='raw'))
+        # The sensors rotate with the frame; their readings (sensor frame) are unchanged.
+        got = np.linalg.eigvalsh(GraspPipeline(cfg).update(0, w0).stiffness)
+        np.testing.assert_allclose(got, ref, rtol=1e-9)
+
+
+def random_sample_wrenches(rng, n):
+    """n samples of 3 fingers: loads, tangential parts, torsion, some absent / no contact."""
+    W = np.full((n, 3, 6), np.nan)
+    stale = np.zeros((n, 3), bool)
+    for i in range(n):
+        P = rng.uniform(0.0, 12.0, size=3)
+        tang = []
+        for t in THETAS:
+            u = np.array([math.sin(t), 0.0, -math.cos(t)])
+            v = rng.normal(scale=rng.choice([0.0, 0.5, 3.0]), size=3)
+            tang.append(v - v.dot(u) * u)
+        tors = rng.normal(scale=rng.choice([0.0, 2e-3]), size=3)
+        ws = squeeze_wrenches(1.0, tangential=tang, torsion=tors)
+        for j in range(3):
+            fw = np.array(squeeze_wrenches(P[j], tangential=tang, torsion=tors)[j])
+            roll = rng.random()
+            if roll < 0.05:
+                stale[i, j] = True
+                continue
+            if roll < 0.08:
+                continue  # missing
+            if roll < 0.10:
+                fw = -fw  # sign inverted
+            W[i, j] = fw
+        del ws
+    return W, stale
+
+
+@pytest.mark.parametrize('model', ['soft_finger', 'paper'])
+@pytest.mark.parametrize('geometric', [False, True])
+def test_batch_path_equals_per_sample_path(model, geometric):
+    rng = np.random.default_rng(11)
+    W, stale = random_sample_wrenches(rng, 400)
+    params = paper_grasp_parameters(model=model, geometric_stiffness=geometric,
+                                    characteristic_length=0.0, alert_clear_samples=3)
+    cfg = config_from_parameters(params)
+    rejected = rng.random((400, 3)) < 0.02
+    scalar = GraspPipeline(cfg)
+    states = [scalar.update(i, [None if np.isnan(W[i, j, 0]) else tuple(W[i, j])
+                                for j in range(3)], tuple(stale[i]), tuple(rejected[i]))
+              for i in range(400)]
+    batch = GraspPipeline(cfg).update_batch(np.arange(400), W, stale, rejected)
+    np.testing.assert_allclose(batch.index, [s.index for s in states], rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(batch.stiffness, np.stack([s.stiffness for s in states]),
+                               rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(batch.raw_min_eigenvalue,
+                               [s.raw_min_eigenvalue for s in states], rtol=1e-9, atol=1e-9)
+    assert batch.positive_definite.tolist() == [s.positive_definite for s in states]
+    assert batch.alerts == [s.alerts for s in states]
+    assert batch.level.tolist() == [int(s.level) for s in states]
+    pf = np.array([[f.normal_force for f in s.fingers] for s in states])
+    np.testing.assert_allclose(batch.normal_force, pf, rtol=1e-12, atol=1e-12)
+    inc = np.array([[f.in_contact for f in s.fingers] for s in states])
+    assert (batch.in_contact == inc).all()
+    assert inc.sum() > 600  # the test exercises real contacts
+    assert any(f.status == 'sign_inverted' for s in states for f in s.fingers)
+
+
+finite = st.floats(allow_nan=True, allow_infinity=True, width=64)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(finite, min_size=18, max_size=18))
+def test_hot_path_never_raises_and_always_gives_a_status(values):
+    cfg = config_from_parameters(paper_grasp_parameters())
+    core = MonitorCore(cfg)
+    out = []
+    for j in range(3):
+        out += core.on_wrench(j, 1_000 + j, '', values[6 * j: 6 * j + 6])
+    out += core.flush()
+    for s in out:
+        assert all(f.status in ('ok', 'no_contact', 'inconsistent', 'sign_inverted',
+                                'bad_input', 'stale', 'missing') for f in s.fingers)
+        assert np.isfinite(s.index)
