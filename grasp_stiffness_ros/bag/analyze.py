@@ -69,7 +69,7 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
     per_topic = [records.topics[t] for t in topics]
     stamps = [r.stamp_ns.tolist() for r in per_topic]
     wrenches = [r.wrench.tolist() for r in per_topic]
-    frames = [r.frame_ids for r in per_topic]
+    frames = [r.frame_id_list() for r in per_topic]
     topic_to_finger = {records.topic_names.index(t): j for j, t in enumerate(topics)}
     order_topic = records.order_topic.tolist()
     order_index = records.order_index.tolist()
@@ -226,9 +226,44 @@ def write_samples_csv(path: Path, analysis: Analysis) -> None:
 
 
 def write_results_mcap(path: Path, analysis: Analysis) -> None:
-    """results.mcap: the node's output topics with log time = input stamp."""
-    from .results import write_node_outputs
-    write_node_outputs(path, analysis.config, analysis.result)
+    """
+    results.mcap: the node's output topics, log time = input stamp (DESIGN.md section 6).
+
+    ``~/stability_index`` and ``~/stiffness`` every sample, ``~/contact_points`` every sample
+    (NaN position and identity orientation for a finger not in contact, as the node does) and
+    ``~/alert`` on every change of the active set.
+    """
+    from scipy.spatial.transform import Rotation
+
+    from ..core.alerts import alert_message
+    from .results import pose_array_cdr, ResultsWriter, stiffness_cdr
+
+    r = analysis.result
+    cfg = analysis.config
+    n, F = r.in_contact.shape
+    quat = np.zeros((n, F, 4))
+    quat[..., 3] = 1.0
+    if r.in_contact.any():
+        quat[r.in_contact] = Rotation.from_matrix(r.frame_grasp[r.in_contact]).as_quat()
+    position = np.where(r.in_contact[..., None], r.point_grasp, np.nan)
+    stamps = r.stamp_ns.tolist()
+    index = r.index.tolist()
+    with ResultsWriter(path) as writer:
+        writer.add_result_topics()
+        status_type = writer.types['diagnostic_msgs/msg/DiagnosticStatus']
+        key_value = writer.types['diagnostic_msgs/msg/KeyValue']
+        for i in range(n):
+            t = stamps[i]
+            writer.write_float64('/grasp_monitor/stability_index', t, index[i])
+            writer.write('/grasp_monitor/stiffness', t, stiffness_cdr(r.stiffness[i]))
+            writer.write('/grasp_monitor/contact_points', t,
+                         pose_array_cdr(t, cfg.grasp_frame, position[i], quat[i]))
+            if r.alerts_changed[i]:
+                message = alert_message(r.alerts[i])
+                writer.write('/grasp_monitor/alert', t, status_type(
+                    level=int(r.level[i]), name='grasp_monitor: grasp', message=message,
+                    hardware_id='none', values=[key_value(key='alerts', value=message),
+                                                key_value(key='index', value=repr(index[i]))]))
 
 
 def write_index_png(path: Path, analysis: Analysis) -> None:

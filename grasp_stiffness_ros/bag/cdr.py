@@ -70,21 +70,50 @@ def _align8(value: NDArray[np.int64]) -> NDArray[np.int64]:
     return (value + 7) & ~np.int64(7)
 
 
-def _group_dtype(strlen: int, little: bool) -> tuple[np.dtype, int]:
-    """
-    Structured dtype of one (string length, endianness) layout.
+_HEAD_DTYPE = np.dtype({
+    'names': ['zero', 'kind', 'strlen_le', 'strlen_be'],
+    'formats': ['u1', 'u1', '<u4', '>u4'],
+    'offsets': [0, 1, 12, 12],
+    'itemsize': _HEAD,
+})
 
-    Returns the dtype and the byte offset of the first float64.
-    """
+
+def _group_dtype(strlen: int, little: bool) -> np.dtype:
+    """Structured dtype of one (string length, endianness) layout of a WrenchStamped."""
     end = '<' if little else '>'
     wrench_at = 4 + (-(-(12 + strlen) // 8) * 8)
-    dtype = np.dtype({
-        'names': ['sec', 'nanosec', 'wrench'],
-        'formats': [end + 'i4', end + 'u4', (end + 'f8', (6,))],
-        'offsets': [4, 8, wrench_at],
-        'itemsize': wrench_at + _WRENCH_BYTES,
-    })
-    return dtype, wrench_at
+    names = ['sec', 'nanosec', 'wrench']
+    formats: list[object] = [end + 'i4', end + 'u4', (end + 'f8', (6,))]
+    offsets = [4, 8, wrench_at]
+    if strlen > 1:
+        names.append('text')
+        formats.append(f'V{strlen - 1}')
+        offsets.append(_HEAD)
+    return np.dtype({'names': names, 'formats': formats, 'offsets': offsets,
+                     'itemsize': wrench_at + _WRENCH_BYTES})
+
+
+def _rows(u8: NDArray[np.uint8], offs: NDArray[np.int64], dtype: np.dtype,
+          stride: int) -> NDArray[np.void]:
+    """
+    One structured record per offset.
+
+    With evenly spaced offsets (``stride`` > 0, the usual case: same-size records) this is a
+    strided view into the buffer, no copy; otherwise the rows are gathered.
+    """
+    if stride > 0 and int(offs[-1]) + dtype.itemsize <= u8.shape[0]:
+        return np.ndarray((offs.shape[0],), dtype=dtype, buffer=u8, offset=int(offs[0]),
+                          strides=(stride,))
+    return sliding_window_view(u8, dtype.itemsize)[offs].view(dtype)[:, 0]
+
+
+def _stride_of(offs: NDArray[np.int64]) -> int:
+    if offs.shape[0] < 2:
+        return 1
+    step = int(offs[1] - offs[0])
+    if step > 0 and bool(np.all(np.diff(offs) == step)):
+        return step
+    return 0
 
 
 def decode_wrench_stamped(buffer: bytes | bytearray | memoryview | NDArray[np.uint8],
@@ -126,57 +155,74 @@ def decode_wrench_stamped(buffer: bytes | bytearray | memoryview | NDArray[np.ui
         raise ValueError('a payload extends past the end of the buffer')
 
     cand = np.flatnonzero(lens >= _HEAD)
-    if cand.size:
-        head = sliding_window_view(u8, _HEAD)[offs[cand]]
-        little = head[:, 1] == 1
-        encap_ok = (head[:, 0] == 0) & (head[:, 1] <= 1)
-        strlen_le = head[:, 12:16].copy().view('<u4')[:, 0].astype(np.int64)
-        strlen_be = head[:, 12:16].copy().view('>u4')[:, 0].astype(np.int64)
-        strlen = np.where(little, strlen_le, strlen_be)
-        end = 4 + _align8(12 + strlen) + _WRENCH_BYTES
-        clens = lens[cand]
-        valid = encap_ok & (strlen >= 1) & (end <= clens) & (clens <= end + 3)
-        # The NUL terminator must be there (checked only where the string fits).
-        nul_at = offs[cand] + _HEAD + strlen - 1
-        valid[valid] = u8[nul_at[valid]] == 0
-        cand, little, strlen = cand[valid], little[valid], strlen[valid]
     frames: dict[bytes, int] = {}
-    if cand.size:
-        keys = strlen * 2 + little
-        order = np.argsort(keys, kind='stable')
-        sorted_keys = keys[order]
-        bounds = np.flatnonzero(np.diff(sorted_keys)) + 1
-        for group in np.split(order, bounds):
-            rows_idx = cand[group]
-            n = int(strlen[group[0]])
-            _decode_group(u8, offs[rows_idx], n, bool(little[group[0]]), rows_idx,
+    if cand.size == k:
+        coffs, clens = offs, lens
+    else:
+        coffs, clens = offs[cand], lens[cand]
+    if not cand.size:
+        return WrenchBatch(stamp_ns, wrench, frame_index, (), ok)
+    stride = _stride_of(coffs)
+    head = _rows(u8, coffs, _HEAD_DTYPE, stride)
+    kind = head['kind']
+    little = kind == 1
+    strlen = np.where(little, head['strlen_le'], head['strlen_be']).astype(np.int64)
+    end = 4 + _align8(12 + strlen) + _WRENCH_BYTES
+    valid = (head['zero'] == 0) & (kind <= 1) & (strlen >= 1) & (end <= clens) & (
+        clens <= end + 3)
+    # The NUL terminator must be there (looked at only where the string fits).
+    nul_at = coffs + _HEAD + strlen - 1
+    if bool(valid.all()):
+        valid = u8[nul_at] == 0
+    else:
+        valid[valid] = u8[nul_at[valid]] == 0
+    keys = strlen * 2 + little
+    if bool(valid.all()) and bool(np.all(keys == keys[0])):
+        rows_idx = None if cand.size == k else cand
+        _decode_group(_rows(u8, coffs, _group_dtype(int(strlen[0]), bool(little[0])), stride),
+                      rows_idx, stamp_ns, wrench, frame_index, ok, frames)
+    else:
+        sel = np.flatnonzero(valid)
+        order = sel[np.argsort(keys[sel], kind='stable')]
+        for group in np.split(order, np.flatnonzero(np.diff(keys[order])) + 1):
+            if not group.size:
+                continue
+            goffs = coffs[group]
+            dtype = _group_dtype(int(strlen[group[0]]), bool(little[group[0]]))
+            _decode_group(_rows(u8, goffs, dtype, _stride_of(goffs)), cand[group],
                           stamp_ns, wrench, frame_index, ok, frames)
     frame_ids = tuple(raw.decode('utf-8') for raw in frames)
     return WrenchBatch(stamp_ns, wrench, frame_index, frame_ids, ok)
 
 
-def _decode_group(u8: NDArray[np.uint8], offs: NDArray[np.int64], strlen: int, little: bool,
-                  rows_idx: NDArray[np.int64], stamp_ns: NDArray[np.int64],
-                  wrench: NDArray[np.float64], frame_index: NDArray[np.int32],
-                  ok: NDArray[np.bool_], frames: dict[bytes, int]) -> None:
-    """Decode one layout group in place into the output arrays."""
-    dtype, _ = _group_dtype(strlen, little)
-    rows = sliding_window_view(u8, dtype.itemsize)[offs]
-    view = rows.view(dtype)[:, 0]
-    chars = strlen - 1
-    # Frame ids: usually one per topic, so compare with the first before sorting anything.
-    if chars == 0:
-        codes = np.zeros(rows.shape[0], dtype=np.int32)
-        table = [b'']
+def _distinct(text: NDArray[np.void]) -> tuple[NDArray[np.int32], list[bytes]]:
+    """Codes and table of the distinct values of a fixed-width byte array (few expected)."""
+    codes = np.zeros(text.shape[0], dtype=np.int32)
+    table = [text[0].tobytes()]
+    rest = np.flatnonzero(text != text[0])
+    while rest.size:
+        if len(table) >= 16:   # many distinct frame ids: sort instead of peeling
+            uniq, inverse = np.unique(text[rest], return_inverse=True)
+            codes[rest] = len(table) + inverse.reshape(-1)
+            table.extend(u.tobytes() for u in uniq)
+            break
+        value = text[rest[0]]
+        same = text[rest] == value
+        codes[rest[same]] = len(table)
+        table.append(value.tobytes())
+        rest = rest[~same]
+    return codes, table
+
+
+def _decode_group(view: NDArray[np.void], rows_idx: NDArray[np.int64] | None,
+                  stamp_ns: NDArray[np.int64], wrench: NDArray[np.float64],
+                  frame_index: NDArray[np.int32], ok: NDArray[np.bool_],
+                  frames: dict[bytes, int]) -> None:
+    """Decode one layout group into the output arrays (at ``rows_idx``; None: all rows)."""
+    if 'text' in view.dtype.names:
+        codes, table = _distinct(view['text'])
     else:
-        text = np.ascontiguousarray(rows[:, _HEAD:_HEAD + chars]).view(f'V{chars}')[:, 0]
-        if bool(np.all(text == text[0])):
-            codes = np.zeros(rows.shape[0], dtype=np.int32)
-            table = [text[0].tobytes()]
-        else:
-            uniq, inverse = np.unique(text, return_inverse=True)
-            codes = inverse.reshape(-1).astype(np.int32)
-            table = [u.tobytes() for u in uniq]
+        codes, table = np.zeros(view.shape[0], dtype=np.int32), [b'']
     remap = np.empty(len(table), dtype=np.int32)
     for i, raw in enumerate(table):
         try:
@@ -186,9 +232,18 @@ def _decode_group(u8: NDArray[np.uint8], offs: NDArray[np.int64], strlen: int, l
             continue
         remap[i] = frames.setdefault(raw, len(frames))
     codes = remap[codes]
+    stamps = view['sec'].astype(np.int64) * _NS + view['nanosec']
+    if rows_idx is None and bool(np.all(codes >= 0)):
+        stamp_ns[:] = stamps
+        wrench[:] = view['wrench']
+        frame_index[:] = codes
+        ok[:] = True
+        return
+    if rows_idx is None:
+        rows_idx = np.arange(view.shape[0])
     good = codes >= 0
     target = rows_idx[good]
-    stamp_ns[target] = view['sec'][good].astype(np.int64) * _NS + view['nanosec'][good]
+    stamp_ns[target] = stamps[good]
     wrench[target] = view['wrench'][good]
     frame_index[target] = codes[good]
     ok[target] = True

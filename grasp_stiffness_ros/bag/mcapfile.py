@@ -16,8 +16,6 @@ import struct
 import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
-
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from numpy.typing import NDArray
@@ -55,11 +53,18 @@ _RECORD_DTYPE = np.dtype({
 
 
 class ChunkError(Exception):
-    """A chunk cannot be decoded: ``offset`` is the chunk's byte offset in the file."""
+    """
+    A chunk cannot be decoded: ``offset`` is the chunk's byte offset in the file.
 
-    def __init__(self, offset: int, problem: str) -> None:
+    ``partial`` holds the messages located before a record-framing break inside the chunk
+    (None when nothing of the chunk can be trusted, e.g. a CRC mismatch).
+    """
+
+    def __init__(self, offset: int, problem: str,
+                 partial: ChunkMessages | None = None) -> None:
         self.offset = offset
         self.problem = problem
+        self.partial = partial
         super().__init__(f'chunk at byte offset {offset}: {problem}')
 
 
@@ -212,13 +217,13 @@ class McapFile:
         ended = False
         while pos < size:
             if pos + 9 > size:
-                self.broken = (pos, 'file ends inside a record header (truncated file)')
+                self.broken = (pos, 'the file ends inside a record header (truncated file)')
                 return
             op, length = _REC.unpack_from(mm, pos)
             body = pos + 9
             if body + length > size:
-                self.broken = (pos, f'record (opcode 0x{op:02x}, {length} bytes) runs past the '
-                                    f'end of the file (truncated file)')
+                self.broken = (pos, f'opcode 0x{op:02x} record of {length} bytes runs past '
+                                    f'the end of the file ({size} bytes): truncated file')
                 return
             try:
                 if op == OP_CHUNK:
@@ -395,21 +400,29 @@ class McapFile:
         times: list[int] = []
         offs: list[int] = []
         lens: list[int] = []
+
+        def found() -> ChunkMessages:
+            roffs = np.asarray(offs, dtype=np.int64)
+            return ChunkMessages(raw, np.asarray(chans, dtype=np.int64),
+                                 np.asarray(times, dtype=np.int64), roffs, roffs + _MSG_FIXED,
+                                 np.asarray(lens, dtype=np.int64))
+
         pos = 0
         usize = len(raw)
         unpack_rec = _REC.unpack_from
         unpack_msg = _MSG_HEAD.unpack_from
         while pos < usize:
             if pos + 9 > usize:
-                raise ChunkError(where, f'record at chunk byte {pos} is cut short')
+                raise ChunkError(where, f'record at chunk byte {pos} is cut short', found())
             op, length = unpack_rec(raw, pos)
             end = pos + 9 + length
             if end > usize:
                 raise ChunkError(where, f'record at chunk byte {pos} (opcode 0x{op:02x}, '
-                                        f'{length} bytes) runs past the chunk end')
+                                        f'{length} bytes) runs past the chunk end', found())
             if op == OP_MESSAGE:
                 if length < 22:
-                    raise ChunkError(where, f'message record at chunk byte {pos} is too short')
+                    raise ChunkError(where, f'message record at chunk byte {pos} is too short',
+                                     found())
                 channel, _, log_time, _ = unpack_msg(raw, pos + 9)
                 chans.append(channel)
                 times.append(log_time)
@@ -419,14 +432,12 @@ class McapFile:
                 try:
                     self._register(op, raw[pos + 9:end])
                 except (ValueError, struct.error, UnicodeDecodeError) as err:
-                    raise ChunkError(where, f'bad record at chunk byte {pos}: {err}') from err
+                    raise ChunkError(where, f'bad record at chunk byte {pos}: {err}',
+                                     found()) from err
             elif op == OP_CHUNK:
-                raise ChunkError(where, 'nested chunk')
+                raise ChunkError(where, f'nested chunk at chunk byte {pos}', found())
             pos = end
-        roffs = np.asarray(offs, dtype=np.int64)
-        return ChunkMessages(raw, np.asarray(chans, dtype=np.int64),
-                             np.asarray(times, dtype=np.int64), roffs, roffs + _MSG_FIXED,
-                             np.asarray(lens, dtype=np.int64))
+        return found()
 
     def read_loose(self) -> ChunkMessages:
         """The message records outside chunks (offsets are file offsets)."""

@@ -2,9 +2,9 @@
 Open any rosbag2 bag, iterate its raw messages, read WrenchStamped topics into arrays fast.
 
 A bag is a rosbag2 directory (``metadata.yaml`` + ``.mcap`` or ``.db3`` files) or a bare
-``.mcap``/``.db3`` storage file. Metadata and the general path go through rosbags' ``AnyReader``;
-MCAP storage is also read directly (:mod:`.mcapfile`, :mod:`.cdr`), which is what makes
-:func:`read_wrenches` fast and lets a truncated or corrupt MCAP give up what comes before the break.
+``.mcap``/``.db3`` storage file. Metadata and the general path go through rosbags'
+``AnyReader``; MCAP storage is also read directly (:mod:`.mcapfile`, :mod:`.cdr`), which makes
+:func:`read_wrenches` fast and lets a truncated or corrupt MCAP give up what precedes the break.
 
 Examples
 --------
@@ -27,7 +27,8 @@ from .errors import BagError, BagTopicError, BagTruncatedError
 from .mcapfile import ChunkError, ChunkMessages, McapFile
 from .records import TopicWrenches, WrenchCollector, WrenchRecords
 
-__all__ = ['BagSource', 'read_wrenches', 'normalize_msgtype', 'Progress']
+__all__ = ['BagSource', 'Progress', 'TopicWrenches', 'WrenchRecords', 'normalize_msgtype',
+           'read_wrenches']
 
 #: ``progress(done, total)``: called while reading, in bytes of chunk data for the MCAP fast path
 #: and in messages for the rosbags path.
@@ -327,14 +328,14 @@ class BagSource:
         for mcap in self.mcap_files():
             if mcap.broken is not None:
                 pos, problem = mcap.broken
-                raise BagTruncatedError(mcap.path, problem, where=f'byte offset {pos}')
+                raise BagTruncatedError(mcap.path, problem, where=f'record at byte offset {pos}')
 
 
 def _break_of(mcap: McapFile, error: ChunkError | None) -> tuple[str | None, str]:
     if error is not None:
         return f'chunk at byte offset {error.offset}', error.problem
     if mcap.broken is not None:
-        return f'byte offset {mcap.broken[0]}', mcap.broken[1]
+        return f'record at byte offset {mcap.broken[0]}', mcap.broken[1]
     return None, ''
 
 
@@ -379,7 +380,8 @@ def _chunk_source(mcap: McapFile, index: int, chunk: Any, wanted: set[str], lo: 
 
 # -- read_wrenches ----------------------------------------------------------------------------
 def read_wrenches(path: str | Path, topics: Sequence[str], *, start_ns: int | None = None,
-                  end_ns: int | None = None, progress: Progress | None = None,
+                  end_ns: int | None = None, start_s: float | None = None,
+                  end_s: float | None = None, progress: Progress | None = None,
                   engine: str = 'auto') -> WrenchRecords:
     """
     Read WrenchStamped topics of a bag into arrays, with their interleaved arrival order.
@@ -391,7 +393,10 @@ def read_wrenches(path: str | Path, topics: Sequence[str], *, start_ns: int | No
     topics : sequence of str
         The topics to read; each must exist with type ``geometry_msgs/msg/WrenchStamped``.
     start_ns, end_ns : int, optional
-        Keep messages whose log time is in ``[start_ns, end_ns]``.
+        Keep messages whose log time is in ``[start_ns, end_ns]`` (absolute nanoseconds).
+    start_s, end_s : float, optional
+        The same in seconds from the bag's first message (``analyze --start/--end``); not
+        together with ``start_ns``/``end_ns``.
     progress : callable, optional
         ``progress(done, total)``, see :data:`Progress`.
     engine : {'auto', 'fast', 'rosbags'}
@@ -413,16 +418,26 @@ def read_wrenches(path: str | Path, topics: Sequence[str], *, start_ns: int | No
         ``.where`` where it broke.
     BagError
         The bag cannot be opened at all.
+    ValueError
+        For an unknown engine, no topics, or both forms of a time bound.
     """
     if engine not in ('auto', 'fast', 'rosbags'):
         raise ValueError(f"engine must be 'auto', 'fast' or 'rosbags', not {engine!r}")
     names = tuple(dict.fromkeys(topics))
     if not names:
         raise ValueError('no topics given')
-    lo = 0 if start_ns is None else int(start_ns)
-    hi = _MAX_NS if end_ns is None else int(end_ns)
+    if (start_ns is not None and start_s is not None) or (
+            end_ns is not None and end_s is not None):
+        raise ValueError('give each time bound either in ns or in s from the start, not both')
     with BagSource(path) as bag:
         bag.check_topics(names, WRENCH_STAMPED)
+        origin = bag.start_ns or 0
+        if start_s is not None:
+            start_ns = origin + int(round(start_s * 1e9))
+        if end_s is not None:
+            end_ns = origin + int(round(end_s * 1e9))
+        lo = 0 if start_ns is None else max(int(start_ns), 0)
+        hi = _MAX_NS if end_ns is None else int(end_ns)
         use_fast = engine == 'fast' or (engine == 'auto' and bag.fast_capable)
         if use_fast and not bag.fast_capable:
             raise BagError(bag.path, 'the fast path reads only MCAP storage without rosbag2 '
@@ -484,6 +499,13 @@ def _fields(msg: Any) -> tuple[int, str, tuple[float, ...]]:
 
 def _read_fast(bag: BagSource, out: WrenchCollector, lo: int, hi: int,
                progress: Progress | None) -> None:
+    """
+    Read the MCAP files chunk by chunk.
+
+    On a break the messages read so far are kept. Inside the breaking chunk, messages before
+    the bad one are kept only when the chunk carries a CRC that matched: without one, bytes
+    that still decode may be damaged too, so nothing of that chunk is kept.
+    """
     mcaps = bag.mcap_files()
     jobs = []
     for mcap in mcaps:
@@ -494,18 +516,41 @@ def _read_fast(bag: BagSource, out: WrenchCollector, lo: int, hi: int,
     total = sum(chunk.data_length for _, chunk in jobs)
     done = 0
     for mcap in mcaps:
-        _decode_part(bag, out, mcap, mcap.read_loose(), lo, hi, 'loose messages')
+        failure = _decode_part(bag, out, mcap, mcap.read_loose(), lo, hi)
+        if failure is not None:
+            topic, index, err = failure
+            raise BagTruncatedError(mcap.path, f'cannot decode ({err})', topic=topic,
+                                    where=f'message {index} of {topic} (outside chunks)',
+                                    partial=out.finish()) from err
     for mcap, chunk in jobs:
         wanted = {cid for cid, ch in mcap.channels.items() if ch.topic in out.topic_index}
         held = mcap.chunk_channels(chunk)
         if held is not None and wanted and not (held & wanted):
             continue
+        mark = out.mark()
+        verified = chunk.crc != 0
         try:
             part = mcap.read_chunk(chunk)
         except ChunkError as err:
-            raise BagTruncatedError(mcap.path, err.problem, partial=out.finish(),
+            problem = err.problem
+            if err.partial is not None and verified:
+                if _decode_part(bag, out, mcap, err.partial, lo, hi) is not None:
+                    out.rollback(mark)
+            elif err.partial is not None:
+                problem += '; the chunk has no CRC, so none of its messages are kept'
+            raise BagTruncatedError(mcap.path, problem, partial=out.finish(),
                                     where=f'chunk at byte offset {err.offset}') from err
-        _decode_part(bag, out, mcap, part, lo, hi, f'chunk at byte offset {chunk.offset}')
+        failure = _decode_part(bag, out, mcap, part, lo, hi)
+        if failure is not None:
+            topic, index, err = failure
+            problem = f'cannot decode ({err})'
+            if not verified:
+                out.rollback(mark)
+                problem += '; the chunk has no CRC, so none of its messages are kept'
+            raise BagTruncatedError(
+                mcap.path, problem, topic=topic, partial=out.finish(),
+                where=f'message {index} of {topic} (chunk at byte offset {chunk.offset})'
+            ) from err
         done += chunk.data_length
         if progress is not None:
             progress(done, total)
@@ -513,37 +558,39 @@ def _read_fast(bag: BagSource, out: WrenchCollector, lo: int, hi: int,
         if mcap.broken is not None:
             pos, problem = mcap.broken
             raise BagTruncatedError(mcap.path, problem, partial=out.finish(),
-                                    where=f'byte offset {pos}')
+                                    where=f'record at byte offset {pos}')
 
 
 def _decode_part(bag: BagSource, out: WrenchCollector, mcap: McapFile, part: ChunkMessages,
-                 lo: int, hi: int, where: str) -> None:
-    """Decode the wanted messages of one chunk and hand them to the collector."""
+                 lo: int, hi: int) -> tuple[str, int, Exception] | None:
+    """
+    Decode the wanted messages of one chunk and hand them to the collector.
+
+    Returns None, or ``(topic, index in topic, error)`` for a message that neither decoder can
+    read; the messages before it have been added.
+    """
     if not part.channel.size:
-        return
+        return None
     lookup = {cid: out.topic_index[ch.topic] for cid, ch in mcap.channels.items()
               if ch.topic in out.topic_index}
     if not lookup:
-        return
+        return None
     ids = np.fromiter(lookup.keys(), dtype=np.int64, count=len(lookup))
     vals = np.fromiter(lookup.values(), dtype=np.int64, count=len(lookup))
     mask = np.isin(part.channel, ids)
     if lo > 0 or hi < _MAX_NS:
         mask &= (part.log_time >= lo) & (part.log_time <= hi)
     if not mask.any():
-        return
+        return None
     sel = part.select(mask)
-    topic_idx = vals[np.searchsorted(ids, sel.channel, sorter=np.argsort(ids))
-                     if ids.size > 1 else np.zeros(sel.channel.size, dtype=np.int64)]
-    if ids.size > 1:
-        order = np.argsort(ids)
-        topic_idx = vals[order][np.searchsorted(ids[order], sel.channel)]
+    order = np.argsort(ids)
+    topic_idx = vals[order][np.searchsorted(ids[order], sel.channel)]
     batch = decode_wrench_stamped(sel.buffer, sel.payload_offset, sel.payload_length)
     frame_ids = list(batch.frame_ids)
     frame_index = batch.frame_index
     bad = np.flatnonzero(~batch.ok)
     stop = None
-    failure: BaseException | None = None
+    failure: Exception | None = None
     if bad.size:
         frame_index = frame_index.copy()
         for i in bad.tolist():
@@ -564,11 +611,7 @@ def _decode_part(bag: BagSource, out: WrenchCollector, mcap: McapFile, part: Chu
     keep = slice(None) if stop is None else slice(0, stop)
     out.add_arrays(topic_idx[keep], sel.log_time[keep], batch.stamp_ns[keep],
                    batch.wrench[keep], frame_index[keep], frame_ids)
-    if failure is not None:
-        topic = out.topics[int(topic_idx[stop])]
-        raise BagTruncatedError(mcap.path, f'cannot decode ({failure})', topic=topic,
-                                where=f'message {out.count(topic)} of {topic} ({where})',
-                                partial=out.finish()) from failure
-
-
-__all__ += ['TopicWrenches', 'WrenchRecords']
+    if failure is None:
+        return None
+    topic = out.topics[int(topic_idx[stop])]
+    return topic, out.count(topic), failure

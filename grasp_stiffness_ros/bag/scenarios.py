@@ -20,6 +20,7 @@ Scenario times are seconds from the scenario start; every scenario runs at 1 kHz
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 import math
 from typing import Final
@@ -367,7 +368,7 @@ class Scenario:
     disturbance: Profile = ZERO_WRENCH
     friction_coefficient: float = 0.8
     torsion_length: float = 0.005
-    stability_threshold: float = 3000.0
+    stability_threshold: float = 9000.0
     characteristic_length: float = 0.04
     min_contact_force: float = 0.2
     slip_warning_ratio: float = 0.8
@@ -426,7 +427,7 @@ class Scenario:
 
 def rotation_from_quaternion(q: tuple[float, ...] | NDArray[np.float64]) -> NDArray[np.float64]:
     """
-    Rotation matrix of a unit quaternion.
+    Compute the rotation matrix of a unit quaternion.
 
     Parameters
     ----------
@@ -449,7 +450,7 @@ def rotation_from_quaternion(q: tuple[float, ...] | NDArray[np.float64]) -> NDAr
 
 def quaternion_from_rotation(rot: NDArray[np.float64]) -> Quat:
     """
-    Unit quaternion ``(x, y, z, w)`` of a rotation matrix, with ``w >= 0``.
+    Convert a rotation matrix to a unit quaternion ``(x, y, z, w)`` with ``w >= 0``.
 
     Parameters
     ----------
@@ -487,7 +488,7 @@ def ellipsoid_point_with_normal(center: tuple[float, ...] | NDArray[np.float64],
                                 radii: tuple[float, ...] | NDArray[np.float64],
                                 normal: NDArray[np.float64]) -> NDArray[np.float64]:
     """
-    The point of an axis-aligned ellipsoid whose outward unit normal is ``normal``.
+    Find the point of an axis-aligned ellipsoid whose outward unit normal is ``normal``.
 
     Parameters
     ----------
@@ -619,7 +620,7 @@ def _paper_grasp(name: str, summary: str, duration_s: float, squeezes: tuple[Pro
         name=name, summary=summary, duration_s=duration_s, fingers=tuple(fingers),
         object_radius=PAPER_OBJECT_RADIUS, object_material='aluminium',
         object_mass=_PAPER_MASS, gravity=(0.0, 0.0, -STANDARD_GRAVITY), load_share=load_share,
-        disturbance=disturbance, stability_threshold=3000.0, characteristic_length=0.04,
+        disturbance=disturbance, stability_threshold=9000.0, characteristic_length=0.04,
         faults=faults, timeline=timeline)
 
 
@@ -629,7 +630,7 @@ def _ramp(t0: float, t1: float, force: float, *later: tuple[float, float]) -> Pr
 
 def three_finger_hold() -> Scenario:
     """
-    The paper's section V grasp: squeeze to 10 N, lift, an external force/moment pulse, hold.
+    Build the paper's section V grasp: squeeze to 10 N, lift, a force/moment pulse, hold.
 
     Returns
     -------
@@ -659,7 +660,7 @@ def three_finger_hold() -> Scenario:
 
 def slip_onset() -> Scenario:
     """
-    An in-plane moment on the object loads f1 tangentially past the friction limit.
+    Build a grasp where an in-plane moment loads f1 tangentially past the friction limit.
 
     f1 is the tangentially stiff finger (``tangential_share`` 1 against 0.05), so it takes
     almost all the tangential load; f2 and f3 balance the resulting force with normal force.
@@ -670,7 +671,7 @@ def slip_onset() -> Scenario:
         3.8 s.
 
     """
-    squeeze = _ramp(0.2, 1.2, 2.5)
+    squeeze = _ramp(0.2, 1.2, 2.0)
     zero = (0.0,) * 6
     peak = (0.0, 0.0, 0.0, 0.0, SLIP_PEAK_MOMENT, 0.0)
     return _paper_grasp(
@@ -680,7 +681,7 @@ def slip_onset() -> Scenario:
         disturbance=wrench_profile((0.0, zero), (1.5, zero), (3.0, peak), (3.3, zero)),
         timeline=(
             (0.0, 0.2, 'fingers not touching (P = 0)'),
-            (0.2, 1.2, 'squeeze ramp 0 -> 2.5 N; the object stays on its support (no weight)'),
+            (0.2, 1.2, 'squeeze ramp 0 -> 2 N; the object stays on its support (no weight)'),
             (1.2, 1.5, 'hold'),
             (1.5, 3.0, f'moment about the grasp-plane normal y ramps 0 -> {SLIP_PEAK_MOMENT} N m;'
                        ' f1 friction use |f_t| / (mu P) rises linearly to ~1.1'),
@@ -785,7 +786,7 @@ _PINCH_MASS: Final[float] = 4.0 / 3.0 * math.pi * 0.03 ** 3 * 1240.0
 
 def two_finger_pinch() -> Scenario:
     """
-    A parallel gripper pinches a 30 mm PLA sphere with ellipsoidal rubber pads, then lifts it.
+    Build a parallel-gripper pinch of a 30 mm PLA sphere (ellipsoidal rubber pads), and lift.
 
     The ``right`` finger's driver reports the reaction wrench (``wrench_sign: -1.0``).
 
@@ -813,6 +814,8 @@ def two_finger_pinch() -> Scenario:
         load_share=scalar_profile((0.0, 0.0), (1.5, 0.0), (1.8, 1.0)),
         stability_threshold=PINCH_STABILITY_THRESHOLD, characteristic_length=0.03,
         timeline=(
+            (0.0, 3.0, "the right pad's driver reports the reaction: its messages are the negated "
+                       'object-on-fingertip wrench (grasp_monitor.yaml: wrench_sign -1.0)'),
             (0.0, 0.2, 'pads not touching (P = 0)'),
             (0.2, 1.2, 'squeeze ramp 0 -> 4 N (contacts at +-30 mm along grasp y)'),
             (1.2, 1.5, 'hold, object on its support'),
@@ -825,10 +828,10 @@ def two_finger_pinch() -> Scenario:
 #: Stability threshold of the pinch [N/m]: about a third of its scaled index in the hold
 #: (L = 0.03 m); the weakest mode is the rotation about the line through both contacts,
 #: resisted by torsion only.
-PINCH_STABILITY_THRESHOLD: Final[float] = 40.0
+PINCH_STABILITY_THRESHOLD: Final[float] = 25.0
 
 #: Every scenario, by name, as a factory.
-SCENARIOS: Final[dict[str, object]] = {
+SCENARIOS: Final[dict[str, Callable[[], Scenario]]] = {
     'three_finger_hold': three_finger_hold,
     'slip_onset': slip_onset,
     'contact_loss': contact_loss,
@@ -863,4 +866,4 @@ def get_scenario(name: str) -> Scenario:
         factory = SCENARIOS[name]
     except KeyError:
         raise KeyError(f'unknown scenario {name!r}; known: {", ".join(SCENARIO_NAMES)}') from None
-    return factory()  # type: ignore[operator]
+    return factory()

@@ -48,9 +48,10 @@ from grasp_stiffness_ros.core.materials import custom_material, get_material, Ma
 
 __all__ = [
     'PARAM_TYPES', 'ParamSpec', 'GLOBAL_PARAMETERS', 'OBJECT_PARAMETERS', 'FINGER_PARAMETERS',
-    'MODELS', 'QUATERNION_TOLERANCE', 'FingerConfig', 'GraspConfig', 'defaults_for_model',
-    'finger_parameters', 'finger_defaults', 'parameter_spec', 'config_from_parameters',
-    'flatten_parameters', 'load_parameters', 'load_config', 'parameter_table_markdown',
+    'MODELS', 'QUATERNION_TOLERANCE', 'DEFAULT_FACING', 'FingerConfig', 'GraspConfig',
+    'defaults_for_model', 'finger_parameters', 'finger_defaults', 'parameter_spec',
+    'config_from_parameters', 'flatten_parameters', 'load_parameters', 'load_config',
+    'parameter_table_markdown',
 ]
 
 #: Parameter types, named as ROS 2 names them (rcl_interfaces/ParameterType).
@@ -269,6 +270,8 @@ GLOBAL_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
     _P('hertz_validity_ratio', 'double', 0.2,
        'a / min(R1, |R2|) above this raises alert hertz_validity', minimum=0.0),
     _P('tare_samples', 'integer', 100, 'samples averaged per finger by ~/tare', minimum=1),
+    _P('tare_at_start', 'bool', False,
+       'tare on the first tare_samples messages of each finger (fingers open at start)'),
     _P('wrench_filter_cutoff', 'double', 0.0,
        'first-order low-pass per finger on the stamps; 0.0 = off', unit='Hz', minimum=0.0),
     _P('alert_clear_samples', 'integer', 20,
@@ -433,6 +436,7 @@ class GraspConfig:
     stale_timeout: float
     hertz_validity_ratio: float
     tare_samples: int
+    tare_at_start: bool
     wrench_filter_cutoff: float
     alert_clear_samples: int
     alert_hysteresis: float
@@ -616,7 +620,10 @@ def _check_bounds(spec: ParamSpec, x: float, name: str, what: str = '') -> None:
 def _coerce_double(spec: ParamSpec, value: object, name: str, what: str = '') -> float:
     if not _is_real(value):
         raise GraspConfigError(name, f'{what}must be a number (got {value!r})')
-    x = float(value)
+    try:
+        x = float(value)
+    except OverflowError:
+        raise GraspConfigError(name, f'{what}must be finite (got {value!r})') from None
     if math.isnan(x):
         raise GraspConfigError(name, f'{what}must not be NaN')
     if math.isinf(x) and not spec.allow_infinite:

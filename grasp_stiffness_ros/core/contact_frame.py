@@ -8,13 +8,19 @@ quadrants, are 0/0 at ``n_z = +-1`` and undefined at ``f_t = 0`` (CONTACT_MECHAN
 
 1. ``z = n / |n|``;
 2. ``x`` = the tangential force projected on the tangent plane, normalised, when that projection
-   is longer than ``eps`` [N] (a *well-defined* tangential direction); else the projection of
+   is longer than ``eps`` [N] and resolved above round-off (longer than ``64 ulp |f_t|``): a
+   *well-defined* tangential direction; else the projection of
    ``previous_x`` (the last well-defined tangential direction, normalised) when it is longer than
    0.1; else the sensor axis least aligned with ``z`` (first one on ties), Gram-Schmidt;
 3. ``y = z x x``; ``R`` is a proper rotation (``det R = +1``) for every finite non-zero normal.
 
-An invalid normal (zero length or not finite) gives an all-NaN ``R``; nothing here raises for a
-float input. Angles, when needed, are extracted by :func:`zyz_angles` with atan2 and rebuilt by
+An invalid normal (zero or not finite) gives an all-NaN ``R`` (any finite non-zero normal is
+valid: it is scaled before normalising); a tangential force whose squared norm overflows counts as
+undefined. Nothing
+here raises for a float input. Projections are done twice (Gram-Schmidt, "twice is enough"), so
+``x`` is orthogonal to ``z`` to round-off even for a force nearly along the normal.
+
+Angles, when needed, are extracted by :func:`zyz_angles` with atan2 and rebuilt by
 :func:`rotation_from_zyz` (``Rz(phi) Ry(psi) Rz(gamma)``, paper eq. 13 with the typo of its
 middle factor fixed).
 """
@@ -35,6 +41,8 @@ PREVIOUS_MIN_NORM = 0.1
 #: ``sin(psi)`` below which :func:`zyz_angles` treats the frame as gimbal-locked (gamma = 0).
 GIMBAL_LOCK_EPS = 1e-12
 
+#: Tangential part shorter than this fraction of ``|f_t|`` is round-off (f_t along the normal).
+_RESOLVED = 64.0 * 2.0 ** -52
 _INF = math.inf
 _NAN = math.nan
 _NAN_R = ((_NAN, _NAN, _NAN), (_NAN, _NAN, _NAN), (_NAN, _NAN, _NAN))
@@ -73,9 +81,14 @@ def contact_frame(normal: Sequence[float], tangential_force: Sequence[float],
     nx = float(nx)
     ny = float(ny)
     nz = float(nz)
-    nn = math.sqrt(nx * nx + ny * ny + nz * nz)
-    if not (0.0 < nn < _INF):
+    # Scale by the largest component first: no under/overflow in the norm.
+    nm = max(abs(nx), abs(ny), abs(nz))
+    if not (0.0 < nm < _INF) or nx - nx + ny - ny + nz - nz != 0.0:
         return _NAN_R
+    nx = nx / nm
+    ny = ny / nm
+    nz = nz / nm
+    nn = math.sqrt(nx * nx + ny * ny + nz * nz)
     zx = nx / nn
     zy = ny / nn
     zz = nz / nn
@@ -83,12 +96,17 @@ def contact_frame(normal: Sequence[float], tangential_force: Sequence[float],
     tx = float(tx)
     ty = float(ty)
     tz = float(tz)
+    tn = _RESOLVED * math.sqrt(tx * tx + ty * ty + tz * tz)
     d = tx * zx + ty * zy + tz * zz
     px = tx - d * zx
     py = ty - d * zy
     pz = tz - d * zz
+    d = px * zx + py * zy + pz * zz  # second Gram-Schmidt pass ("twice is enough")
+    px = px - d * zx
+    py = py - d * zy
+    pz = pz - d * zz
     pn = math.sqrt(px * px + py * py + pz * pz)
-    if not (pn > eps):
+    if not (eps < pn < _INF and pn > tn):
         pn = 0.0
         if previous_x is not None:
             vx, vy, vz = previous_x
@@ -104,6 +122,10 @@ def contact_frame(normal: Sequence[float], tangential_force: Sequence[float],
                 px = vx - d * zx
                 py = vy - d * zy
                 pz = vz - d * zz
+                d = px * zx + py * zy + pz * zz
+                px = px - d * zx
+                py = py - d * zy
+                pz = pz - d * zz
                 pn = math.sqrt(px * px + py * py + pz * pz)
                 if not (pn > PREVIOUS_MIN_NORM):
                     pn = 0.0
@@ -173,18 +195,27 @@ def contact_frames(normals: Any, tangential_forces: Any, eps: float = 1e-6,
     count = n_all.shape[0]
     with np.errstate(all='ignore'):
         nx, ny, nz = np.ascontiguousarray(n_all.T)
+        nm = np.maximum(np.maximum(np.abs(nx), np.abs(ny)), np.abs(nz))
+        valid = (nm > 0.0) & (nm < _INF)
+        nx = nx / nm
+        ny = ny / nm
+        nz = nz / nm
         nn = np.sqrt(nx * nx + ny * ny + nz * nz)
-        valid = (nn > 0.0) & (nn < _INF)
         zx = nx / nn
         zy = ny / nn
         zz = nz / nn
         tx, ty, tz = np.ascontiguousarray(t_all.T)
+        tn = _RESOLVED * np.sqrt(tx * tx + ty * ty + tz * tz)
         d = tx * zx + ty * zy + tz * zz
         px = tx - d * zx
         py = ty - d * zy
         pz = tz - d * zz
+        d = px * zx + py * zy + pz * zz
+        px = px - d * zx
+        py = py - d * zy
+        pz = pz - d * zz
         pn = np.sqrt(px * px + py * py + pz * pz)
-        defined = valid & (pn > eps)
+        defined = valid & (pn > eps) & (pn < _INF) & (pn > tn)
         px = px / pn
         py = py / pn
         pz = pz / pn
@@ -213,6 +244,10 @@ def contact_frames(normals: Any, tangential_forces: Any, eps: float = 1e-6,
         qx = vx - d * zx
         qy = vy - d * zy
         qz = vz - d * zz
+        d = qx * zx + qy * zy + qz * zz
+        qx = qx - d * zx
+        qy = qy - d * zy
+        qz = qz - d * zz
         qn = np.sqrt(qx * qx + qy * qy + qz * qz)
         use_prev = ~defined & has_prev & (qn > PREVIOUS_MIN_NORM)
 
@@ -289,7 +324,7 @@ def zyz_angles(rotation: Any) -> tuple[Any, Any, Any]:
     ``(phi + gamma) - phi`` with ``phi + gamma = atan2(R10 - R01, R00 + R11)`` (or from
     ``phi - gamma = atan2(-(R10 + R01), R11 - R00)`` when ``R22 < 0``), which stays exact near the
     gimbal lock. At the lock (``sin psi <= GIMBAL_LOCK_EPS``) ``gamma = 0`` and ``phi`` takes the
-    whole in-plane angle. Never NaN for a finite matrix.
+    whole in-plane angle (rebuild error <= ~2 GIMBAL_LOCK_EPS). Never NaN for a finite matrix.
 
     Parameters
     ----------

@@ -33,7 +33,7 @@ tested in this order:
 4. ``'no_contact'``: ``P < min_force``.
 5. Region check (only when ``facing`` is given): ``ok`` if ``n . facing >= cos(half_angle)``;
    otherwise ``'sign_inverted'`` if the solution for ``(-f, -m)`` has its normal in that cap,
-   else ``'inconsistent'``.
+   else ``'inconsistent'`` (also for every such sample when ``half_angle`` is NaN or infinite).
 
 Outputs by status: ``'ok'``: everything finite. ``'no_contact'``: ``point`` and ``normal`` NaN,
 ``normal_force = 0.0``, ``tangential_force = (0, 0, 0)``, ``torsion = 0.0``, ``residual`` NaN
@@ -304,7 +304,7 @@ def sense_contact(force: Sequence[float], torque: Sequence[float], fingertip: Fi
         if p < min_force:
             return _NONE
         if facing is not None:
-            cos_half = math.cos(half_angle) * un
+            cos_half = math.cos(half_angle) * un if abs(half_angle) < _INF else _NAN
             if not (nx * ux + ny * uy + nz * uz >= cos_half):
                 # Solution for (-f, -m): same t and K, c' = (u - v) / (K^2 + F).
                 px = (ux_ - vx) * ia
@@ -554,7 +554,7 @@ def sense_contacts(forces: Any, torques: Any, fingertip: Fingertip, *, min_force
         ok = solved & ~none2
         sign = np.zeros(n_samples, dtype=bool)
         if facing is not None:
-            cos_half = math.cos(half_angle) * un
+            cos_half = math.cos(half_angle) * un if abs(half_angle) < _INF else _NAN
             outside = ok & ~(nx * ux + ny * uy + nz * uz >= cos_half)
             px = (ux_ - vx) * ia
             py = (uy_ - vy) * ib

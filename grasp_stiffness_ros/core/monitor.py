@@ -47,6 +47,8 @@ class MonitorCore:
         self._rejected_since = [False] * len(self.names)
         self._unmatched_seen = [0] * len(self.names)
         self._sync_ooo_seen = [0] * len(self.names)
+        if config.tare_at_start:
+            self.tare()
 
     @staticmethod
     def _make_gate(finger, config: GraspConfig) -> FingerGate:

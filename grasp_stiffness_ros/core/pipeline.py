@@ -246,7 +246,8 @@ class GraspPipeline:
         self.names = tuple(f.name for f in self.fingers)
         self.tracker = AlertTracker(self.names, config.alert_clear_samples)
         self._previous_x: list[tuple[float, float, float] | None] = [None] * len(self.fingers)
-        self._was_in_contact = [False] * len(self.fingers)
+        self._contact_run = [0] * len(self.fingers)  # consecutive in-contact samples
+        self._scale_cache: tuple[float, NDArray[np.float64]] | None = None
 
     def reconfigure(self, config: GraspConfig) -> None:
         """Apply a new configuration with the same fingers (keeps the alert and frame state)."""
@@ -311,8 +312,8 @@ class GraspPipeline:
             ks.append(ktau)
             contacts.append(st)
         if cols:
-            W = np.array(cols).T
-            K = stiffness_from_springs(W, np.array(ks))
+            W = np.array(cols)  # (springs, 6): K = W^T diag(k) W
+            K = (W.T * np.array(ks)) @ W
             if cfg.geometric_stiffness:
                 K = K + self._geometric(contacts)
         else:
@@ -321,18 +322,29 @@ class GraspPipeline:
         raw = cfg.index == 'raw'
         M = K if raw else K * self._scale_outer(L)
         w_, v_ = np.linalg.eigh(M)
-        weakest = _canonical_sign(v_[:, 0])
-        pd = bool(w_[-1] > 0.0 and w_[0] > PD_RTOL * w_[-1])
-        index = float(w_[0])
+        weakest = v_[:, 0]
+        comps = weakest.tolist()
+        big = max(range(6), key=lambda i: abs(comps[i]))
+        if comps[big] < 0.0:
+            weakest = -weakest
+        lo, hi = float(w_[0]), float(w_[-1])
+        pd = hi > 0.0 and lo > PD_RTOL * hi
+        index = lo
         raised, released = self._conditions(index, pd, states, rejected)
         changed = self.tracker.step(raised, released)
         active = self.tracker.active
-        for j, s in enumerate(states):
-            if s.status in (STALE, MISSING):
-                continue  # contact state unknown: keep the memory
-            self._was_in_contact[j] = s.in_contact
+        self._count_contacts(states)
         return GraspState(stamp_ns, states, K, index, w_, weakest, pd, L, active, changed,
                           alert_level(active), raw)
+
+    def _count_contacts(self, states: Sequence[FingerState]) -> None:
+        # A contact counts as established (and its loss as `contact_lost`) after
+        # alert_clear_samples consecutive in-contact samples: noise around min_contact_force
+        # at touch-down is not a lost contact. Stale/missing fingers keep their count.
+        for j, s in enumerate(states):
+            if s.status in (STALE, MISSING):
+                continue
+            self._contact_run[j] = self._contact_run[j] + 1 if s.in_contact else 0
 
     def _finger_state(self, j: int, fm: FingerModel, point, normal, P: float, ft, tau: float
                       ) -> FingerState:
@@ -382,10 +394,15 @@ class GraspPipeline:
         return math.sqrt(sum(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] for p in points)
                          / len(points))
 
-    @staticmethod
-    def _scale_outer(L: float) -> NDArray[np.float64]:
+    def _scale_outer(self, L: float) -> NDArray[np.float64]:
+        """Elementwise factor turning K into S K S, S = diag(I, I/L) (cached per L)."""
+        cached = self._scale_cache
+        if cached is not None and cached[0] == L:
+            return cached[1]
         s = np.array([1.0, 1.0, 1.0, 1.0 / L, 1.0 / L, 1.0 / L])
-        return np.outer(s, s)
+        outer = np.outer(s, s)
+        self._scale_cache = (L, outer)
+        return outer
 
     def _conditions(self, index: float, pd: bool, states: Sequence[FingerState],
                     rejected: Sequence[bool] | None
@@ -416,7 +433,8 @@ class GraspPipeline:
                 released.append(('hertz_validity', name))
                 if s.status not in (STALE, MISSING):
                     others = any(o.in_contact for i, o in enumerate(states) if i != j)
-                    if self._was_in_contact[j] and others:
+                    established = self._contact_run[j] >= self.tracker.clear_samples
+                    if established and others:
                         raised.append(('contact_lost', name))
                     elif not any_contact:
                         released.append(('contact_lost', name))
@@ -580,6 +598,4 @@ class GraspPipeline:
             active = self.tracker.active
             r.alerts.append(active)
             levels[i] = alert_level(active)
-            for j, s in enumerate(states):
-                if s.status not in (STALE, MISSING):
-                    self._was_in_contact[j] = s.in_contact
+            self._count_contacts(states)

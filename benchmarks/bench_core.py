@@ -1,0 +1,118 @@
+#!/usr/bin/env python3
+"""
+Core speed: one 3-finger update (sensing, stiffness, K, eigen, alerts) and the batch API.
+
+Targets (DESIGN.md section 7): per-sample update median <= 50 us; batch >= 200 000 samples/s.
+Baseline run alongside: a straightforward numpy implementation of the same sample (per-contact
+6x6 adjoints, ``Ad K_c Ad^T`` summed, ``eigh``), so the ratio shows what the fast path buys.
+
+    .venv/bin/python benchmarks/bench_core.py [--samples 200000] [--repeats 7]
+"""
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+import statistics
+import sys
+import time
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / 'test'))
+
+from grasp_stiffness_ros.core.config import load_config  # noqa: E402
+from grasp_stiffness_ros.core.grasp_stiffness import (  # noqa: E402
+    contact_stiffness_matrix, grasp_stiffness)
+from grasp_stiffness_ros.core.pipeline import GraspPipeline  # noqa: E402
+
+
+def sample_wrenches(config, P, rng):
+    """Object-on-fingertip wrenches of a squeeze with tangential load and torsion."""
+    out = []
+    for f in config.contacts:
+        R = np.asarray(f.sensor_rotation)
+        # direction from the fingertip centre to the grasp origin, sensor frame
+        centre = np.asarray(f.sensor_position) + R @ np.asarray(f.fingertip_center)
+        n = R.T @ (-centre / np.linalg.norm(centre))
+        c = np.asarray(f.fingertip_center) + np.asarray(f.fingertip_radii) * n
+        t = rng.normal(size=3)
+        t -= t.dot(n) * n
+        t *= 0.2 * P / max(np.linalg.norm(t), 1e-12)
+        force = -P * n + t
+        moment = np.cross(c, force) + 1e-3 * n
+        out.append(tuple(float(v) for v in np.r_[force, moment]))
+    return out
+
+
+def baseline_update(config, wrench_list, pipeline):
+    """The textbook route for the same sample: per-contact adjoints and 6x6 congruences."""
+    # Reuse the package's sensing results so only the assembly + eigen route differs.
+    state = pipeline.update(0, wrench_list)
+    R = np.array([np.array(f.frame_grasp) for f in state.fingers])
+    p = np.array([f.point_grasp for f in state.fingers])
+    Kc = contact_stiffness_matrix([f.normal_stiffness for f in state.fingers],
+                                  [f.tangential_stiffness for f in state.fingers],
+                                  [f.torsional_stiffness for f in state.fingers])
+    K = grasp_stiffness(R, p, Kc)
+    return np.linalg.eigh(K)
+
+
+def time_per_call(fn, calls, repeats):
+    """Median over ``repeats`` of the mean time per call, in microseconds."""
+    runs = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for _ in range(calls):
+            fn()
+        runs.append((time.perf_counter() - t0) / calls * 1e6)
+    return statistics.median(runs), runs
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
+    parser.add_argument('--samples', type=int, default=200_000)
+    parser.add_argument('--repeats', type=int, default=7)
+    parser.add_argument('--config', default=str(ROOT / 'config' / 'three_finger_paper.yaml'))
+    args = parser.parse_args()
+    config = load_config(args.config)
+    rng = np.random.default_rng(0)
+    wrenches = sample_wrenches(config, 5.0, rng)
+    pipeline = GraspPipeline(config)
+    state = pipeline.update(0, wrenches)
+    assert all(f.in_contact for f in state.fingers), [f.status for f in state.fingers]
+
+    per_sample, runs = time_per_call(lambda: pipeline.update(0, wrenches), 5000, args.repeats)
+    base, _ = time_per_call(lambda: baseline_update(config, wrenches, pipeline), 2000,
+                            args.repeats)
+    print(f'per-sample update (3 fingers): median {per_sample:.1f} us '
+          f'(runs {", ".join(f"{r:.1f}" for r in runs)}); target <= 50 us')
+    print(f'baseline (update + per-contact Ad K_c Ad^T + eigh): median {base:.1f} us')
+
+    N = args.samples
+    W = np.empty((N, len(config.contacts), 6))
+    for i in range(N // 1000):
+        P = 0.5 + 9.5 * (i + 0.5) / (N // 1000)
+        W[i * 1000:(i + 1) * 1000] = np.array(sample_wrenches(config, P, rng))
+    W[(N // 1000) * 1000:] = W[0]
+    stamps = np.arange(N, dtype=np.int64) * 1_000_000
+    batch_runs = []
+    for _ in range(max(3, args.repeats // 2)):
+        batch = GraspPipeline(config)
+        t0 = time.perf_counter()
+        batch.update_batch(stamps, W)
+        batch_runs.append(N / (time.perf_counter() - t0))
+    rate = statistics.median(batch_runs)
+    print(f'batch update_batch: median {rate:,.0f} samples/s over {N} samples '
+          f'({", ".join(f"{r:,.0f}" for r in batch_runs)}); target >= 200,000')
+    loop_rate = 1e6 / per_sample
+    print(f'batch / per-sample loop: {rate / loop_rate:.1f}x')
+    ok = per_sample <= 50.0 and rate >= 200_000
+    print('targets met' if ok else 'TARGETS NOT MET')
+    return 0 if ok else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,205 @@
+"""
+A lean indexed MCAP writer for many small messages.
+
+The structural records (header, schemas, channels, chunks, chunk indexes, statistics, summary
+offsets, footer) are serialized by the ``mcap`` library's record classes; only the per-message
+work is done here, one ``struct.pack`` and two list appends per message, which is about five times
+faster than ``mcap.writer.Writer.add_message``. The output follows the MCAP specification:
+zstd chunks with CRCs, a MessageIndex per channel after each chunk, and a summary with the
+schemas, channels, Statistics and chunk indexes, plus summary offsets.
+"""
+from __future__ import annotations
+
+import struct
+import zlib
+from typing import BinaryIO
+
+import numpy as np
+
+__all__ = ['McapWriter']
+
+_MAGIC = b'\x89MCAP0\r\n'
+_MSG = struct.Struct('<BQHIQQ')   # opcode, record length, channel, sequence, log, publish
+_MSG_INDEX = struct.Struct('<BQHI')
+
+
+class McapWriter:
+    """
+    Write an MCAP file to an open binary stream.
+
+    Parameters
+    ----------
+    stream : binary file object
+        Written sequentially; not closed by :meth:`finish`.
+    profile : str
+        The header's profile (``'ros2'``).
+    library : str
+        The header's library string.
+    chunk_size : int
+        Uncompressed bytes after which a chunk is closed.
+    """
+
+    def __init__(self, stream: BinaryIO, *, profile: str, library: str,
+                 chunk_size: int = 1 << 20) -> None:
+        import zstandard
+        from mcap.data_stream import RecordBuilder
+        from mcap.records import Header
+
+        self._stream = stream
+        self._chunk_size = chunk_size
+        self._compress = zstandard.ZstdCompressor().compress
+        self._schemas: list[object] = []
+        self._channels: list[object] = []
+        self._chunk_indexes: list[object] = []
+        self._counts: dict[int, int] = {}
+        self._parts: list[bytes] = []
+        self._size = 0
+        self._index: dict[int, list[int]] = {}
+        self._chunk_start = 2**64 - 1
+        self._chunk_end = 0
+        self.message_count = 0
+        self._start = 2**64 - 1
+        self._end = 0
+        self._offset = 0
+        self._write(_MAGIC)
+        builder = RecordBuilder()
+        Header(profile=profile, library=library).write(builder)
+        self._write(builder.end())
+
+    def _write(self, data: bytes) -> None:
+        self._stream.write(data)
+        self._offset += len(data)
+
+    def register_schema(self, name: str, encoding: str, data: bytes) -> int:
+        """Add a schema record; returns its id (1, 2, ...)."""
+        from mcap.data_stream import RecordBuilder
+        from mcap.records import Schema
+
+        schema = Schema(id=len(self._schemas) + 1, name=name, encoding=encoding, data=data)
+        self._schemas.append(schema)
+        builder = RecordBuilder()
+        schema.write(builder)
+        self._write(builder.end())
+        return schema.id
+
+    def register_channel(self, topic: str, message_encoding: str, schema_id: int,
+                         metadata: dict[str, str]) -> int:
+        """Add a channel record; returns its id (1, 2, ...)."""
+        from mcap.data_stream import RecordBuilder
+        from mcap.records import Channel
+
+        channel = Channel(id=len(self._channels) + 1, topic=topic,
+                          message_encoding=message_encoding, schema_id=schema_id,
+                          metadata=dict(metadata))
+        self._channels.append(channel)
+        self._counts[channel.id] = 0
+        builder = RecordBuilder()
+        channel.write(builder)
+        self._write(builder.end())
+        return channel.id
+
+    def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int,
+                    sequence: int = 0) -> None:
+        """Append one message record to the open chunk."""
+        index = self._index.get(channel_id)
+        if index is None:
+            index = self._index[channel_id] = []
+        index.append(log_time)
+        index.append(self._size)
+        record = _MSG.pack(5, 22 + len(data), channel_id, sequence, log_time, publish_time)
+        self._parts.append(record)
+        self._parts.append(data)
+        self._size += 31 + len(data)
+        if log_time < self._chunk_start:
+            self._chunk_start = log_time
+        if log_time > self._chunk_end:
+            self._chunk_end = log_time
+        self._counts[channel_id] += 1
+        self.message_count += 1
+        if self._size >= self._chunk_size:
+            self.flush_chunk()
+
+    def flush_chunk(self) -> None:
+        """Close the open chunk (if it has messages) and write its message indexes."""
+        if not self._size:
+            return
+        from mcap.data_stream import RecordBuilder
+        from mcap.records import Chunk, ChunkIndex
+
+        raw = b''.join(self._parts)
+        packed = self._compress(raw)
+        chunk = Chunk(compression='zstd', data=packed, message_start_time=self._chunk_start,
+                      message_end_time=self._chunk_end, uncompressed_crc=zlib.crc32(raw),
+                      uncompressed_size=len(raw))
+        builder = RecordBuilder()
+        chunk.write(builder)
+        chunk_start = self._offset
+        self._write(builder.end())
+        chunk_length = self._offset - chunk_start
+        index_start = self._offset
+        offsets: dict[int, int] = {}
+        for channel_id, flat in self._index.items():
+            entries = np.asarray(flat, dtype='<u8').tobytes()
+            offsets[channel_id] = self._offset
+            self._write(_MSG_INDEX.pack(7, 6 + len(entries), channel_id, len(entries)))
+            self._write(entries)
+        self._chunk_indexes.append(ChunkIndex(
+            message_start_time=self._chunk_start, message_end_time=self._chunk_end,
+            chunk_start_offset=chunk_start, chunk_length=chunk_length,
+            message_index_offsets=offsets, message_index_length=self._offset - index_start,
+            compression='zstd', compressed_size=len(packed), uncompressed_size=len(raw)))
+        self._start = min(self._start, self._chunk_start)
+        self._end = max(self._end, self._chunk_end)
+        self._parts = []
+        self._index = {}
+        self._size = 0
+        self._chunk_start = 2**64 - 1
+        self._chunk_end = 0
+
+    def finish(self) -> None:
+        """Write the last chunk, the data end, the summary and the footer."""
+        from mcap.data_stream import RecordBuilder
+        from mcap.opcode import Opcode
+        from mcap.records import DataEnd, Footer, Statistics, SummaryOffset
+
+        self.flush_chunk()
+        builder = RecordBuilder()
+        DataEnd(data_section_crc=0).write(builder)
+        self._write(builder.end())
+        summary_start = self._offset
+        summary = RecordBuilder()
+        groups = []
+        for opcode, records in ((Opcode.SCHEMA, self._schemas),
+                                (Opcode.CHANNEL, self._channels)):
+            start = summary.count
+            for record in records:
+                record.write(summary)
+            groups.append((opcode, start, summary.count - start))
+        start = summary.count
+        Statistics(
+            message_count=self.message_count, schema_count=len(self._schemas),
+            channel_count=len(self._channels), attachment_count=0, metadata_count=0,
+            chunk_count=len(self._chunk_indexes),
+            message_start_time=self._start if self.message_count else 0,
+            message_end_time=self._end if self.message_count else 0,
+            channel_message_counts=dict(self._counts)).write(summary)
+        groups.append((Opcode.STATISTICS, start, summary.count - start))
+        start = summary.count
+        for record in self._chunk_indexes:
+            record.write(summary)
+        groups.append((Opcode.CHUNK_INDEX, start, summary.count - start))
+        offset_start = summary_start + summary.count
+        for opcode, start, length in groups:
+            if length:
+                SummaryOffset(group_opcode=opcode, group_start=summary_start + start,
+                              group_length=length).write(summary)
+        data = summary.end()
+        crc = zlib.crc32(data)
+        crc = zlib.crc32(struct.pack('<BQQQ', Opcode.FOOTER, 20, summary_start, offset_start),
+                         crc)
+        self._write(data)
+        footer = RecordBuilder()
+        Footer(summary_start=summary_start, summary_offset_start=offset_start,
+               summary_crc=crc).write(footer)
+        self._write(footer.end())
+        self._write(_MAGIC)

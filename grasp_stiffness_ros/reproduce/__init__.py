@@ -1,0 +1,12 @@
+"""
+The paper's experiments (sections IV and V) reproduced on the package's own numerical core.
+
+``grasp-stiffness reproduce {fig9,case-a,case-b,all} --out DIR [--seed N]``: :mod:`.fig9` (Fig. 9,
+contact stiffness coefficients), :mod:`.case_a` (Case A, Fig. 11-12, minimum eigenvalue against
+the contact force for three local curvatures), :mod:`.case_b` (Case B, Fig. 13-14, grasp area [28]
+against the minimum eigenvalue over random great-circle grasps). Each ``run(out_dir)`` returns a
+JSON-able summary and writes PNG plots; :mod:`.cli` wires them to the command line.
+"""
+from __future__ import annotations
+
+__all__ = ['case_a', 'case_b', 'cli', 'common', 'fig9']

@@ -1,0 +1,261 @@
+"""
+Conversions between ROS messages and the plain values of the core.
+
+Everything here is a change of representation only: stamps <-> integer nanoseconds, a
+``WrenchStamped`` -> ``(stamp_ns, frame_id, 6-tuple)``, :class:`~..core.conventions.Level` <->
+the 1-byte ``bytes`` rclpy uses for ``DiagnosticStatus.level``, and a
+:class:`~..core.pipeline.GraspState` -> the node's output messages. The hot path
+(:func:`wrench_from_msg`, :func:`index_message`) uses plain Python, no numpy.
+"""
+from __future__ import annotations
+
+import math
+import numbers
+from typing import Iterable, Sequence
+
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Pose, PoseArray
+from std_msgs.msg import Float64, Float64MultiArray, MultiArrayDimension
+
+from ..core.conventions import Level, NS_PER_S
+from ..core.pipeline import GraspState
+
+__all__ = [
+    'stamp_to_ns', 'ns_to_stamp', 'wrench_from_msg', 'level_to_byte', 'level_from_byte',
+    'index_message', 'stiffness_message', 'quaternion_from_matrix', 'contact_points_message',
+    'format_value', 'key_values', 'diagnostic_status',
+]
+
+_NAN = float('nan')
+
+
+def stamp_to_ns(stamp: Time) -> int:
+    """
+    Convert a ``builtin_interfaces/Time`` to integer nanoseconds.
+
+    Parameters
+    ----------
+    stamp : builtin_interfaces.msg.Time
+        ``sec`` (int32) and ``nanosec`` (uint32).
+
+    Returns
+    -------
+    int
+        ``sec * 1e9 + nanosec``, exact.
+    """
+    return stamp.sec * NS_PER_S + stamp.nanosec
+
+
+def ns_to_stamp(stamp_ns: int) -> Time:
+    """
+    Convert integer nanoseconds to a ``builtin_interfaces/Time``.
+
+    Parameters
+    ----------
+    stamp_ns : int
+        Nanoseconds since the epoch (of the clock in use).
+
+    Returns
+    -------
+    builtin_interfaces.msg.Time
+        ``nanosec`` always in ``[0, 1e9)`` (floor division, also for negative stamps).
+    """
+    sec, nanosec = divmod(int(stamp_ns), NS_PER_S)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+def wrench_from_msg(msg) -> tuple[int, str, tuple[float, float, float, float, float, float]]:
+    """
+    Unpack a ``geometry_msgs/WrenchStamped``.
+
+    Parameters
+    ----------
+    msg : geometry_msgs.msg.WrenchStamped
+        The measured wrench, in ``header.frame_id``, moment about that frame's origin.
+
+    Returns
+    -------
+    stamp_ns : int
+        ``header.stamp`` in nanoseconds.
+    frame_id : str
+        ``header.frame_id``.
+    wrench : tuple of 6 float
+        ``(fx, fy, fz, tx, ty, tz)`` in N and N*m, force first (conventions.py).
+    """
+    header = msg.header
+    f = msg.wrench.force
+    t = msg.wrench.torque
+    stamp = header.stamp
+    return (stamp.sec * NS_PER_S + stamp.nanosec, header.frame_id,
+            (f.x, f.y, f.z, t.x, t.y, t.z))
+
+
+def level_to_byte(level: Level | int) -> bytes:
+    """
+    Convert a level to the 1-byte ``bytes`` of ``DiagnosticStatus.level`` in rclpy.
+
+    Parameters
+    ----------
+    level : Level or int
+        0 OK, 1 WARN, 2 ERROR, 3 STALE.
+
+    Returns
+    -------
+    bytes
+        ``b'\\x00'`` ... ``b'\\x03'``.
+    """
+    return bytes((int(level),))
+
+
+def level_from_byte(level: bytes | int) -> Level:
+    """
+    Convert ``DiagnosticStatus.level`` (rclpy ``bytes`` or an int, as rosbags gives it).
+
+    Parameters
+    ----------
+    level : bytes or int
+        A 1-byte ``bytes`` or an integer 0..3.
+
+    Returns
+    -------
+    Level
+    """
+    if isinstance(level, (bytes, bytearray)):
+        level = level[0]
+    return Level(int(level))
+
+
+def index_message(state: GraspState) -> Float64:
+    """Give ``~/stability_index``: the configured index of the sample."""
+    return Float64(data=state.index)
+
+
+_STIFFNESS_LAYOUT_DIMS = (('row', 6, 36), ('col', 6, 6))
+
+
+def stiffness_message(state: GraspState) -> Float64MultiArray:
+    """
+    Give ``~/stiffness``: K in SI about the grasp-frame origin, 6x6 row-major.
+
+    The layout has dims ``row`` (size 6, stride 36) and ``col`` (size 6, stride 6), offset 0, as
+    ``std_msgs/MultiArrayLayout`` documents for a row-major matrix.
+    """
+    msg = Float64MultiArray()
+    msg.layout.dim = [MultiArrayDimension(label=label, size=size, stride=stride)
+                      for label, size, stride in _STIFFNESS_LAYOUT_DIMS]
+    msg.layout.data_offset = 0
+    msg.data = state.stiffness.ravel().tolist()
+    return msg
+
+
+def quaternion_from_matrix(rows: Sequence[Sequence[float]]) -> tuple[float, float, float, float]:
+    """
+    Give the unit quaternion ``(x, y, z, w)`` of a rotation matrix given as rows.
+
+    A pure-Python twin of :func:`grasp_stiffness_ros.core.spatial.quaternion_from_rotation`
+    (Shepperd's method, canonical sign ``w >= 0``) for the per-sample output path, where a
+    numpy call per finger costs more than the arithmetic.
+
+    Parameters
+    ----------
+    rows : 3 x 3 nested sequence
+        Proper rotation ``R`` (columns = the rotated frame's axes).
+
+    Returns
+    -------
+    tuple of 4 float
+        ``(x, y, z, w)`` (ROS order), unit norm.
+    """
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rows
+    trace = r00 + r11 + r22
+    dominant = max(r00, r11, r22, trace)
+    if dominant == trace:
+        q = (r21 - r12, r02 - r20, r10 - r01, 1.0 + trace)
+    elif dominant == r00:
+        q = (1.0 + r00 - r11 - r22, r01 + r10, r02 + r20, r21 - r12)
+    elif dominant == r11:
+        q = (r01 + r10, 1.0 - r00 + r11 - r22, r12 + r21, r02 - r20)
+    else:
+        q = (r02 + r20, r12 + r21, 1.0 - r00 - r11 + r22, r10 - r01)
+    norm = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    if q[3] < 0.0:
+        norm = -norm
+    return (q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm)
+
+
+def contact_points_message(state: GraspState, grasp_frame: str) -> PoseArray:
+    """
+    Give ``~/contact_points``: one pose per finger, in ``fingers`` order, in ``grasp_frame``.
+
+    ``header.stamp`` is the sample's input stamp (``GraspState.stamp_ns``). A finger in contact
+    gets the sensed contact point (``FingerState.point_grasp``) and the contact frame
+    (``FingerState.frame_grasp``: z = outward fingertip normal, x along the tangential force) as
+    its orientation. A finger not in contact (no contact, stale, rejected reading) keeps its
+    slot so that pose ``i`` is always finger ``i``: its position is NaN and its orientation the
+    identity quaternion.
+    """
+    msg = PoseArray()
+    msg.header.stamp = ns_to_stamp(state.stamp_ns)
+    msg.header.frame_id = grasp_frame
+    poses = []
+    for finger in state.fingers:
+        pose = Pose()
+        position = pose.position
+        if finger.in_contact and finger.frame_grasp is not None:
+            position.x, position.y, position.z = finger.point_grasp
+            o = pose.orientation
+            o.x, o.y, o.z, o.w = quaternion_from_matrix(finger.frame_grasp)
+        else:
+            position.x = position.y = position.z = _NAN
+        poses.append(pose)
+    msg.poses = poses
+    return msg
+
+
+def format_value(value: object) -> str:
+    """
+    Format a value for a ``diagnostic_msgs/KeyValue`` (values are strings).
+
+    Floats use ``repr`` (round-trip precision; ``nan``, ``inf``), booleans ``true``/``false``,
+    sequences their elements separated by single spaces.
+    """
+    if isinstance(value, bool) or type(value).__name__ == 'bool_':
+        return 'true' if value else 'false'
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        return repr(float(value))  # numpy scalars included: plain 'nan', '1.5', 'inf'
+    if isinstance(value, str):
+        return value
+    if isinstance(value, Iterable):
+        return ' '.join(format_value(v) for v in value)
+    return str(value)
+
+
+def key_values(pairs: Iterable[tuple[str, object]]) -> list[KeyValue]:
+    """Give ``KeyValue`` messages for ``(key, value)`` pairs (values via :func:`format_value`)."""
+    return [KeyValue(key=key, value=format_value(value)) for key, value in pairs]
+
+
+def diagnostic_status(name: str, hardware_id: str, level: Level | int, message: str,
+                      values: Iterable[tuple[str, object]] = ()) -> DiagnosticStatus:
+    """
+    Build one ``diagnostic_msgs/DiagnosticStatus``.
+
+    Parameters
+    ----------
+    name : str
+        ``'<node_name>: <task>'`` as diagnostic_updater names its tasks.
+    hardware_id : str
+        The device id; ``'none'`` when there is none (diagnostic_updater's advice).
+    level : Level or int
+        OK, WARN, ERROR or STALE.
+    message : str
+        Human-readable summary.
+    values : iterable of (str, object)
+        Key/value pairs (formatted with :func:`format_value`).
+    """
+    return DiagnosticStatus(level=level_to_byte(level), name=name,
+                            hardware_id=hardware_id or 'none', message=message,
+                            values=key_values(values))

@@ -1,0 +1,349 @@
+"""
+The ``grasp_monitor`` node: a thin rclpy shell around :class:`~..core.monitor.MonitorCore`.
+
+Inputs: one ``geometry_msgs/WrenchStamped`` subscription per finger on its ``wrench_topic``,
+sensor-data QoS (best effort, depth 5) with QoS overrides enabled, e.g.
+``qos_overrides./f1/wrench.subscription.reliability: reliable`` and ``...depth: 1000``.
+A callback converts the message and calls :meth:`MonitorCore.on_wrench`; each sample that
+completes is published (DESIGN.md section 5):
+
+==========================  =======================================  =========================
+topic                       type                                     QoS
+==========================  =======================================  =========================
+``~/stability_index``       std_msgs/Float64                         reliable, depth 10
+``~/stiffness``             std_msgs/Float64MultiArray (6x6 K, SI)   reliable, depth 10
+``~/contact_points``        geometry_msgs/PoseArray                  reliable, depth 10
+``~/markers``               visualization_msgs/MarkerArray           reliable, depth 1,
+                                                                     <= marker_rate on stamps
+``~/alert``                 diagnostic_msgs/DiagnosticStatus         reliable, transient local,
+                                                                     depth 1, on every change
+``/diagnostics``            diagnostic_msgs/DiagnosticArray          reliable, depth 1,
+                                                                     every diagnostic_period
+                                                                     and on every change
+==========================  =======================================  =========================
+
+Service ``~/tare`` (std_srvs/Trigger) starts :meth:`MonitorCore.tare`. A watchdog on the node's
+clock (sim time aware) raises ``stale`` for every finger when all of them have been silent for
+``stale_timeout``, and clears it on the next message. The outputs' history, depth and
+reliability can be overridden too (``qos_overrides./grasp_monitor/alert.publisher.depth``), e.g.
+by a test that must see every alert transition. Bad input never stops the node: the core
+counts and drops it, the node reports the counts in ``/diagnostics`` and in throttled warnings.
+"""
+from __future__ import annotations
+
+from collections import Counter
+import sys
+from typing import Sequence
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import PoseArray, WrenchStamped
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import (
+    DurabilityPolicy, HistoryPolicy, qos_profile_sensor_data, QoSProfile, ReliabilityPolicy)
+from rclpy.qos_overriding_options import QoSOverridingOptions
+from std_msgs.msg import Float64, Float64MultiArray
+from std_srvs.srv import Trigger
+from visualization_msgs.msg import MarkerArray
+
+from .conversions import (
+    contact_points_message, diagnostic_status, index_message, stiffness_message,
+    wrench_from_msg)
+from .diagnostics import diagnostic_array, merge_alerts, RateMeter
+from .markers import markers_message
+from .params import NodeParameters, prepare_ros_args
+from ..core.alerts import alert_level, alert_message, AlertKey
+from ..core.config import GraspConfig
+from ..core.conventions import Level, NS_PER_S
+from ..core.errors import GraspConfigError
+from ..core.monitor import MonitorCore
+from ..core.pipeline import GraspState
+
+__all__ = ['GraspMonitorNode', 'main', 'NODE_NAME', 'DATA_QOS', 'ALERT_QOS', 'LATEST_QOS']
+
+NODE_NAME = 'grasp_monitor'
+#: ``~/stability_index``, ``~/stiffness``, ``~/contact_points``.
+DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+#: ``~/markers`` and ``/diagnostics`` (what diagnostic_updater uses).
+LATEST_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                        reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.VOLATILE)
+#: ``~/alert``: latched, as the SCHUNK driver's ``~/state``.
+ALERT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                       reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: Seconds between two warnings about rejected input.
+WARN_THROTTLE_S = 5.0
+#: Rejection reasons that are normal operation, not worth a warning.
+QUIET_REASONS = frozenset({'no_contact'})
+
+
+def _period_ns(seconds: float) -> int:
+    return max(1, int(round(seconds * NS_PER_S)))
+
+
+class GraspMonitorNode(Node):
+    """
+    The grasp stability monitor node.
+
+    Parameters
+    ----------
+    node_name : str
+        Default ``grasp_monitor``.
+    **kwargs
+        Passed to :class:`rclpy.node.Node` (``namespace``, ``context``, ``cli_args``,
+        ``parameter_overrides``, ...).
+
+    Raises
+    ------
+    GraspConfigError
+        When a parameter is invalid (the node is destroyed before the error propagates).
+    """
+
+    def __init__(self, node_name: str = NODE_NAME, **kwargs) -> None:
+        super().__init__(node_name, **kwargs)
+        try:
+            self._setup()
+        except BaseException:
+            self.destroy_node()
+            raise
+
+    # ------------------------------------------------------------------ set-up
+    def _setup(self) -> None:
+        self._params = NodeParameters(self, self._apply_config)
+        config = self._params.declare()
+        self.config: GraspConfig = config
+        self.monitor = MonitorCore(config)
+        self._names = tuple(config.fingers)
+        self._frame = config.grasp_frame
+        self._status_name = f'{self.get_name()}: grasp'
+        self._rate = RateMeter(len(self._names), self.get_clock().now().nanoseconds)
+        self._alerts: tuple[AlertKey, ...] = ()
+        self._watchdog = False
+        self._wd_counts: list[int] | None = None
+        self._wd_last_ns = self.get_clock().now().nanoseconds
+        self._tare_pending = False
+        self._marker_period_ns = _period_ns(1.0 / config.marker_rate)
+        self._next_marker_ns: int | None = None
+        self._warned: Counter[tuple[str, str]] = Counter()
+        self._rejected_total = 0
+        self.internal_errors = 0
+
+        def publisher(msg_type, topic: str, qos: QoSProfile):
+            return self.create_publisher(
+                msg_type, topic, qos,
+                qos_overriding_options=QoSOverridingOptions.with_default_policies())
+
+        self._index_pub = publisher(Float64, '~/stability_index', DATA_QOS)
+        self._stiffness_pub = publisher(Float64MultiArray, '~/stiffness', DATA_QOS)
+        self._points_pub = publisher(PoseArray, '~/contact_points', DATA_QOS)
+        self._markers_pub = publisher(MarkerArray, '~/markers', LATEST_QOS)
+        self._alert_pub = publisher(DiagnosticStatus, '~/alert', ALERT_QOS)
+        self._diag_pub = publisher(DiagnosticArray, '/diagnostics', LATEST_QOS)
+
+        self._subscriptions_by_finger = []
+        for j, finger in enumerate(config.contacts):
+            sub = self.create_subscription(
+                WrenchStamped, finger.wrench_topic, self._wrench_callback(j),
+                qos_profile_sensor_data,
+                qos_overriding_options=QoSOverridingOptions.with_default_policies())
+            self._subscriptions_by_finger.append(sub)
+        self.topics = tuple(sub.topic_name for sub in self._subscriptions_by_finger)
+
+        self._tare_srv = self.create_service(Trigger, '~/tare', self._on_tare)
+        self._diag_timer = self.create_timer(config.diagnostic_period, self._on_diagnostics_timer)
+        self._watchdog_timer = self.create_timer(self._watchdog_period(config),
+                                                 self._on_watchdog)
+        self._publish_alert(source='startup')
+        self.get_logger().info(
+            f'monitoring {len(self._names)} fingers '
+            + ', '.join(f'{n} <- {t}' for n, t in zip(self._names, self.topics))
+            + f'; index {config.index}, threshold {config.stability_threshold:g}, '
+            f'grasp_frame {config.grasp_frame}')
+
+    @staticmethod
+    def _watchdog_period(config: GraspConfig) -> float:
+        return max(config.stale_timeout / 4.0, 0.001)
+
+    def _wrench_callback(self, j: int):
+        def callback(msg: WrenchStamped) -> None:
+            self._on_wrench(j, msg)
+        return callback
+
+    # ------------------------------------------------------------------ input
+    def _on_wrench(self, j: int, msg: WrenchStamped) -> None:
+        self._rate.counts[j] += 1
+        if self._watchdog:
+            self._watchdog = False
+            self._wd_counts = None
+            self.get_logger().info(f'{self._names[j]}: data resumed')
+            self._update_alerts('watchdog')
+        try:
+            stamp_ns, frame_id, wrench = wrench_from_msg(msg)
+            states = self.monitor.on_wrench(j, stamp_ns, frame_id, wrench)
+        except Exception as err:  # the node never dies of its input
+            self.internal_errors += 1
+            self.get_logger().error(f'{self._names[j]}: message dropped: {err!r}',
+                                    throttle_duration_sec=WARN_THROTTLE_S)
+            return
+        for state in states:
+            self._publish_state(state)
+        total = sum(self.monitor.rejected.values())
+        if total != self._rejected_total:
+            self._rejected_total = total
+            self._warn_rejected()
+        if self._tare_pending and not self.monitor.taring:
+            self._tare_pending = False
+            biases = '; '.join(f'{n}: [' + ', '.join(f'{v:.6g}' for v in g.bias) + ']'
+                               for n, g in zip(self._names, self.monitor.gates))
+            self.get_logger().info(f'tare done: bias {biases}')
+
+    def _warn_rejected(self) -> None:
+        new = []
+        for name, counts in zip(self._names, self.monitor.finger_rejected):
+            for reason, count in counts.items():
+                if reason in QUIET_REASONS:
+                    continue
+                key = (name, reason)
+                if count > self._warned[key]:
+                    self._warned[key] = count
+                    new.append(key)
+        if not new:
+            return
+        totals = ', '.join(
+            f'{name} {reason}: {count}' for (name, reason), count in sorted(self._warned.items())
+            if count)
+        self.get_logger().warning(f'rejected input messages (totals): {totals}',
+                                  throttle_duration_sec=WARN_THROTTLE_S)
+
+    # ------------------------------------------------------------------ output
+    def _publish_state(self, state: GraspState) -> None:
+        self._index_pub.publish(index_message(state))
+        self._stiffness_pub.publish(stiffness_message(state))
+        self._points_pub.publish(contact_points_message(state, self._frame))
+        stamp = state.stamp_ns
+        if self._next_marker_ns is None or stamp >= self._next_marker_ns:
+            self._next_marker_ns = stamp + self._marker_period_ns
+            self._markers_pub.publish(markers_message(state, self._frame))
+        if state.alerts_changed:
+            self._update_alerts('sample', state)
+
+    def _effective_alerts(self) -> tuple[AlertKey, ...]:
+        last = self.monitor.last_state
+        core = last.alerts if last is not None else ()
+        if not self._watchdog:
+            return core
+        return merge_alerts(core, [('stale', n) for n in self._names], self._names)
+
+    def _update_alerts(self, source: str, state: GraspState | None = None) -> None:
+        alerts = self._effective_alerts()
+        if alerts == self._alerts:
+            return
+        self._alerts = alerts
+        self._publish_alert(source, state)
+        self._publish_diagnostics()
+
+    def _publish_alert(self, source: str, state: GraspState | None = None) -> None:
+        alerts = self._alerts
+        message = alert_message(alerts)
+        level = alert_level(alerts)
+        values: list[tuple[str, object]] = [('alerts', message), ('level', Level(level).name),
+                                            ('source', source)]
+        if state is not None:
+            values += [('stamp_ns', state.stamp_ns), ('index', state.index)]
+        self._alert_pub.publish(
+            diagnostic_status(self._status_name, self._frame, level, message, values))
+
+    def _publish_diagnostics(self) -> None:
+        msg = diagnostic_array(
+            self.get_clock().now().to_msg(), self.get_name(), self.config, self.monitor,
+            self.monitor.last_state, self._alerts, self._rate.rates, self._rate.counts,
+            self.topics, self._watchdog)
+        self._diag_pub.publish(msg)
+
+    # ------------------------------------------------------------------ timers and service
+    def _on_diagnostics_timer(self) -> None:
+        self._rate.update(self.get_clock().now().nanoseconds)
+        self._publish_diagnostics()
+
+    def _on_watchdog(self) -> None:
+        now = self.get_clock().now().nanoseconds
+        counts = self._rate.counts
+        if self._wd_counts != counts or now < self._wd_last_ns:
+            self._wd_counts = list(counts)
+            self._wd_last_ns = now
+            return
+        if not self._watchdog and now - self._wd_last_ns >= _period_ns(self.config.stale_timeout):
+            self._watchdog = True
+            self.get_logger().warning(
+                f'no wrench from any finger for {self.config.stale_timeout:g} s: stale')
+            self._update_alerts('watchdog')
+
+    def _on_tare(self, request: Trigger.Request, response: Trigger.Response
+                 ) -> Trigger.Response:
+        n = self.config.tare_samples
+        self.monitor.tare(n)
+        self._tare_pending = True
+        response.success = True
+        response.message = (f'tare started: averaging the next {n} messages of each finger '
+                            'as its bias (keep the fingers free of contact)')
+        self.get_logger().info(response.message)
+        return response
+
+    # ------------------------------------------------------------------ parameters
+    def _apply_config(self, config: GraspConfig) -> None:
+        """Apply a validated run-time configuration (called by the post-set callback)."""
+        old = self.config
+        self.monitor.reconfigure(config)
+        self.config = config
+        self._marker_period_ns = _period_ns(1.0 / config.marker_rate)
+        if config.diagnostic_period != old.diagnostic_period:
+            self._diag_timer.timer_period_ns = _period_ns(config.diagnostic_period)
+        if config.stale_timeout != old.stale_timeout:
+            self._watchdog_timer.timer_period_ns = _period_ns(self._watchdog_period(config))
+        self.get_logger().info('parameters updated')
+
+
+def main(args: Sequence[str] | None = None) -> int:
+    """
+    Run the node (console script ``grasp_monitor``, ``grasp-stiffness monitor``).
+
+    Returns 0 after a clean shutdown (SIGINT or SIGTERM), 2 for invalid parameters or
+    arguments (one line on stderr naming the parameter and the problem).
+    """
+    prepared = prepare_ros_args(args)
+    if prepared.errors:
+        prepared.cleanup()
+        print(f'[FATAL] [{NODE_NAME}]: invalid parameter file {prepared.errors[0]}',
+              file=sys.stderr)
+        return 2
+    try:
+        rclpy.init(args=prepared.args)
+    except Exception as err:  # rcl: unreadable params file, bad --ros-args
+        text = ' '.join(str(err).split())
+        print(f'[FATAL] [{NODE_NAME}]: invalid arguments: {text}', file=sys.stderr)
+        return 2
+    finally:
+        prepared.cleanup()
+    node = None
+    status = 0
+    try:
+        node = GraspMonitorNode()
+        rclpy.spin(node)
+    except GraspConfigError as err:
+        rclpy.logging.get_logger(NODE_NAME).fatal(f'invalid parameter {err}')
+        status = 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass  # SIGINT / SIGTERM (also during start-up): a clean exit
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return status
+
+
+if __name__ == '__main__':
+    sys.exit(main())

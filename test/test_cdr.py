@@ -1,0 +1,141 @@
+"""Tests of the vectorised WrenchStamped CDR decoder against rosbags' (de)serializer."""
+from __future__ import annotations
+
+import struct
+
+import numpy as np
+import pytest
+
+from grasp_stiffness_ros.bag.cdr import (WRENCH_STAMPED, decode_wrench_stamped,
+                                         decode_wrench_stamped_messages)
+
+rosbags_typesys = pytest.importorskip('rosbags.typesys')
+TS = rosbags_typesys.get_typestore(rosbags_typesys.Stores.ROS2_JAZZY)
+T = TS.types
+
+
+def make(sec, nsec, frame, values):
+    """A rosbags WrenchStamped."""
+    vec = T['geometry_msgs/msg/Vector3']
+    return T[WRENCH_STAMPED](
+        T['std_msgs/msg/Header'](T['builtin_interfaces/msg/Time'](sec, nsec), frame),
+        T['geometry_msgs/msg/Wrench'](vec(*values[:3]), vec(*values[3:])))
+
+
+def serialize(msg, little=True):
+    return bytes(TS.serialize_cdr(msg, WRENCH_STAMPED, little_endian=little))
+
+
+def expected(msg):
+    w = msg.wrench
+    return (msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec,
+            msg.header.frame_id,
+            [w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z])
+
+
+def check(batch, msgs):
+    assert batch.ok.all()
+    for i, msg in enumerate(msgs):
+        stamp, frame, values = expected(msg)
+        assert batch.stamp_ns[i] == stamp
+        assert batch.frame_ids[batch.frame_index[i]] == frame
+        assert batch.wrench[i].tolist() == values
+
+
+@pytest.mark.parametrize('little', [True, False])
+@pytest.mark.parametrize('length', [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 50])
+def test_every_frame_length_and_endianness(length, little):
+    frame = ''.join(chr(ord('a') + i % 26) for i in range(length))
+    msgs = [make(1_700_000_000 + i, 999_999_999 - i, frame, [i, -2.5, 3e-9, 1e300, -0.0, 7])
+            for i in range(5)]
+    raws = [serialize(m, little) for m in msgs]
+    assert raws[0][1] == (1 if little else 0)
+    check(decode_wrench_stamped_messages(raws), msgs)
+
+
+def test_big_endian_by_hand():
+    """A CDR_BE payload written byte by byte from the spec, not by any serializer."""
+    frame = b'abc\x00'
+    body = struct.pack('>iI', -3, 123) + struct.pack('>I', len(frame)) + frame
+    body += b'\x00' * ((-len(body)) % 8) + struct.pack('>6d', 1, 2, 3, 4, 5, 6)
+    raw = b'\x00\x00\x00\x00' + body
+    batch = decode_wrench_stamped_messages([raw])
+    assert batch.ok.all()
+    assert batch.stamp_ns[0] == -3 * 10**9 + 123
+    assert batch.frame_ids[batch.frame_index[0]] == 'abc'
+    assert batch.wrench[0].tolist() == [1, 2, 3, 4, 5, 6]
+    msg = TS.deserialize_cdr(raw, WRENCH_STAMPED)
+    assert msg.header.frame_id == 'abc' and msg.wrench.torque.z == 6
+
+
+def test_mixed_lengths_endianness_and_frames_keep_input_order():
+    rng = np.random.default_rng(7)
+    msgs, raws = [], []
+    for i in range(600):
+        length = int(rng.choice([0, 1, 3, 7, 8, 50]))
+        frame = ''.join(rng.choice(list('xyz_09'), length)) if length else ''
+        msg = make(int(rng.integers(-2**31, 2**31)), int(rng.integers(0, 10**9)), frame,
+                   rng.normal(size=6).tolist())
+        msgs.append(msg)
+        raws.append(serialize(msg, bool(rng.integers(0, 2))))
+    check(decode_wrench_stamped_messages(raws), msgs)
+
+
+def test_many_distinct_frames_uses_the_sorting_path():
+    msgs = [make(i, 0, f'frame_{i % 40:02d}', [i, 0, 0, 0, 0, 0]) for i in range(200)]
+    batch = decode_wrench_stamped_messages([serialize(m) for m in msgs])
+    check(batch, msgs)
+    assert len(batch.frame_ids) == 40
+
+
+def test_uniform_stride_view_and_gather_agree():
+    """Evenly spaced payloads go through a strided view, others through a gather."""
+    msgs = [make(i, i, 'f1_ft_link', [i, 1, 2, 3, 4, 5]) for i in range(50)]
+    raws = [serialize(m) for m in msgs]
+    blob = b''.join(raws)
+    size = len(raws[0])
+    even = decode_wrench_stamped(blob, np.arange(50) * size, np.full(50, size))
+    check(even, msgs)
+    order = np.random.default_rng(3).permutation(50)
+    shuffled = decode_wrench_stamped(blob, order * size, np.full(50, size))
+    check(shuffled, [msgs[i] for i in order])
+
+
+def test_rejects_what_rosbags_rejects():
+    good = serialize(make(1, 2, 'abc', [1, 2, 3, 4, 5, 6]))
+    no_nul = good[:19] + b'x' + good[20:]             # terminator of 'abc\0' overwritten
+    assert good[19] == 0
+    zero_len = good[:12] + b'\x00\x00\x00\x00' + good[16:]
+    xcdr2 = good[:1] + b'\x07' + good[2:]             # CDR2_LE: other alignment rules
+    short = good[:-1]
+    long = good + b'\x00' * 4                          # more than 3 trailing bytes
+    padded = good + b'\x00' * 3                        # up to 3 are accepted, like rosbags
+    batch = decode_wrench_stamped_messages([good, no_nul, zero_len, xcdr2, short, long, padded,
+                                            b'\x00\x01'])
+    assert batch.ok.tolist() == [True, False, False, False, False, False, True, False]
+    assert batch.frame_index[~batch.ok].tolist() == [-1] * 6
+    for raw, accepted in zip([no_nul, zero_len, xcdr2, short, long, padded],
+                             [False, False, False, False, False, True]):
+        try:
+            TS.deserialize_cdr(raw, WRENCH_STAMPED)
+            rosbags_accepts = True
+        except Exception:  # noqa: BLE001
+            rosbags_accepts = False
+        assert rosbags_accepts == accepted
+
+
+def test_non_utf8_frame_is_left_to_the_fallback():
+    good = serialize(make(1, 2, 'abc', [0] * 6))
+    bad = good[:16] + b'\xff' + good[17:]
+    batch = decode_wrench_stamped_messages([good, bad])
+    assert batch.ok.tolist() == [True, False]
+
+
+def test_payload_outside_buffer_raises():
+    with pytest.raises(ValueError, match='past the end'):
+        decode_wrench_stamped(b'\x00' * 10, [0], [80])
+
+
+def test_empty_input():
+    batch = decode_wrench_stamped(b'', np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
+    assert batch.stamp_ns.shape == (0,) and batch.wrench.shape == (0, 6)

@@ -1,0 +1,158 @@
+"""Tests of results.mcap writing: read back with rosbags, mcap_ros2 and our own reader."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from grasp_stiffness_ros.bag.errors import BagError
+from grasp_stiffness_ros.bag.reader import BagSource
+from grasp_stiffness_ros.bag.results import (RESULT_TOPICS, ResultsWriter, float64_cdr,
+                                             float64_multiarray_cdr, pose_array_cdr,
+                                             stiffness_cdr)
+
+rosbags_typesys = pytest.importorskip('rosbags.typesys')
+pytest.importorskip('mcap_ros2')
+TS = rosbags_typesys.get_typestore(rosbags_typesys.Stores.ROS2_JAZZY)
+T = TS.types
+T0 = 1_700_000_000_000_000_000
+
+
+def ser(msg):
+    return bytes(TS.serialize_cdr(msg, msg.__msgtype__))
+
+
+def pose_array(stamp_ns, frame, pos, quat):
+    sec, nsec = divmod(stamp_ns, 1_000_000_000)
+    point, quaternion = T['geometry_msgs/msg/Point'], T['geometry_msgs/msg/Quaternion']
+    return T['geometry_msgs/msg/PoseArray'](
+        header=T['std_msgs/msg/Header'](T['builtin_interfaces/msg/Time'](sec, nsec), frame),
+        poses=[T['geometry_msgs/msg/Pose'](point(*p), quaternion(*q)) for p, q in zip(pos, quat)])
+
+
+def multiarray(data, dims, offset=0):
+    dim = T['std_msgs/msg/MultiArrayDimension']
+    return T['std_msgs/msg/Float64MultiArray'](
+        layout=T['std_msgs/msg/MultiArrayLayout'](dim=[dim(*d) for d in dims],
+                                                  data_offset=offset),
+        data=np.asarray(data, dtype=np.float64))
+
+
+def test_template_serializers_are_byte_identical_to_rosbags():
+    rng = np.random.default_rng(2)
+    for value in (0.0, -1.5, 1e300, float('inf')):
+        assert float64_cdr(value) == ser(T['std_msgs/msg/Float64'](data=value))
+    stiffness = rng.normal(size=(6, 6))
+    assert stiffness_cdr(stiffness) == ser(
+        multiarray(stiffness.reshape(-1), [('row', 6, 36), ('col', 6, 6)]))
+    for label in ('', 'a', 'abc', 'abcdefgh'):
+        for n in (0, 1, 5):
+            assert float64_multiarray_cdr(np.arange(n, dtype=float), [(label, n, n)], 2) == \
+                ser(multiarray(np.arange(n, dtype=float), [(label, n, n)], 2))
+    for frame in ('', 'o', 'object', 'grasp_frame'):
+        for count in (0, 1, 3):
+            pos, quat = rng.normal(size=(count, 3)), rng.normal(size=(count, 4))
+            stamp = T0 + int(rng.integers(0, 10**9))
+            assert pose_array_cdr(stamp, frame, pos, quat) == ser(
+                pose_array(stamp, frame, pos, quat))
+
+
+def write_sample_file(path, samples=300):
+    status = T['diagnostic_msgs/msg/DiagnosticStatus']
+    keyvalue = T['diagnostic_msgs/msg/KeyValue']
+    pos = np.array([[0, 0.05, 0], [0.04, -0.02, 0], [-0.04, -0.02, 0]])
+    quat = np.tile([0.0, 0.0, 0.0, 1.0], (3, 1))
+    with ResultsWriter(path, chunk_size=8192) as out:
+        out.add_result_topics()
+        for i in range(samples):
+            stamp = T0 + i * 1_000_000
+            out.write_float64('/grasp_monitor/stability_index', stamp, 1000.0 + i)
+            out.write('/grasp_monitor/stiffness', stamp, stiffness_cdr(np.eye(6) * i))
+            out.write('/grasp_monitor/contact_points', stamp,
+                      pose_array_cdr(stamp, 'object', pos, quat))
+            if i % 100 == 0:      # a message object, serialized by the writer
+                out.write('/grasp_monitor/alert', stamp, status(
+                    level=1, name='grasp', message=f'unstable {i}', hardware_id='',
+                    values=[keyvalue(key='alerts', value='unstable')]))
+        assert out.message_count == samples * 3 + (samples + 99) // 100
+    return path
+
+
+def test_read_back_with_rosbags_anyreader(tmp_path):
+    from pathlib import Path
+
+    from rosbags.highlevel import AnyReader
+    path = write_sample_file(tmp_path / 'results.mcap')
+    with AnyReader([Path(path)], default_typestore=TS) as reader:
+        topics = {name: (info.msgtype, info.msgcount) for name, info in reader.topics.items()}
+        assert topics == {
+            '/grasp_monitor/stability_index': ('std_msgs/msg/Float64', 300),
+            '/grasp_monitor/stiffness': ('std_msgs/msg/Float64MultiArray', 300),
+            '/grasp_monitor/contact_points': ('geometry_msgs/msg/PoseArray', 300),
+            '/grasp_monitor/alert': ('diagnostic_msgs/msg/DiagnosticStatus', 3)}
+        assert reader.start_time == T0 and reader.end_time == T0 + 299 * 1_000_000 + 1
+        index = []
+        for conn, log_ns, raw in reader.messages():
+            msg = reader.deserialize(raw, conn.msgtype)
+            if conn.topic.endswith('stability_index'):
+                index.append((log_ns, msg.data))
+            elif conn.topic.endswith('stiffness') and log_ns == T0 + 7 * 1_000_000:
+                assert msg.data.reshape(6, 6).tolist() == (np.eye(6) * 7).tolist()
+                assert [d.label for d in msg.layout.dim] == ['row', 'col']
+            elif conn.topic.endswith('contact_points') and log_ns == T0:
+                assert msg.header.frame_id == 'object' and len(msg.poses) == 3
+                assert msg.poses[1].position.x == 0.04
+            elif conn.topic.endswith('alert'):
+                assert msg.values[0].key == 'alerts'
+        assert index == [(T0 + i * 1_000_000, 1000.0 + i) for i in range(300)]
+        qos = {c.topic: c.ext.offered_qos_profiles[0] for c in reader.connections}
+        assert qos['/grasp_monitor/alert'].durability.name == 'TRANSIENT_LOCAL'
+        assert qos['/grasp_monitor/stiffness'].reliability.name == 'RELIABLE'
+
+
+def test_read_back_with_mcap_ros2_decoder_and_crc_check(tmp_path):
+    from mcap.reader import make_reader
+    from mcap.stream_reader import StreamReader
+    from mcap_ros2.decoder import DecoderFactory
+    path = write_sample_file(tmp_path / 'results.mcap')
+    with open(path, 'rb') as fobj:
+        reader = make_reader(fobj, decoder_factories=[DecoderFactory()])
+        summary = reader.get_summary()
+        assert reader.get_header().profile == 'ros2'
+        assert summary.statistics.message_count == 903
+        assert all(c.compression == 'zstd' for c in summary.chunk_indexes)
+        assert len(summary.chunk_indexes) > 1
+        schemas = {s.name: s for s in summary.schemas.values()}
+        assert schemas['std_msgs/msg/Float64MultiArray'].encoding == 'ros2msg'
+        assert b'MSG: std_msgs/MultiArrayDimension' in schemas[
+            'std_msgs/msg/Float64MultiArray'].data
+        alerts = [(m.log_time, d.message) for _, c, m, d in reader.iter_decoded_messages(
+            topics=['/grasp_monitor/alert'])]
+        assert alerts == [(T0 + i * 1_000_000, f'unstable {i}') for i in (0, 100, 200)]
+        values = [d.data for _, _, _, d in reader.iter_decoded_messages(
+            topics=['/grasp_monitor/stability_index'], log_time_order=True)]
+        assert values == [1000.0 + i for i in range(300)]
+    with open(path, 'rb') as fobj:
+        records = list(StreamReader(fobj, validate_crcs=True).records)
+    assert type(records[-1]).__name__ == 'Footer'
+
+
+def test_our_reader_opens_it_too(tmp_path):
+    path = write_sample_file(tmp_path / 'results.mcap', samples=50)
+    with BagSource(path) as source:
+        assert source.topics == RESULT_TOPICS
+        raw = [r for r in source.iter_raw(['/grasp_monitor/stability_index'])]
+        assert [source.deserialize(r[2], 'std_msgs/msg/Float64').data for r in raw] == [
+            1000.0 + i for i in range(50)]
+
+
+def test_errors_name_file_and_topic(tmp_path):
+    with ResultsWriter(tmp_path / 'r.mcap') as out:
+        with pytest.raises(BagError, match='/nope.*add_topic'):
+            out.write('/nope', 0, float64_cdr(1.0))
+        with pytest.raises(BagError, match='unknown message type'):
+            out.add_topic('/x', 'no_msgs/msg/Nothing')
+        out.add_topic('/a', 'std_msgs/msg/Float64')
+        with pytest.raises(BagError, match='already added'):
+            out.add_topic('/a', 'std_msgs/msg/String')
+    with pytest.raises(BagError, match='cannot write'):
+        ResultsWriter(tmp_path / 'missing_dir' / 'r.mcap')
