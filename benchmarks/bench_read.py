@@ -14,12 +14,12 @@ Run: ``.venv/bin/python benchmarks/bench_read.py [--minutes 10] [--runs 3] [--ke
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 import shutil
 import statistics
 import sys
 import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 

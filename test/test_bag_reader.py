@@ -8,12 +8,11 @@ from __future__ import annotations
 
 import struct
 
-import numpy as np
-import pytest
-
 from grasp_stiffness_ros.bag import reader as reader_module
 from grasp_stiffness_ros.bag.errors import BagError, BagTopicError, BagTruncatedError
 from grasp_stiffness_ros.bag.reader import BagSource, read_wrenches
+import numpy as np
+import pytest
 
 rosbags_typesys = pytest.importorskip('rosbags.typesys')
 rosbag2 = pytest.importorskip('rosbags.rosbag2')
@@ -36,7 +35,7 @@ def wrench_msg(stamp_ns, frame, values):
 
 
 def big_endian_raw(stamp_ns, frame, values):
-    """A CDR_BE WrenchStamped built by hand from the CDR rules (not by a serializer)."""
+    """Build a CDR_BE WrenchStamped by hand from the CDR rules (not by a serializer)."""
     sec, nsec = divmod(stamp_ns, 1_000_000_000)
     text = frame.encode() + b'\x00'
     body = struct.pack('>iII', sec, nsec, len(text)) + text
@@ -46,7 +45,7 @@ def big_endian_raw(stamp_ns, frame, values):
 
 def make_messages(count=1500, seed=0, ties=True, shuffle_block=False):
     """
-    A list of (topic, log_ns, raw, (stamp_ns, frame, values)) in writing order.
+    Make a list of (topic, log_ns, raw, (stamp_ns, frame, values)) in writing order.
 
     Frame ids of length 0, 1, 3, 7, 8 and 50, both endiannesses, equal log times across topics
     (ties) and, optionally, blocks written out of log-time order.
@@ -85,7 +84,7 @@ def write_rosbags(path, messages, storage='mcap', zstd=False, extra=()):
 
 
 def write_mcap(path, messages, compression='zstd', index=True, crc=True, chunk_size=1 << 20):
-    """A bare .mcap written by the mcap library (schema = full msgdef), raw CDR payloads."""
+    """Write a bare .mcap with the mcap library (schema = full msgdef), raw CDR payloads."""
     from mcap.writer import CompressionType, IndexType, Writer
     kinds = {'zstd': CompressionType.ZSTD, 'lz4': CompressionType.LZ4,
              '': CompressionType.NONE}
@@ -104,7 +103,7 @@ def write_mcap(path, messages, compression='zstd', index=True, crc=True, chunk_s
 
 
 def write_mcap_ros2(path, messages):
-    """A bare .mcap written by mcap_ros2 (its own CDR encoder), little-endian messages."""
+    """Write a bare .mcap with mcap_ros2 (its own CDR encoder), little-endian messages."""
     from mcap_ros2.writer import Writer
     msgdef, _ = TS.generate_msgdef(WS, ros_version=2)
     with open(path, 'wb') as fobj:
@@ -322,7 +321,7 @@ def test_not_a_bag(tmp_path):
 
 
 def _check_partial(err, full):
-    """The partial records are a non-empty, proper prefix of the full read, per topic."""
+    """Check that the partial records are a non-empty proper prefix of the full read."""
     partial = err.partial
     assert 0 < len(partial) < len(full)
     for topic in TOPICS:
@@ -415,7 +414,7 @@ def test_undecodable_message_in_a_crc_checked_chunk_keeps_what_precedes(tmp_path
 
 
 def test_undecodable_message_in_a_chunk_without_crc_drops_the_chunk(tmp_path):
-    """rosbags writes no chunk CRC: what still decodes there may be damaged too."""
+    """Drop the whole chunk: rosbags writes no CRC, so what decodes there may be damaged."""
     bad_at = 40
     bag = write_rosbags(tmp_path / 'bag', _with_bad_message(bad_at))
     with pytest.raises(BagTruncatedError) as info:

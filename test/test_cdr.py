@@ -3,11 +3,10 @@ from __future__ import annotations
 
 import struct
 
+from grasp_stiffness_ros.bag.cdr import (decode_wrench_stamped, decode_wrench_stamped_messages,
+                                         WRENCH_STAMPED)
 import numpy as np
 import pytest
-
-from grasp_stiffness_ros.bag.cdr import (WRENCH_STAMPED, decode_wrench_stamped,
-                                         decode_wrench_stamped_messages)
 
 rosbags_typesys = pytest.importorskip('rosbags.typesys')
 TS = rosbags_typesys.get_typestore(rosbags_typesys.Stores.ROS2_JAZZY)
@@ -15,7 +14,7 @@ T = TS.types
 
 
 def make(sec, nsec, frame, values):
-    """A rosbags WrenchStamped."""
+    """Make a rosbags WrenchStamped."""
     vec = T['geometry_msgs/msg/Vector3']
     return T[WRENCH_STAMPED](
         T['std_msgs/msg/Header'](T['builtin_interfaces/msg/Time'](sec, nsec), frame),

@@ -267,9 +267,10 @@ def test_stale_finger_and_watchdog():
         assert alert.message == 'stale: f1, f2, f3'
         assert level_of(alert) == Level.STALE
         assert waited < h.config.stale_timeout + 5.0  # generous: shared CI cores
+        assert h.spin_until(
+            lambda: diag_values(h.last_diagnostics().status[0])['watchdog_stale'] == 'true')
         msg = h.last_diagnostics()
         assert level_of(msg.status[0]) == Level.STALE
-        assert diag_values(msg.status[0])['watchdog_stale'] == 'true'
         assert all(level_of(s) == Level.STALE for s in msg.status[1:])
         # data resumes: the watchdog clears
         n = len(h.alerts)

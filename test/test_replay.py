@@ -7,21 +7,20 @@ file's own (40 + a small random offset), so parallel runs do not cross.
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import random
 import signal
 import subprocess
 import sys
 import threading
 import time
-from pathlib import Path
 
+from grasp_stiffness_ros.bag.replay import main, message_class, replay
 import pytest
 
 rclpy = pytest.importorskip('rclpy')
 rosbags_typesys = pytest.importorskip('rosbags.typesys')
 rosbag2 = pytest.importorskip('rosbags.rosbag2')
-
-from grasp_stiffness_ros.bag.replay import main, message_class, replay  # noqa: E402
 
 DOMAIN = 40 + random.Random(os.getpid()).randrange(0, 20)
 ROOT = Path(__file__).resolve().parents[1]

@@ -184,6 +184,36 @@ def test_equilibrium_forces_known_cases():
     assert 0.0 < eq['friction_use'][2] < 1.0
 
 
+def test_equilibrium_least_friction_use_matches_linprog():
+    linprog = pytest.importorskip('scipy.optimize').linprog
+    theta = case_b.draw_configurations(0)[0]           # one group: symmetric + 30 random
+    eq = case_b.equilibrium_forces(theta)
+    for k, t in enumerate(theta):
+        s, c = np.sin(t), np.cos(t)
+        A_eq = np.zeros((4, 6))
+        A_eq[0, :3], A_eq[0, 3:] = -s, c                # x components of P z_i and Q x_i
+        A_eq[1, :3], A_eq[1, 3:] = c, s                 # z components
+        A_eq[2, 3:] = 1.0
+        A_eq[3, :3] = 1.0
+        b_eq = np.array([0.0, 0.0, 0.0, 15.0])
+
+        def feasible(use):
+            A = np.zeros((6, 6))
+            for i in range(3):
+                A[2 * i, 3 + i], A[2 * i, i] = 1.0, -use * 0.8
+                A[2 * i + 1, 3 + i], A[2 * i + 1, i] = -1.0, -use * 0.8
+            res = linprog(np.zeros(6), A_ub=A, b_ub=np.zeros(6), A_eq=A_eq, b_eq=b_eq,
+                          bounds=[(0.2, None)] * 3 + [(None, None)] * 3, method='highs')
+            return res.status == 0
+
+        if eq['held'][k]:
+            use = eq['friction_use'][k]
+            assert feasible(use * (1.0 + 1e-6) + 1e-9)
+            assert use < 1e-6 or not feasible(use * (1.0 - 1e-4))
+        else:
+            assert not feasible(1.0)
+
+
 def test_fingertips_overlap():
     angles = np.radians([[0.0, 20.0, 180.0], [0.0, 30.0, 180.0], [350.0, 5.0, 180.0]])
     # centres 50 mm from the centre: 20 deg apart -> 17.4 mm < 20 mm; 30 deg -> 25.9 mm

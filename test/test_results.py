@@ -1,14 +1,12 @@
 """Tests of results.mcap writing: read back with rosbags, mcap_ros2 and our own reader."""
 from __future__ import annotations
 
-import numpy as np
-import pytest
-
 from grasp_stiffness_ros.bag.errors import BagError
 from grasp_stiffness_ros.bag.reader import BagSource
-from grasp_stiffness_ros.bag.results import (RESULT_TOPICS, ResultsWriter, float64_cdr,
-                                             float64_multiarray_cdr, pose_array_cdr,
-                                             stiffness_cdr)
+from grasp_stiffness_ros.bag.results import (float64_cdr, float64_multiarray_cdr, pose_array_cdr,
+                                             RESULT_TOPICS, ResultsWriter, stiffness_cdr)
+import numpy as np
+import pytest
 
 rosbags_typesys = pytest.importorskip('rosbags.typesys')
 pytest.importorskip('mcap_ros2')
@@ -140,7 +138,7 @@ def test_our_reader_opens_it_too(tmp_path):
     path = write_sample_file(tmp_path / 'results.mcap', samples=50)
     with BagSource(path) as source:
         assert source.topics == RESULT_TOPICS
-        raw = [r for r in source.iter_raw(['/grasp_monitor/stability_index'])]
+        raw = list(source.iter_raw(['/grasp_monitor/stability_index']))
         assert [source.deserialize(r[2], 'std_msgs/msg/Float64').data for r in raw] == [
             1000.0 + i for i in range(50)]
 

@@ -2,7 +2,7 @@
 Low-level MCAP reading for the fast path: record framing, chunks and message location.
 
 Written against the MCAP specification (https://mcap.dev/spec): a file is the magic
-``\\x89MCAP0\\r\\n``, then records ``opcode:uint8, length:uint64, content``, little-endian.
+``0x89 'MCAP0' CR LF``, then records ``opcode:uint8, length:uint64, content``, little-endian.
 The data section is scanned record by record from the start (a few records per 1 MiB chunk, so
 this is cheap), which needs neither the summary nor the footer, so a truncated file still yields
 every chunk before the cut. Messages inside a chunk are located through the chunk's
@@ -11,11 +11,12 @@ the chunk's records are walked one by one.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 import mmap
+from pathlib import Path
 import struct
 import zlib
-from dataclasses import dataclass, field
-from pathlib import Path
+
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from numpy.typing import NDArray
@@ -72,7 +73,7 @@ class ChunkError(Exception):
 class McapChannel:
     """One MCAP channel with its schema's name (the ROS message type)."""
 
-    id: int
+    channel_id: int
     topic: str
     msgtype: str
     message_encoding: str
@@ -440,7 +441,7 @@ class McapFile:
         return found()
 
     def read_loose(self) -> ChunkMessages:
-        """The message records outside chunks (offsets are file offsets)."""
+        """Return the message records outside chunks (offsets are file offsets)."""
         if not self.loose:
             empty = np.zeros(0, dtype=np.int64)
             return ChunkMessages(b'', empty, empty, empty, empty, empty)

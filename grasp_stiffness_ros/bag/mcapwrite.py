@@ -11,8 +11,8 @@ schemas, channels, Statistics and chunk indexes, plus summary offsets.
 from __future__ import annotations
 
 import struct
-import zlib
 from typing import BinaryIO
+import zlib
 
 import numpy as np
 

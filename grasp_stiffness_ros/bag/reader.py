@@ -14,15 +14,15 @@ Examples
 """
 from __future__ import annotations
 
-import heapq
 from contextlib import suppress
+import heapq
 from pathlib import Path, PurePath
 from typing import Any, Callable, Iterable, Iterator, Sequence
 
 import numpy as np
 import yaml
 
-from .cdr import WRENCH_STAMPED, decode_wrench_stamped
+from .cdr import decode_wrench_stamped, WRENCH_STAMPED
 from .errors import BagError, BagTopicError, BagTruncatedError
 from .mcapfile import ChunkError, ChunkMessages, McapFile
 from .records import TopicWrenches, WrenchCollector, WrenchRecords
@@ -59,7 +59,7 @@ def _jazzy_typestore() -> Any:
 
 class BagSource:
     """
-    A rosbag2 bag opened for reading (a context manager).
+    A rosbag2 bag, opened for reading on construction (a context manager; ``close()`` it).
 
     Parameters
     ----------
@@ -97,6 +97,7 @@ class BagSource:
         self._start: int | None = None
         self._end: int | None = None
         self.typestore: Any = None
+        self._open()
 
     # -- opening ----------------------------------------------------------------------------
     def _resolve(self) -> tuple[str, list[Path], str, Path]:
@@ -128,8 +129,7 @@ class BagSource:
             return 'sqlite3', [path], '', path
         raise BagError(path, f'unrecognised storage file {path.suffix!r} (expected .mcap or .db3)')
 
-    def open(self) -> BagSource:
-        """Open the bag (done by ``with``); returns self."""
+    def _open(self) -> None:
         from rosbags.highlevel import AnyReader
         default = _jazzy_typestore()
         try:
@@ -140,7 +140,7 @@ class BagSource:
                 raise BagError(self.path, f'cannot open ({err})') from err
             self.typestore = default
             self._open_damaged(err)
-            return self
+            return
         self._reader = reader
         self.typestore = reader.typestore
         counts: dict[str, int] = {}
@@ -151,10 +151,9 @@ class BagSource:
         if reader.message_count:
             self._start = int(reader.start_time)
             self._end = int(reader.end_time) - 1
-        return self
 
     def _open_damaged(self, err: Exception) -> None:
-        """rosbags refused the MCAP: take the metadata from the scanner, note the break."""
+        """Take the metadata from the MCAP scanner (rosbags refused the file), note the break."""
         counts: dict[int, int]
         for index, mcap in enumerate(self.mcap_files()):
             counts, start, end, error = mcap.inventory()
@@ -173,7 +172,7 @@ class BagSource:
             self.damaged = BagTruncatedError(self.path, f'rosbags cannot open it ({err})')
 
     def close(self) -> None:
-        """Close the bag (done by ``with``)."""
+        """Close the bag (``with`` does it); closing twice is harmless."""
         if self._reader is not None:
             with suppress(Exception):
                 self._reader.close()
@@ -183,7 +182,7 @@ class BagSource:
         self._mcaps = None
 
     def __enter__(self) -> BagSource:
-        return self.open()
+        return self
 
     def __exit__(self, *exc: object) -> None:
         self.close()
@@ -210,7 +209,7 @@ class BagSource:
         return self._end
 
     def message_count(self, topic: str) -> int:
-        """Number of messages on ``topic`` (BagTopicError if the bag has no such topic)."""
+        """Return the number of messages on ``topic`` (BagTopicError if there is none)."""
         self.check_topics([topic])
         return self._counts.get(topic, 0)
 
@@ -232,7 +231,7 @@ class BagSource:
                                                f'{msgtype}', topic=topic, available=self._topics)
 
     def mcap_files(self) -> list[McapFile]:
-        """The MCAP storage files, scanned (opened on first use)."""
+        """Return the MCAP storage files, scanned (opened on first use)."""
         if self.storage != 'mcap':
             raise BagError(self.path, 'not an MCAP bag')
         if self._mcaps is None:

@@ -49,7 +49,7 @@ class TopicWrenches:
         return int(self.stamp_ns.shape[0])
 
     def frame_id(self, i: int) -> str:
-        """The ``header.frame_id`` of message ``i``."""
+        """Return the ``header.frame_id`` of message ``i``."""
         return self.frame_ids[int(self.frame_index[i])]
 
     def frame_id_list(self) -> list[str]:
@@ -140,7 +140,7 @@ class WrenchCollector:
         return int(self._counts[self.topic_index[topic]])
 
     def mark(self) -> tuple[int, list[int], NDArray[np.int64], int]:
-        """A point to :meth:`rollback` to."""
+        """Return a point to :meth:`rollback` to."""
         return (len(self._order), [len(p) for p in self._pieces], self._counts.copy(),
                 self.fallback_decoded)
 

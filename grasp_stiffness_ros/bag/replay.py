@@ -17,11 +17,11 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+from pathlib import Path
 import signal
 import sys
 import threading
 import time
-from pathlib import Path
 from typing import Any, Sequence
 
 from .errors import BagError, BagTopicError, BagTruncatedError
@@ -34,7 +34,7 @@ _LOG = logging.getLogger(__name__)
 
 def message_class(msgtype: str) -> Any:
     """
-    The rclpy message class of ``pkg/msg/Type``.
+    Return the rclpy message class of ``pkg/msg/Type``.
 
     Raises
     ------

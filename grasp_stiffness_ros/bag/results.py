@@ -13,8 +13,8 @@ already-serialized CDR bytes. The hot topics have template serializers (:func:`f
 """
 from __future__ import annotations
 
-import struct
 from pathlib import Path
+import struct
 from typing import Any, Sequence
 
 import numpy as np
@@ -63,7 +63,7 @@ class _Cdr:
         self.align(8)
         self.body.extend(np.ascontiguousarray(values, dtype='<f8').tobytes())
 
-    def bytes(self) -> bytes:
+    def tobytes(self) -> bytes:
         return _CDR_LE + bytes(self.body)
 
 
@@ -84,7 +84,7 @@ def _multiarray_prefix(dims: Sequence[tuple[str, int, int]], data_offset: int,
     cdr.u32(count)
     if count:
         cdr.align(8)
-    return cdr.bytes()
+    return cdr.tobytes()
 
 
 _PREFIX_CACHE: dict[tuple[tuple[tuple[str, int, int], ...], int, int], bytes] = {}

@@ -41,7 +41,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import (
-    DurabilityPolicy, HistoryPolicy, qos_profile_sensor_data, QoSProfile, ReliabilityPolicy)
+    DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from std_msgs.msg import Float64, Float64MultiArray
 from std_srvs.srv import Trigger
@@ -60,21 +60,40 @@ from ..core.errors import GraspConfigError
 from ..core.monitor import MonitorCore
 from ..core.pipeline import GraspState
 
-__all__ = ['GraspMonitorNode', 'main', 'NODE_NAME', 'DATA_QOS', 'ALERT_QOS', 'LATEST_QOS']
+__all__ = ['GraspMonitorNode', 'main', 'NODE_NAME', 'input_qos', 'data_qos', 'latest_qos',
+           'alert_qos']
 
 NODE_NAME = 'grasp_monitor'
-#: ``~/stability_index``, ``~/stiffness``, ``~/contact_points``.
-DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
-                      reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.VOLATILE)
-#: ``~/markers`` and ``/diagnostics`` (what diagnostic_updater uses).
-LATEST_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                        reliability=ReliabilityPolicy.RELIABLE,
-                        durability=DurabilityPolicy.VOLATILE)
-#: ``~/alert``: latched, as the SCHUNK driver's ``~/state``.
-ALERT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                       reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def _profile(depth: int, reliability: ReliabilityPolicy,
+             durability: DurabilityPolicy = DurabilityPolicy.VOLATILE) -> QoSProfile:
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth, reliability=reliability,
+                      durability=durability)
+
+
+# Factories, not shared objects: rclpy applies QoS overrides by mutating the profile it is
+# given, so a module-level profile (rclpy's own qos_profile_sensor_data included) would carry
+# one node's overrides into the next node created in the same process.
+def input_qos() -> QoSProfile:
+    """Each wrench input: ``qos_profile_sensor_data`` (KEEP_LAST 5, best effort; REP 2003)."""
+    return _profile(5, ReliabilityPolicy.BEST_EFFORT)
+
+
+def data_qos() -> QoSProfile:
+    """``~/stability_index``, ``~/stiffness``, ``~/contact_points``: reliable, depth 10."""
+    return _profile(10, ReliabilityPolicy.RELIABLE)
+
+
+def latest_qos() -> QoSProfile:
+    """``~/markers`` and ``/diagnostics`` (as diagnostic_updater): reliable, depth 1."""
+    return _profile(1, ReliabilityPolicy.RELIABLE)
+
+
+def alert_qos() -> QoSProfile:
+    """``~/alert``: reliable, transient local, depth 1 (latched, like SCHUNK's ``~/state``)."""
+    return _profile(1, ReliabilityPolicy.RELIABLE, DurabilityPolicy.TRANSIENT_LOCAL)
+
 #: Seconds between two warnings about rejected input.
 WARN_THROTTLE_S = 5.0
 #: Rejection reasons that are normal operation, not worth a warning.
@@ -137,18 +156,17 @@ class GraspMonitorNode(Node):
                 msg_type, topic, qos,
                 qos_overriding_options=QoSOverridingOptions.with_default_policies())
 
-        self._index_pub = publisher(Float64, '~/stability_index', DATA_QOS)
-        self._stiffness_pub = publisher(Float64MultiArray, '~/stiffness', DATA_QOS)
-        self._points_pub = publisher(PoseArray, '~/contact_points', DATA_QOS)
-        self._markers_pub = publisher(MarkerArray, '~/markers', LATEST_QOS)
-        self._alert_pub = publisher(DiagnosticStatus, '~/alert', ALERT_QOS)
-        self._diag_pub = publisher(DiagnosticArray, '/diagnostics', LATEST_QOS)
+        self._index_pub = publisher(Float64, '~/stability_index', data_qos())
+        self._stiffness_pub = publisher(Float64MultiArray, '~/stiffness', data_qos())
+        self._points_pub = publisher(PoseArray, '~/contact_points', data_qos())
+        self._markers_pub = publisher(MarkerArray, '~/markers', latest_qos())
+        self._alert_pub = publisher(DiagnosticStatus, '~/alert', alert_qos())
+        self._diag_pub = publisher(DiagnosticArray, '/diagnostics', latest_qos())
 
         self._subscriptions_by_finger = []
         for j, finger in enumerate(config.contacts):
             sub = self.create_subscription(
-                WrenchStamped, finger.wrench_topic, self._wrench_callback(j),
-                qos_profile_sensor_data,
+                WrenchStamped, finger.wrench_topic, self._wrench_callback(j), input_qos(),
                 qos_overriding_options=QoSOverridingOptions.with_default_policies())
             self._subscriptions_by_finger.append(sub)
         self.topics = tuple(sub.topic_name for sub in self._subscriptions_by_finger)
