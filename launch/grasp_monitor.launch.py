@@ -1,7 +1,7 @@
-"""
+r"""
 Launch ``grasp_monitor`` with a parameter file and per-finger topic remappings (full ROS installs).
 
-Arguments:
+The launch arguments:
 
 * ``params_file``: the node's parameters (default: this package's
   ``share/grasp_stiffness_ros/config/three_finger_paper.yaml``).
@@ -14,11 +14,13 @@ Arguments:
   driver topic, e.g. ``f1_topic:=/force_torque_sensor_broadcaster_1/wrench``.
 * ``use_sim_time``: ``false`` by default.
 
-Example::
+For example::
 
-    ros2 launch grasp_stiffness_ros grasp_monitor.launch.py \\
+    ros2 launch grasp_stiffness_ros grasp_monitor.launch.py \
         params_file:=/path/to/my_gripper.yaml f1_topic:=/ft_thumb/wrench
 """
+from __future__ import annotations
+
 import os
 
 from ament_index_python.packages import get_package_share_directory
@@ -44,7 +46,7 @@ def parse_remappings(text, shorthands=None):
             continue
         source, sep, target = item.partition(':=')
         if not sep or not source.strip() or not target.strip():
-            raise ValueError(f"remapping {item!r} is not of the form FROM:=TO")
+            raise ValueError(f'remapping {item!r} is not of the form FROM:=TO')
         pairs.append((source.strip(), target.strip()))
     for finger, target in (shorthands or {}).items():
         if target:
@@ -83,8 +85,8 @@ def generate_launch_description():
         DeclareLaunchArgument('node_name', default_value='grasp_monitor',
                               description='name of the node'),
         DeclareLaunchArgument('remappings', default_value='',
-                              description="comma-separated FROM:=TO topic remappings, e.g. "
-                                          "'/f1/wrench:=/ft1/wrench,/f2/wrench:=/ft2/wrench'"),
+                              description='comma-separated FROM:=TO topic remappings, e.g. '
+                                          '/f1/wrench:=/ft1/wrench,/f2/wrench:=/ft2/wrench'),
         DeclareLaunchArgument('use_sim_time', default_value='false',
                               description='use /clock (bag replay with --clock)'),
     ]

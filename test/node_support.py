@@ -17,6 +17,11 @@ from typing import Callable, Sequence
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseArray, WrenchStamped
+from grasp_stiffness_ros.core.config import config_from_parameters, load_parameters
+from grasp_stiffness_ros.core.monitor import MonitorCore
+from grasp_stiffness_ros.ros.conversions import level_from_byte, ns_to_stamp, stamp_to_ns
+from grasp_stiffness_ros.ros.node import GraspMonitorNode
+from grasp_stiffness_ros.ros.params import prepare_ros_args
 import numpy as np
 import rclpy
 from rclpy.context import Context
@@ -25,12 +30,6 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64, Float64MultiArray
 from visualization_msgs.msg import MarkerArray
-
-from grasp_stiffness_ros.core.config import config_from_parameters, load_parameters
-from grasp_stiffness_ros.core.monitor import MonitorCore
-from grasp_stiffness_ros.ros.conversions import level_from_byte, ns_to_stamp, stamp_to_ns
-from grasp_stiffness_ros.ros.node import GraspMonitorNode
-from grasp_stiffness_ros.ros.params import prepare_ros_args
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / 'config' / 'three_finger_paper.yaml'
@@ -41,12 +40,12 @@ TIMEOUT = 20.0
 
 
 def base_parameters(path: Path = CONFIG) -> dict[str, object]:
-    """The flat parameters of a config file."""
+    """Read the flat parameters of a config file."""
     return load_parameters(path)
 
 
 def reliable_input_overrides(topics: Sequence[str], depth: int = 2000) -> dict[str, object]:
-    """QoS overrides: reliable deep inputs, deep outputs (tests that count must not flake)."""
+    """Give QoS overrides: reliable deep inputs, deep outputs (counting tests cannot flake)."""
     out: dict[str, object] = {}
     for topic in topics:
         prefix = f'qos_overrides.{topic}.subscription'
@@ -56,12 +55,12 @@ def reliable_input_overrides(topics: Sequence[str], depth: int = 2000) -> dict[s
     for name, d in (('stability_index', 10000), ('stiffness', 10000),
                     ('contact_points', 10000), ('alert', 200), ('markers', 100)):
         out[f'qos_overrides.{NODE}/{name}.publisher.depth'] = d
-    out[f'qos_overrides./diagnostics.publisher.depth'] = 100
+    out['qos_overrides./diagnostics.publisher.depth'] = 100
     return out
 
 
 def contact_geometry(finger) -> tuple[np.ndarray, np.ndarray]:
-    """Contact point and outward normal (sensor frame) on the facing pole of a spherical tip."""
+    """Give the contact point and normal (sensor frame) at the facing pole of a spherical tip."""
     n = np.asarray(finger.facing, dtype=float)
     r = float(finger.fingertip_radii[0])
     c = np.asarray(finger.fingertip_center, dtype=float) + r * n
@@ -87,7 +86,7 @@ def forward_wrench(finger, P: float, Q: float = 0.0, tau: float = 0.0,
 
 
 def wrench_msg(stamp_ns: int, wrench: Sequence[float], frame_id: str = '') -> WrenchStamped:
-    """A WrenchStamped with the given stamp, frame and [f; m]."""
+    """Build a WrenchStamped with the given stamp, frame and [f; m]."""
     msg = WrenchStamped()
     msg.header.stamp = ns_to_stamp(stamp_ns)
     msg.header.frame_id = frame_id
@@ -97,7 +96,7 @@ def wrench_msg(stamp_ns: int, wrench: Sequence[float], frame_id: str = '') -> Wr
 
 
 def diag_values(status: DiagnosticStatus) -> dict[str, str]:
-    """KeyValues of a status as a dict."""
+    """Give the KeyValues of a status as a dict."""
     return {kv.key: kv.value for kv in status.values}
 
 
@@ -203,6 +202,21 @@ class Harness:
         while time.monotonic() < end:
             self.executor.spin_once(timeout_sec=0.02)
 
+    def settle(self, received: Sequence[int] | None = None) -> None:
+        """
+        Spin until the node has handled every input and its outputs have arrived here.
+
+        ``received``: the number of messages published per finger (default: do not check).
+        """
+        node = self.node
+        if received is not None:
+            assert self.spin_until(lambda: node._rate.counts == list(received)), (
+                node._rate.counts, received)
+        assert self.spin_until(lambda: len(self.index) == node.monitor.samples
+                               and len(self.points) == node.monitor.samples
+                               and len(self.alerts) == node.alerts_published), (
+            len(self.index), node.monitor.samples, len(self.alerts), node.alerts_published)
+
     def publish(self, j: int, stamp_ns: int, wrench: Sequence[float], frame_id: str = '') -> None:
         """Publish one wrench on finger j's topic."""
         self.pubs[j].publish(wrench_msg(stamp_ns, wrench, frame_id))
@@ -223,21 +237,21 @@ class Harness:
                     self.executor.spin_once(timeout_sec=0.0)
 
     def sample_alerts(self) -> list[DiagnosticStatus]:
-        """The ~/alert messages published on a sample (not start-up or the watchdog)."""
+        """Select the ~/alert messages published on a sample (not start-up or watchdog)."""
         return [a for a in self.alerts if diag_values(a).get('source') == 'sample']
 
     def last_diagnostics(self) -> DiagnosticArray | None:
-        """The newest /diagnostics message."""
+        """Give the newest /diagnostics message."""
         return self.diagnostics[-1] if self.diagnostics else None
 
     def grasp_diag(self) -> dict[str, str]:
-        """KeyValues of the grasp status of the newest /diagnostics."""
+        """Give the KeyValues of the grasp status of the newest /diagnostics."""
         msg = self.last_diagnostics()
         assert msg is not None
         return diag_values(msg.status[0])
 
     def finger_diag(self, j: int) -> tuple[DiagnosticStatus, dict[str, str]]:
-        """Status and KeyValues of finger j in the newest /diagnostics."""
+        """Give the status and KeyValues of finger j in the newest /diagnostics."""
         msg = self.last_diagnostics()
         assert msg is not None
         status = msg.status[1 + j]
@@ -260,7 +274,7 @@ class Harness:
 
 
 def reference_states(params: dict[str, object], rows, frames: Sequence[str] | None = None):
-    """What MonitorCore computes for the same messages (published finger by finger)."""
+    """Compute with MonitorCore on the same messages (published finger by finger)."""
     core = MonitorCore(config_from_parameters(
         {k: v for k, v in params.items() if not k.startswith('qos_overrides.')}))
     states = []
@@ -272,18 +286,18 @@ def reference_states(params: dict[str, object], rows, frames: Sequence[str] | No
 
 
 def level_of(status: DiagnosticStatus):
-    """The Level of a DiagnosticStatus."""
+    """Give the Level of a DiagnosticStatus."""
     return level_from_byte(status.level)
 
 
 def points_stamps(points: Sequence[PoseArray]) -> list[int]:
-    """Header stamps of PoseArrays, in ns."""
+    """Give the header stamps of PoseArrays, in ns."""
     return [stamp_to_ns(p.header.stamp) for p in points]
 
 
 # ---------------------------------------------------------------------------- subprocesses
 def node_env(domain: int) -> dict[str, str]:
-    """Environment for a node subprocess in the test's domain."""
+    """Give the environment of a node subprocess in the test's domain."""
     env = dict(os.environ)
     env['ROS_DOMAIN_ID'] = str(domain)
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
@@ -326,5 +340,5 @@ def stop_node(proc: subprocess.Popen, sig: int = signal.SIGINT, timeout: float =
 
 
 def finite(values) -> bool:
-    """All values finite."""
+    """Check that all values are finite."""
     return all(math.isfinite(v) for v in values)

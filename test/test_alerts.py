@@ -28,3 +28,31 @@ def test_canonical_order_and_message():
     assert alert_level(t.active) == Level.STALE
     assert alert_level(()) == Level.OK
     assert alert_level([('unstable', ''), ('contact_lost', 'f1')]) == Level.ERROR
+
+
+def test_vectorised_tracker_equals_sequential():
+    import numpy as np
+
+    from grasp_stiffness_ros.core.alerts import track_batch
+    rng = np.random.default_rng(2)
+    for clear in (1, 2, 3, 7):
+        for p_raise in (0.01, 0.1, 0.4):
+            n, k = 600, 4
+            roll = rng.random((n, k))
+            raised = roll < p_raise
+            released = roll > 0.3  # some samples hold (neither)
+            keys = [('unstable', ''), ('slip_risk', 'a'), ('stale', 'b'), ('bad_input', 'c')]
+            t = AlertTracker(['a', 'b', 'c'], clear_samples=clear)
+            expected = []
+            for i in range(n):
+                t.step([keys[j] for j in range(k) if raised[i, j]],
+                       [keys[j] for j in range(k) if released[i, j] and not raised[i, j]])
+                expected.append([key in t.active for key in keys])
+            got, final = track_batch(raised, released, clear)
+            assert got.tolist() == expected
+            assert {keys[j]: int(final[j]) for j in range(k) if final[j] >= 0} == t.state()
+            # Continuing from a carried state equals one long run.
+            half = n // 2
+            first, mid = track_batch(raised[:half], released[:half], clear)
+            second, _ = track_batch(raised[half:], released[half:], clear, initial_run=mid)
+            assert np.vstack([first, second]).tolist() == expected

@@ -426,3 +426,13 @@ def test_undecodable_message_in_a_chunk_without_crc_drops_the_chunk(tmp_path):
     with pytest.raises(BagTruncatedError) as info:
         read_wrenches(bag, TOPICS, engine='rosbags')
     assert len(info.value.partial['/f2/wrench']) == bad_at     # rosbags: up to the message
+
+
+def test_progress_reaches_the_total(tmp_path):
+    messages = make_messages(count=3000)
+    bag = write_rosbags(tmp_path / 'bag', messages, zstd=True)
+    for engine in ('fast', 'rosbags'):
+        calls = []
+        read_wrenches(bag, TOPICS, engine=engine, progress=lambda d, t: calls.append((d, t)))
+        assert calls and calls[-1][0] == calls[-1][1] > 0
+        assert [d for d, _ in calls] == sorted(d for d, _ in calls)

@@ -473,3 +473,32 @@ def test_hertz_validity_hand_worked():
     assert cs.hertz_validity(2e-3, 0.01, math.inf) == pytest.approx(0.2)
     np.testing.assert_allclose(cs.hertz_validity(2e-3, 0.01, np.array([-0.02, np.inf, 0.004])),
                                [0.2, 0.2, 0.5])
+
+
+def test_contact_coefficients_composes_the_single_functions():
+    """The one-call composite equals the separate functions, for floats and for arrays."""
+    import numpy as np
+
+    from grasp_stiffness_ros.core import contact_stiffness as cs
+    rng = np.random.default_rng(4)
+    E = cs.contact_modulus(2.5e6, 0.5, 7.1e10, 0.33)
+    S = cs.tangential_compliance(8.3e5, 0.5, 2.67e10, 0.33)
+    G = cs.torsional_modulus(8.3e5, 2.67e10)
+    P = rng.uniform(0.0, 10.0, 50)
+    Q = rng.uniform(0.0, 9.0, 50)
+    Mz = rng.normal(scale=2e-3, size=50)
+    for normal in ('tangent', 'secant'):
+        for slip in (True, False):
+            arr = cs.contact_coefficients(P, Q, Mz, 0.01, 0.04, E, S, G, 0.8,
+                                          partial_slip=slip, normal=normal)
+            for i in range(50):
+                got = cs.contact_coefficients(float(P[i]), float(Q[i]), float(Mz[i]), 0.01, 0.04,
+                                              E, S, G, 0.8, partial_slip=slip, normal=normal)
+                a = cs.contact_radius(P[i], cs.relative_radius(0.01, 0.04), E)
+                want = (a, cs.normal_stiffness(P[i], 0.008, E, kind=normal),
+                        cs.tangential_stiffness(a, S, Q[i], 0.8, P[i], partial_slip=slip),
+                        cs.torsional_stiffness(a, G, Mz[i], 0.8, P[i], partial_slip=slip),
+                        cs.friction_use(Q[i], Mz[i], 0.8, P[i], a),
+                        cs.hertz_validity(a, 0.01, 0.04))
+                np.testing.assert_allclose(got, want, rtol=1e-12)
+                np.testing.assert_allclose([v[i] for v in arr], want, rtol=1e-12)

@@ -20,16 +20,15 @@ os.environ['ROS_DOMAIN_ID'] = '63'
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
 from geometry_msgs.msg import WrenchStamped  # noqa: E402
-from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
-from std_srvs.srv import Trigger  # noqa: E402
-
 from grasp_stiffness_ros.core.conventions import Level  # noqa: E402
 from node_support import (  # noqa: E402
     base_parameters, CONFIG, diag_values, DT_NS, forward_wrench, Harness, level_of,
     reference_states, start_node, stop_node, T0_NS)
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
+from std_srvs.srv import Trigger  # noqa: E402
 
 DOMAIN = 63
 NAN = float('nan')
@@ -57,7 +56,7 @@ class Feed:
         self.sent.append((j, stamp, frame, tuple(wrench)))
 
     def samples(self, n: int, fingers=(0, 1, 2), override=None) -> None:
-        """n samples of good wrenches; ``override(j)`` may replace finger j's wrench."""
+        """Send n samples of good wrenches; ``override(j)`` may replace finger j's wrench."""
         for _ in range(n):
             stamp = self.next_stamp()
             for j in fingers:
@@ -69,14 +68,10 @@ class Feed:
 
     def settle(self) -> None:
         """Spin until the node has received everything sent."""
-        h = self.h
-        counts = [sum(1 for s in self.sent if s[0] == j) for j in range(3)]
-        assert h.spin_until(lambda: h.node._rate.counts == counts), (h.node._rate.counts,
-                                                                     counts)
-        h.spin_for(0.1)
+        self.h.settle([sum(1 for s in self.sent if s[0] == j) for j in range(3)])
 
     def reference(self):
-        """MonitorCore on the same messages, finger-major within each stamp as published."""
+        """Run MonitorCore on the same messages, in the order they were published."""
         from grasp_stiffness_ros.core.config import config_from_parameters
         from grasp_stiffness_ros.core.monitor import MonitorCore
         params = {k: v for k, v in self.h.parameters.items()
@@ -107,10 +102,10 @@ def fresh_diagnostics(h: Harness):
     return h.diagnostics[-1]
 
 
-@pytest.fixture(scope='module')
+@pytest.fixture(scope='class')
 def bad_inputs():
     """One node fed a sequence of bad messages on f1 between good samples."""
-    params = {**base_parameters(), f'contacts.f1.frame_id': F1_FRAME,
+    params = {**base_parameters(), 'contacts.f1.frame_id': F1_FRAME,
               'alert_clear_samples': 5, 'diagnostic_period': 0.2}
     with Harness(params) as h:
         feed = Feed(h)
@@ -157,55 +152,56 @@ def bad_inputs():
         yield h, feed
 
 
-def test_node_stays_up_and_keeps_computing(bad_inputs):
-    h, feed = bad_inputs
-    assert h.node.internal_errors == 0
-    core, reference = feed.reference()
-    assert len(h.index) == len(reference) > 0
-    np.testing.assert_allclose(h.index, [s.index for s in reference], rtol=1e-9, atol=1e-9)
-    assert math.isfinite(h.index[-1])
+class TestBadInputs:
+    """One node, many bad messages on f1 (the node lives for this class only)."""
 
+    def test_node_stays_up_and_keeps_computing(self, bad_inputs):
+        h, feed = bad_inputs
+        assert h.node.internal_errors == 0
+        core, reference = feed.reference()
+        assert len(h.index) == len(reference) > 0
+        np.testing.assert_allclose(h.index, [s.index for s in reference], rtol=1e-9, atol=1e-9)
+        assert math.isfinite(h.index[-1])
 
-def test_each_bad_input_counted_under_its_reason(bad_inputs):
-    h, feed = bad_inputs
-    core, _ = feed.reference()
-    counts = h.node.monitor.finger_rejected[0]
-    assert counts['bad_input'] == 3          # NaN, Inf, 1e9 N
-    assert counts['wrong_frame'] == 1
-    assert counts['out_of_order'] == 2       # the duplicate and the reversed stamp
-    assert counts['no_contact'] == 10
-    assert counts['inconsistent'] == 3
-    assert counts['sign_inverted'] == 3
-    assert dict(counts) == dict(core.finger_rejected[0])
-    assert dict(h.node.monitor.rejected) == dict(core.rejected)
-    # ... and reported in /diagnostics, per finger and in total
-    msg = fresh_diagnostics(h)
-    f1 = diag_values(msg.status[1])
-    grasp = diag_values(msg.status[0])
-    for reason in ('bad_input', 'wrong_frame', 'out_of_order', 'no_contact', 'inconsistent',
-                   'sign_inverted'):
-        assert int(f1[f'rejected.{reason}']) == counts[reason], reason
-        assert int(grasp[f'rejected.{reason}']) == h.node.monitor.rejected[reason], reason
-    assert msg.status[1].hardware_id == F1_FRAME
-    assert int(diag_values(msg.status[2])['rejected.bad_input']) == 0
+    def test_each_bad_input_counted_under_its_reason(self, bad_inputs):
+        h, feed = bad_inputs
+        core, _ = feed.reference()
+        counts = h.node.monitor.finger_rejected[0]
+        assert counts['bad_input'] == 3          # NaN, Inf, 1e9 N
+        assert counts['wrong_frame'] == 1
+        assert counts['out_of_order'] == 2       # the duplicate and the reversed stamp
+        assert counts['no_contact'] == 10
+        assert counts['inconsistent'] == 3
+        assert counts['sign_inverted'] == 3
+        assert dict(counts) == dict(core.finger_rejected[0])
+        assert dict(h.node.monitor.rejected) == dict(core.rejected)
+        # ... and reported in /diagnostics, per finger and in total
+        msg = fresh_diagnostics(h)
+        f1 = diag_values(msg.status[1])
+        grasp = diag_values(msg.status[0])
+        for reason in ('bad_input', 'wrong_frame', 'out_of_order', 'no_contact', 'inconsistent',
+                       'sign_inverted'):
+            assert int(f1[f'rejected.{reason}']) == counts[reason], reason
+            assert int(grasp[f'rejected.{reason}']) == h.node.monitor.rejected[reason], reason
+        assert msg.status[1].hardware_id == F1_FRAME
+        assert int(diag_values(msg.status[2])['rejected.bad_input']) == 0
 
-
-def test_bad_input_raises_the_right_alerts(bad_inputs):
-    h, feed = bad_inputs
-    seen = alerts_seen(h)
-    assert ('bad_input', 'f1') in seen
-    assert ('contact_lost', 'f1') in seen
-    assert ('sign_inverted', 'f1') in seen
-    assert not any(f in ('f2', 'f3') for kind, f in seen if kind == 'bad_input')
-    levels = {a.message: level_of(a) for a in h.sample_alerts()}
-    assert any(lv == Level.ERROR for m, lv in levels.items() if 'sign_inverted' in m)
-    assert any(lv >= Level.WARN for m, lv in levels.items() if m == 'bad_input: f1')
-    # every alert raised by the bad input was cleared again by the good samples at the end
-    assert h.sample_alerts()[-1].message == ''
-    # the node's alert sequence is the core's for the same messages
-    _, reference = feed.reference()
-    assert [a.message for a in h.sample_alerts()] == [
-        s.message for s in reference if s.alerts_changed]
+    def test_bad_input_raises_the_right_alerts(self, bad_inputs):
+        h, feed = bad_inputs
+        seen = alerts_seen(h)
+        assert ('bad_input', 'f1') in seen
+        assert ('contact_lost', 'f1') in seen
+        assert ('sign_inverted', 'f1') in seen
+        assert not any(f in ('f2', 'f3') for kind, f in seen if kind == 'bad_input')
+        levels = {a.message: level_of(a) for a in h.sample_alerts()}
+        assert any(lv == Level.ERROR for m, lv in levels.items() if 'sign_inverted' in m)
+        assert any(lv >= Level.WARN for m, lv in levels.items() if m == 'bad_input: f1')
+        # every alert raised by the bad input was cleared again by the good samples at the end
+        assert h.sample_alerts()[-1].message == ''
+        # the node's alert sequence is the core's for the same messages
+        _, reference = feed.reference()
+        assert [a.message for a in h.sample_alerts()] == [
+            s.message for s in reference if s.alerts_changed]
 
 
 def test_random_garbage_never_kills_the_node():
@@ -215,6 +211,8 @@ def test_random_garbage_never_kills_the_node():
     with Harness(params) as h:
         feed = Feed(h)
         feed.samples(10)
+        feed.settle()
+        garbage = [0, 0, 0]
         for _ in range(300):
             j = rng.randrange(3)
             w = tuple(rng.choice(specials) if rng.random() < 0.5 else rng.uniform(-50, 50)
@@ -227,10 +225,13 @@ def test_random_garbage_never_kills_the_node():
             f, t = msg.wrench.force, msg.wrench.torque
             f.x, f.y, f.z, t.x, t.y, t.z = w
             h.pubs[j].publish(msg)
+            garbage[j] += 1
             if rng.random() < 0.3:
                 feed.stamp += DT_NS
         n = len(h.index)
         feed.samples(20)
+        expected = [30 + g for g in garbage]
+        assert h.spin_until(lambda: h.node._rate.counts == expected)
         assert h.spin_until(lambda: len(h.index) >= n + 10)
         assert h.node.internal_errors == 0
         assert sum(h.node.monitor.rejected.values()) > 0
@@ -260,10 +261,14 @@ def test_stale_finger_and_watchdog():
 
         # every finger silent: the watchdog raises stale on the node's clock
         quiet_since = time.monotonic()
-        assert h.spin_until(lambda: any(diag_values(a).get('source') == 'watchdog'
-                                        for a in h.alerts), timeout=10.0)
+        first = len(h.alerts)
+
+        def watchdog_alerts():
+            return [a for a in h.alerts[first:] if diag_values(a).get('source') == 'watchdog']
+
+        assert h.spin_until(lambda: bool(watchdog_alerts()), timeout=10.0)
         waited = time.monotonic() - quiet_since
-        alert = [a for a in h.alerts if diag_values(a).get('source') == 'watchdog'][-1]
+        alert = watchdog_alerts()[0]
         assert alert.message == 'stale: f1, f2, f3'
         assert level_of(alert) == Level.STALE
         assert waited < h.config.stale_timeout + 5.0  # generous: shared CI cores

@@ -14,13 +14,6 @@ os.environ['ROS_DOMAIN_ID'] = '62'
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-import rclpy  # noqa: E402
-from rclpy.context import Context  # noqa: E402
-from rclpy.parameter import Parameter  # noqa: E402
-from rclpy.parameter_client import AsyncParameterClient  # noqa: E402
-
 from grasp_stiffness_ros.core.config import FINGER_PARAMETERS, GLOBAL_PARAMETERS  # noqa: E402
 from grasp_stiffness_ros.core.errors import GraspConfigError  # noqa: E402
 from grasp_stiffness_ros.ros.node import GraspMonitorNode  # noqa: E402
@@ -28,6 +21,12 @@ from grasp_stiffness_ros.ros.params import prepare_ros_args  # noqa: E402
 from node_support import (  # noqa: E402
     base_parameters, CONFIG, DT_NS, forward_wrench, Harness, reference_states, start_node,
     stop_node, T0_NS)
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+import rclpy  # noqa: E402
+from rclpy.context import Context  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.parameter_client import AsyncParameterClient  # noqa: E402
 
 DOMAIN = 62
 
@@ -217,104 +216,104 @@ RUNTIME_INVALID = [
 ]
 
 
-@pytest.fixture(scope='module')
+@pytest.fixture(scope='class')
 def harness():
     with Harness(base_parameters()) as h:
         yield h
 
 
-@pytest.mark.parametrize('name,value', RUNTIME_INVALID)
-def test_runtime_invalid_value_rejected_naming_it(harness, name, value):
-    node = harness.node
-    before = node.get_parameter(name).value
-    config_before = node.config
-    result = node.set_parameters([Parameter(name, value=value)])[0]
-    assert not result.successful
-    assert name in result.reason, result.reason
-    assert node.get_parameter(name).value == before
-    assert node.config is config_before
+class TestRuntime:
+    """Run-time changes on one node (it lives for this class only)."""
 
+    @pytest.mark.parametrize('name,value', RUNTIME_INVALID)
+    def test_runtime_invalid_value_rejected_naming_it(self, harness, name, value):
+        node = harness.node
+        before = node.get_parameter(name).value
+        config_before = node.config
+        result = node.set_parameters([Parameter(name, value=value)])[0]
+        assert not result.successful
+        assert name in result.reason, result.reason
+        assert node.get_parameter(name).value == before
+        assert node.config is config_before
 
-def test_runtime_rejection_through_the_parameter_service(harness):
-    client = AsyncParameterClient(harness.io, 'grasp_monitor')
-    assert harness.spin_until(lambda: client.services_are_ready())
-    future = client.set_parameters([Parameter('contacts.f1.fingertip_radii',
-                                              value=[0.01, -0.02, 0.01])])
-    assert harness.spin_until(future.done)
-    result = future.result().results[0]
-    assert not result.successful
-    assert 'contacts.f1.fingertip_radii' in result.reason
-    assert 'element 1' in result.reason
+    def test_runtime_rejection_through_the_parameter_service(self, harness):
+        client = AsyncParameterClient(harness.io, 'grasp_monitor')
+        assert harness.spin_until(lambda: client.services_are_ready())
+        future = client.set_parameters([Parameter('contacts.f1.fingertip_radii',
+                                                  value=[0.01, -0.02, 0.01])])
+        assert harness.spin_until(future.done)
+        result = future.result().results[0]
+        assert not result.successful
+        assert 'contacts.f1.fingertip_radii' in result.reason
+        assert 'element 1' in result.reason
 
+    def test_runtime_updates_applied(self, harness):
+        h = harness
+        config = h.config
+        stamp = [T0_NS]
 
-def test_runtime_updates_applied(harness):
-    h = harness
-    config = h.config
-    stamp = [T0_NS]
+        def publish(n, P=3.0):
+            rows = []
+            for _ in range(n):
+                stamp[0] += DT_NS
+                rows.append((stamp[0], [forward_wrench(f, P, 0.0, 0.0) for f in config.contacts]))
+            h.publish_samples(rows)
+            count = len(h.index) + n
+            assert h.spin_until(lambda: len(h.index) >= count)
+            return rows
 
-    def publish(n, P=3.0):
-        rows = []
-        for _ in range(n):
-            stamp[0] += DT_NS
-            rows.append((stamp[0], [forward_wrench(f, P, 0.0, 0.0) for f in config.contacts]))
-        h.publish_samples(rows)
-        count = len(h.index) + n
-        assert h.spin_until(lambda: len(h.index) >= count)
-        return rows
+        publish(30)
+        index_before = h.index[-1]
+        assert index_before > 9000.0  # 3 N: stable under three_finger_paper.yaml
+        assert 'unstable' not in h.alerts[-1].message
 
-    publish(30)
-    index_before = h.index[-1]
-    assert index_before > 9000.0  # 3 N: stable under three_finger_paper.yaml
-    assert 'unstable' not in h.alerts[-1].message
+        # an integer literal through the parameter service: coerced to a double and applied
+        client = AsyncParameterClient(h.io, 'grasp_monitor')
+        assert h.spin_until(lambda: client.services_are_ready())
+        future = client.set_parameters([Parameter('stability_threshold', value=50000)])
+        assert h.spin_until(future.done)
+        assert future.result().results[0].successful, future.result().results[0].reason
+        value = h.node.get_parameter('stability_threshold')
+        assert value.type_ == Parameter.Type.DOUBLE and value.value == 50000.0
+        assert h.node.monitor.config.stability_threshold == 50000.0
+        publish(5)
+        assert h.spin_until(lambda: 'unstable' in h.alerts[-1].message)
 
-    # an integer literal through the parameter service: coerced to a double and applied
-    client = AsyncParameterClient(h.io, 'grasp_monitor')
-    assert h.spin_until(lambda: client.services_are_ready())
-    future = client.set_parameters([Parameter('stability_threshold', value=50000)])
-    assert h.spin_until(future.done)
-    assert future.result().results[0].successful, future.result().results[0].reason
-    value = h.node.get_parameter('stability_threshold')
-    assert value.type_ == Parameter.Type.DOUBLE and value.value == 50000.0
-    assert h.node.monitor.config.stability_threshold == 50000.0
-    publish(5)
-    assert h.spin_until(lambda: 'unstable' in h.alerts[-1].message)
+        # a pose update (the gripper moved f1): the index follows MonitorCore with the new pose
+        new_position = [0.05, 0.0, 0.002]
+        result = h.node.set_parameters([Parameter('contacts.f1.sensor_position',
+                                                  value=new_position)])[0]
+        assert result.successful, result.reason
+        np.testing.assert_array_equal(h.node.config.contacts[0].sensor_position, new_position)
+        start = len(h.index)
+        rows = publish(10)
+        params = {**h.parameters, 'stability_threshold': 50000.0,
+                  'contacts.f1.sensor_position': new_position}
+        _, reference = reference_states(params, rows)
+        np.testing.assert_allclose(h.index[start:], [s.index for s in reference], rtol=1e-9)
+        assert abs(h.index[-1] - index_before) > 1e-6 * index_before
 
-    # a pose update (the gripper moved f1): the index follows MonitorCore with the new pose
-    new_position = [0.05, 0.0, 0.002]
-    result = h.node.set_parameters([Parameter('contacts.f1.sensor_position',
-                                              value=new_position)])[0]
-    assert result.successful, result.reason
-    np.testing.assert_array_equal(h.node.config.contacts[0].sensor_position, new_position)
-    start = len(h.index)
-    rows = publish(10)
-    params = {**h.parameters, 'stability_threshold': 50000.0,
-              'contacts.f1.sensor_position': new_position}
-    _, reference = reference_states(params, rows)
-    np.testing.assert_allclose(h.index[start:], [s.index for s in reference], rtol=1e-9)
-    assert abs(h.index[-1] - index_before) > 1e-6 * index_before
+        # back to the file's values
+        results = h.node.set_parameters([
+            Parameter('stability_threshold', value=9000.0),
+            Parameter('contacts.f1.sensor_position', value=[0.05, 0.0, 0.0])])
+        assert all(r.successful for r in results)
+        assert h.node.config.stability_threshold == 9000.0
 
-    # back to the file's values
-    results = h.node.set_parameters([
-        Parameter('stability_threshold', value=9000.0),
-        Parameter('contacts.f1.sensor_position', value=[0.05, 0.0, 0.0])])
-    assert all(r.successful for r in results)
-    assert h.node.config.stability_threshold == 9000.0
-
-
-def test_atomic_update_validates_the_merged_set(harness):
-    node = harness.node
-    # sync_slop above the current stale_timeout alone is invalid, together with a larger
-    # stale_timeout it is valid: set atomically
-    result = node.set_parameters_atomically([Parameter('sync_slop', value=0.2),
-                                             Parameter('stale_timeout', value=0.5)])
-    assert result.successful, result.reason
-    assert node.monitor.sync.sync_slop_ns == 200_000_000
-    assert node.monitor.sync.stale_timeout_ns == 500_000_000
-    result = node.set_parameters_atomically([Parameter('sync_slop', value=0.0005),
-                                             Parameter('stale_timeout', value=0.1)])
-    assert result.successful
-    result = node.set_parameters([Parameter('sync_slop', value=0.2)])[0]
-    assert not result.successful and 'stale_timeout' in result.reason
+    def test_atomic_update_validates_the_merged_set(self, harness):
+        node = harness.node
+        # sync_slop above the current stale_timeout alone is invalid, together with a larger
+        # stale_timeout it is valid: set atomically
+        result = node.set_parameters_atomically([Parameter('sync_slop', value=0.2),
+                                                 Parameter('stale_timeout', value=0.5)])
+        assert result.successful, result.reason
+        assert node.monitor.sync.sync_slop_ns == 200_000_000
+        assert node.monitor.sync.stale_timeout_ns == 500_000_000
+        result = node.set_parameters_atomically([Parameter('sync_slop', value=0.0005),
+                                                 Parameter('stale_timeout', value=0.1)])
+        assert result.successful
+        result = node.set_parameters([Parameter('sync_slop', value=0.2)])[0]
+        assert not result.successful and 'stale_timeout' in result.reason
 
 
 def test_startup_error_in_process_raises_naming_it():

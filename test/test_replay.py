@@ -226,3 +226,13 @@ def test_cli_ctrl_c_stops_cleanly(tmp_path):
     out, err = proc.communicate(timeout=30)
     assert proc.returncode == 0, err
     assert 'Traceback' not in err and 'stopped' in err
+
+
+def test_truncated_bag_exits_1_after_what_it_could_publish(tmp_path, capsys):
+    make_bag(tmp_path / 'bag', count=5)
+    path = tmp_path / 'bag' / 'bag.mcap'
+    data = path.read_bytes()
+    path.write_bytes(data[:len(data) * 3 // 10])   # inside the only chunk
+    assert main([str(tmp_path / 'bag'), '--rate', '10']) == 1
+    err = capsys.readouterr().err
+    assert 'truncated' in err and 'before the break' in err

@@ -26,6 +26,8 @@ from __future__ import annotations
 
 from typing import Iterable
 
+import numpy as np
+
 from .conventions import ALERT_KINDS, ALERT_LEVELS, Level
 
 AlertKey = tuple[str, str]  # (kind, finger or '')
@@ -88,6 +90,15 @@ class AlertTracker:
             self._sorted = tuple(sorted(active, key=self._order))
         return changed
 
+    def state(self) -> dict[AlertKey, int]:
+        """Active keys with their current count of consecutive release samples."""
+        return dict(self._active)
+
+    def set_state(self, active: dict[AlertKey, int]) -> None:
+        """Replace the active set (keys -> consecutive release samples so far)."""
+        self._active = dict(active)
+        self._sorted = tuple(sorted(self._active, key=self._order))
+
     def reset(self) -> None:
         """Forget every active alert."""
         self._active.clear()
@@ -117,3 +128,63 @@ def alert_message(active: Iterable[AlertKey]) -> str:
         if finger:
             fingers_of[kind].append(finger)
     return '; '.join(f'{k}: {", ".join(fingers_of[k])}' if fingers_of[k] else k for k in parts)
+
+
+def _last_true_index(mask: np.ndarray) -> np.ndarray:
+    """For each row i (axis 0), the last index k <= i where mask[k] holds, else -1."""
+    n = mask.shape[0]
+    idx = np.arange(n).reshape((n,) + (1,) * (mask.ndim - 1))
+    return np.maximum.accumulate(np.where(mask, idx, -1), axis=0)
+
+
+def track_batch(raised: np.ndarray, released: np.ndarray, clear_samples: int,
+                initial_run: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Vectorised :class:`AlertTracker` over N samples and K alert keys.
+
+    Same semantics as :meth:`AlertTracker.step`: a key is active from a raising sample until its
+    release condition has held on ``clear_samples`` consecutive samples; a sample that neither
+    raises nor releases holds the alert and restarts the count.
+
+    Parameters
+    ----------
+    raised, released : ndarray of bool, shape (N, K)
+        Raise and release conditions (raising wins where both hold).
+    clear_samples : int
+        Consecutive release samples that clear an alert.
+    initial_run : ndarray of int, shape (K,), optional
+        State before the first sample: -1 for an inactive key, else the key's current count of
+        consecutive release samples (what :class:`AlertTracker` holds).
+
+    Returns
+    -------
+    active : ndarray of bool, shape (N, K)
+    run : ndarray of int, shape (K,)
+        The final state in the ``initial_run`` convention.
+    """
+    raised = np.asarray(raised, dtype=bool)
+    released = np.asarray(released, dtype=bool) & ~raised
+    clear = max(1, int(clear_samples))
+    k = raised.shape[1]
+    if initial_run is None:
+        initial_run = np.full(k, -1)
+    initial_run = np.asarray(initial_run, dtype=int)
+    # The state before the batch as virtual rows: a raise, then `run` release samples.
+    pre = int(initial_run.max()) + 1 if (initial_run >= 0).any() else 0
+    if pre:
+        rows = np.arange(pre)[:, None]
+        start = pre - 1 - initial_run
+        pre_raised = (initial_run >= 0) & (rows == start)
+        pre_released = (initial_run >= 0) & (rows > start)
+        raised = np.vstack([pre_raised, raised])
+        released = np.vstack([pre_released, released])
+    n = raised.shape[0]
+    if n == 0:
+        return raised.copy(), initial_run.copy()
+    idx = np.arange(n)[:, None]
+    run = idx - _last_true_index(~released)  # consecutive release samples ending here
+    last_raise = _last_true_index(raised)
+    last_clear = _last_true_index(run >= clear)
+    active = (last_raise >= 0) & (last_clear < last_raise)
+    final = np.where(active[-1], run[-1], -1)
+    return active[pre:], final

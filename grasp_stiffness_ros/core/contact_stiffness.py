@@ -17,11 +17,14 @@ from __future__ import annotations
 
 from bisect import bisect_right
 import math
+from typing import NamedTuple
 
 import numpy as np
 from scipy.special import ellipe
 
 __all__ = [
+    'ContactCoefficients',
+    'contact_coefficients',
     'contact_modulus',
     'contact_radius',
     'friction_use',
@@ -68,6 +71,13 @@ def _relative_radius_a(R1, R2):
         return 1.0 / (1.0 / R1 + 1.0 / R2)
 
 
+def _relative_radius_f(R1, R2):
+    """Float path of :func:`relative_radius` (no dispatch; may raise on overflow)."""
+    R1, R2 = float(R1), float(R2)
+    inv = 1.0 / R1 + 1.0 / R2
+    return 1.0 / inv if inv != 0.0 else _INF
+
+
 def relative_radius(R1, R2):
     """
     Return the relative radius of curvature ``Rc`` with ``1/Rc = 1/R1 + 1/R2`` (paper eq. 29).
@@ -90,9 +100,7 @@ def relative_radius(R1, R2):
     """
     if _scalars(R1, R2):
         try:
-            R1, R2 = float(R1), float(R2)
-            inv = 1.0 / R1 + 1.0 / R2
-            return 1.0 / inv if inv != 0.0 else _INF
+            return _relative_radius_f(R1, R2)
         except _FLOAT_ERRORS:
             return float(_relative_radius_a(R1, R2))
     return _relative_radius_a(R1, R2)
@@ -102,6 +110,12 @@ def _contact_modulus_a(E1, nu1, E2, nu2):
     E1, nu1, E2, nu2 = _arrays(E1, nu1, E2, nu2)
     with np.errstate(divide='ignore', invalid='ignore'):
         return 1.0 / ((1.0 - nu1 * nu1) / E1 + (1.0 - nu2 * nu2) / E2)
+
+
+def _contact_modulus_f(E1, nu1, E2, nu2):
+    """Float path of :func:`contact_modulus` (no dispatch; may raise on overflow)."""
+    E1, nu1, E2, nu2 = float(E1), float(nu1), float(E2), float(nu2)
+    return 1.0 / ((1.0 - nu1 * nu1) / E1 + (1.0 - nu2 * nu2) / E2)
 
 
 def contact_modulus(E1, nu1, E2, nu2):
@@ -125,8 +139,7 @@ def contact_modulus(E1, nu1, E2, nu2):
     """
     if _scalars(E1, nu1, E2, nu2):
         try:
-            E1, nu1, E2, nu2 = float(E1), float(nu1), float(E2), float(nu2)
-            return 1.0 / ((1.0 - nu1 * nu1) / E1 + (1.0 - nu2 * nu2) / E2)
+            return _contact_modulus_f(E1, nu1, E2, nu2)
         except _FLOAT_ERRORS:
             return float(_contact_modulus_a(E1, nu1, E2, nu2))
     return _contact_modulus_a(E1, nu1, E2, nu2)
@@ -136,6 +149,12 @@ def _tangential_compliance_a(G1, nu1, G2, nu2):
     G1, nu1, G2, nu2 = _arrays(G1, nu1, G2, nu2)
     with np.errstate(divide='ignore', invalid='ignore'):
         return (2.0 - nu1) / G1 + (2.0 - nu2) / G2
+
+
+def _tangential_compliance_f(G1, nu1, G2, nu2):
+    """Float path of :func:`tangential_compliance` (no dispatch; may raise on overflow)."""
+    G1, nu1, G2, nu2 = float(G1), float(nu1), float(G2), float(nu2)
+    return (2.0 - nu1) / G1 + (2.0 - nu2) / G2
 
 
 def tangential_compliance(G1, nu1, G2, nu2):
@@ -160,8 +179,7 @@ def tangential_compliance(G1, nu1, G2, nu2):
     """
     if _scalars(G1, nu1, G2, nu2):
         try:
-            G1, nu1, G2, nu2 = float(G1), float(nu1), float(G2), float(nu2)
-            return (2.0 - nu1) / G1 + (2.0 - nu2) / G2
+            return _tangential_compliance_f(G1, nu1, G2, nu2)
         except _FLOAT_ERRORS:
             return float(_tangential_compliance_a(G1, nu1, G2, nu2))
     return _tangential_compliance_a(G1, nu1, G2, nu2)
@@ -171,6 +189,12 @@ def _torsional_modulus_a(G1, G2):
     G1, G2 = _arrays(G1, G2)
     with np.errstate(divide='ignore', invalid='ignore'):
         return 1.0 / (1.0 / G1 + 1.0 / G2)
+
+
+def _torsional_modulus_f(G1, G2):
+    """Float path of :func:`torsional_modulus` (no dispatch; may raise on overflow)."""
+    G1, G2 = float(G1), float(G2)
+    return 1.0 / (1.0 / G1 + 1.0 / G2)
 
 
 def torsional_modulus(G1, G2):
@@ -192,8 +216,7 @@ def torsional_modulus(G1, G2):
     """
     if _scalars(G1, G2):
         try:
-            G1, G2 = float(G1), float(G2)
-            return 1.0 / (1.0 / G1 + 1.0 / G2)
+            return _torsional_modulus_f(G1, G2)
         except _FLOAT_ERRORS:
             return float(_torsional_modulus_a(G1, G2))
     return _torsional_modulus_a(G1, G2)
@@ -222,6 +245,14 @@ def _contact_radius_a(P, Rc, Estar):
         return _positive_load_cbrt_a(P, 0.75 * P * Rc / Estar)
 
 
+def _contact_radius_f(P, Rc, Estar):
+    """Float path of :func:`contact_radius` (no dispatch; may raise on overflow)."""
+    P, Rc, Estar = float(P), float(Rc), float(Estar)
+    if not P > 0.0:
+        return 0.0 if P <= 0.0 else _NAN
+    return _positive_load_cbrt_f(P, 0.75 * P * Rc / Estar)
+
+
 def contact_radius(P, Rc, Estar):
     """
     Return the Hertz contact radius ``a = (3 P Rc / (4 E*))^(1/3)`` (paper eq. 37).
@@ -245,10 +276,7 @@ def contact_radius(P, Rc, Estar):
     """
     if _scalars(P, Rc, Estar):
         try:
-            P, Rc, Estar = float(P), float(Rc), float(Estar)
-            if not P > 0.0:
-                return 0.0 if P <= 0.0 else _NAN
-            return _positive_load_cbrt_f(P, 0.75 * P * Rc / Estar)
+            return _contact_radius_f(P, Rc, Estar)
         except _FLOAT_ERRORS:
             return float(_contact_radius_a(P, Rc, Estar))
     return _contact_radius_a(P, Rc, Estar)
@@ -258,6 +286,14 @@ def _normal_approach_a(P, Rc, Estar):
     P, Rc, Estar = _arrays(P, Rc, Estar)
     with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
         return _positive_load_cbrt_a(P, 9.0 * P * P / (16.0 * Rc * Estar * Estar))
+
+
+def _normal_approach_f(P, Rc, Estar):
+    """Float path of :func:`normal_approach` (no dispatch; may raise on overflow)."""
+    P, Rc, Estar = float(P), float(Rc), float(Estar)
+    if not P > 0.0:
+        return 0.0 if P <= 0.0 else _NAN
+    return _positive_load_cbrt_f(P, 9.0 * P * P / (16.0 * Rc * Estar * Estar))
 
 
 def normal_approach(P, Rc, Estar):
@@ -283,10 +319,7 @@ def normal_approach(P, Rc, Estar):
     """
     if _scalars(P, Rc, Estar):
         try:
-            P, Rc, Estar = float(P), float(Rc), float(Estar)
-            if not P > 0.0:
-                return 0.0 if P <= 0.0 else _NAN
-            return _positive_load_cbrt_f(P, 9.0 * P * P / (16.0 * Rc * Estar * Estar))
+            return _normal_approach_f(P, Rc, Estar)
         except _FLOAT_ERRORS:
             return float(_normal_approach_a(P, Rc, Estar))
     return _normal_approach_a(P, Rc, Estar)
@@ -297,6 +330,14 @@ def _hertz_load_a(delta, Rc, Estar):
     with np.errstate(invalid='ignore', over='ignore'):
         load = (4.0 / 3.0) * Estar * np.sqrt(Rc) * np.abs(delta) ** 1.5
         return np.where(delta > 0.0, load, np.where(delta <= 0.0, 0.0, _NAN))
+
+
+def _hertz_load_f(delta, Rc, Estar):
+    """Float path of :func:`hertz_load` (no dispatch; may raise on overflow)."""
+    delta, Rc, Estar = float(delta), float(Rc), float(Estar)
+    if not delta > 0.0:
+        return 0.0 if delta <= 0.0 else _NAN
+    return (4.0 / 3.0) * Estar * math.sqrt(Rc) * delta ** 1.5
 
 
 def hertz_load(delta, Rc, Estar):
@@ -322,10 +363,7 @@ def hertz_load(delta, Rc, Estar):
     """
     if _scalars(delta, Rc, Estar):
         try:
-            delta, Rc, Estar = float(delta), float(Rc), float(Estar)
-            if not delta > 0.0:
-                return 0.0 if delta <= 0.0 else _NAN
-            return (4.0 / 3.0) * Estar * math.sqrt(Rc) * delta ** 1.5
+            return _hertz_load_f(delta, Rc, Estar)
         except _FLOAT_ERRORS:
             return float(_hertz_load_a(delta, Rc, Estar))
     return _hertz_load_a(delta, Rc, Estar)
@@ -338,6 +376,12 @@ def _normal_stiffness_a(P, Rc, Estar, c):
     P, Rc, Estar = _arrays(P, Rc, Estar)
     with np.errstate(invalid='ignore', over='ignore'):
         return _positive_load_cbrt_a(P, c * P * Rc * Estar * Estar)
+
+
+def _normal_stiffness_f(P, Rc, Estar, c):
+    """Float path of :func:`normal_stiffness` (no dispatch; may raise on overflow)."""
+    P, Rc, Estar = float(P), float(Rc), float(Estar)
+    return _positive_load_cbrt_f(P, c * P * Rc * Estar * Estar)
 
 
 def normal_stiffness(P, Rc, Estar, kind: str = 'tangent'):
@@ -377,8 +421,7 @@ def normal_stiffness(P, Rc, Estar, kind: str = 'tangent'):
         raise ValueError(f"kind must be 'tangent' or 'secant' (got {kind!r})")
     if _scalars(P, Rc, Estar):
         try:
-            P, Rc, Estar = float(P), float(Rc), float(Estar)
-            return _positive_load_cbrt_f(P, c * P * Rc * Estar * Estar)
+            return _normal_stiffness_f(P, Rc, Estar, c)
         except _FLOAT_ERRORS:
             return float(_normal_stiffness_a(P, Rc, Estar, c))
     return _normal_stiffness_a(P, Rc, Estar, c)
@@ -405,6 +448,24 @@ def _tangential_stiffness_a(a, S, Q, mu, P, partial_slip):
         ratio = np.where(cap > 0.0, np.abs(Q) / cap, np.where(np.isnan(cap), _NAN, _INF))
         factor = np.where(ratio >= 1.0, 0.0, np.cbrt(1.0 - np.minimum(ratio, 1.0)))
         return np.where(a > 0.0, kt0 * factor, kt0)
+
+
+def _tangential_stiffness_f(a, S, Q, mu, P, partial_slip):
+    """Float path of :func:`tangential_stiffness` (no dispatch; may raise on overflow)."""
+    a, S, Q, mu, P = float(a), float(S), float(Q), float(mu), float(P)
+    if not a > 0.0:
+        return 0.0 if a <= 0.0 else _NAN
+    kt0 = 8.0 * a / S
+    if not partial_slip:
+        return kt0
+    if mu != mu or P != P:
+        return _NAN
+    if mu <= 0.0 or P <= 0.0:
+        return 0.0
+    ratio = abs(Q) / (mu * P)
+    if ratio >= 1.0:
+        return 0.0
+    return kt0 * (1.0 - ratio) ** _THIRD
 
 
 def tangential_stiffness(a, S, Q=0.0, mu=_INF, P=_INF, partial_slip: bool = True):
@@ -440,20 +501,7 @@ def tangential_stiffness(a, S, Q=0.0, mu=_INF, P=_INF, partial_slip: bool = True
     """
     if _scalars(a, S, Q, mu, P):
         try:
-            a, S, Q, mu, P = float(a), float(S), float(Q), float(mu), float(P)
-            if not a > 0.0:
-                return 0.0 if a <= 0.0 else _NAN
-            kt0 = 8.0 * a / S
-            if not partial_slip:
-                return kt0
-            if mu != mu or P != P:
-                return _NAN
-            if mu <= 0.0 or P <= 0.0:
-                return 0.0
-            ratio = abs(Q) / (mu * P)
-            if ratio >= 1.0:
-                return 0.0
-            return kt0 * (1.0 - ratio) ** _THIRD
+            return _tangential_stiffness_f(a, S, Q, mu, P, partial_slip)
         except _FLOAT_ERRORS:
             return float(_tangential_stiffness_a(a, S, Q, mu, P, partial_slip))
     return _tangential_stiffness_a(a, S, Q, mu, P, partial_slip)
@@ -609,6 +657,23 @@ def _torsional_stiffness_a(a, Gstar, Mz, mu, P, partial_slip):
         return np.where(a > 0.0, kt0 * x ** 3, kt0)
 
 
+def _torsional_stiffness_f(a, Gstar, Mz, mu, P, partial_slip):
+    """Float path of :func:`torsional_stiffness` (no dispatch; may raise on overflow)."""
+    a, Gstar, Mz, mu, P = float(a), float(Gstar), float(Mz), float(mu), float(P)
+    if not a > 0.0:
+        return 0.0 if a <= 0.0 else _NAN
+    kt0 = (16.0 / 3.0) * Gstar * a * a * a
+    if not partial_slip:
+        return kt0
+    cap = _spin_capacity_f(mu, P, a)
+    if cap != cap:
+        return _NAN
+    if cap <= 0.0:
+        return 0.0
+    x = _stick_ratio_f(abs(Mz) / cap)
+    return kt0 * x * x * x
+
+
 def torsional_stiffness(a, Gstar, Mz=0.0, mu=_INF, P=_INF, partial_slip: bool = True):
     """
     Return the torsional (spin) contact stiffness ``ktau``.
@@ -643,19 +708,7 @@ def torsional_stiffness(a, Gstar, Mz=0.0, mu=_INF, P=_INF, partial_slip: bool = 
     """
     if _scalars(a, Gstar, Mz, mu, P):
         try:
-            a, Gstar, Mz, mu, P = float(a), float(Gstar), float(Mz), float(mu), float(P)
-            if not a > 0.0:
-                return 0.0 if a <= 0.0 else _NAN
-            kt0 = (16.0 / 3.0) * Gstar * a * a * a
-            if not partial_slip:
-                return kt0
-            cap = _spin_capacity_f(mu, P, a)
-            if cap != cap:
-                return _NAN
-            if cap <= 0.0:
-                return 0.0
-            x = _stick_ratio_f(abs(Mz) / cap)
-            return kt0 * x * x * x
+            return _torsional_stiffness_f(a, Gstar, Mz, mu, P, partial_slip)
         except _FLOAT_ERRORS:
             return float(_torsional_stiffness_a(a, Gstar, Mz, mu, P, partial_slip))
     return _torsional_stiffness_a(a, Gstar, Mz, mu, P, partial_slip)
@@ -682,6 +735,18 @@ def _use_a(load, cap):
         use = np.where(cap > 0.0, load / cap, _INF)
         use = np.where(load == 0.0, 0.0, use)
         return np.where(np.isnan(load) | np.isnan(cap), _NAN, use)
+
+
+def _friction_use_f(Q, Mz, mu, P, a):
+    """Float path of :func:`friction_use`."""
+    if mu != mu or P != P:
+        slide = _NAN
+    else:
+        slide = _use_f(Q, mu * P if (mu > 0.0 and P > 0.0) else 0.0)
+    spin = _use_f(Mz, _spin_capacity_f(mu, P, a))
+    if slide != slide or spin != spin:
+        return _NAN
+    return slide if slide >= spin else spin
 
 
 def friction_use(Q, Mz, mu, P, a):
@@ -714,15 +779,7 @@ def friction_use(Q, Mz, mu, P, a):
 
     """
     if _scalars(Q, Mz, mu, P, a):
-        Q, Mz, mu, P, a = float(Q), float(Mz), float(mu), float(P), float(a)
-        if mu != mu or P != P:
-            slide = _NAN
-        else:
-            slide = _use_f(Q, mu * P if (mu > 0.0 and P > 0.0) else 0.0)
-        spin = _use_f(Mz, _spin_capacity_f(mu, P, a))
-        if slide != slide or spin != spin:
-            return _NAN
-        return slide if slide >= spin else spin
+        return _friction_use_f(float(Q), float(Mz), float(mu), float(P), float(a))
     Q, Mz, mu, P, a = _arrays(Q, Mz, mu, P, a)
     slide = _use_a(Q, _capacity_a(mu, P))
     spin = _use_a(Mz, _spin_capacity_a(mu, P, a))
@@ -733,6 +790,12 @@ def _hertz_validity_a(a, R1, R2):
     a, R1, R2 = _arrays(a, R1, R2)
     with np.errstate(divide='ignore', invalid='ignore'):
         return a / np.minimum(np.abs(R1), np.abs(R2))
+
+
+def _hertz_validity_f(a, R1, R2):
+    """Float path of :func:`hertz_validity` (no dispatch; may raise on overflow)."""
+    a, R1, R2 = float(a), float(R1), float(R2)
+    return a / min(abs(R1), abs(R2))
 
 
 def hertz_validity(a, R1, R2):
@@ -757,8 +820,81 @@ def hertz_validity(a, R1, R2):
     """
     if _scalars(a, R1, R2):
         try:
-            a, R1, R2 = float(a), float(R1), float(R2)
-            return a / min(abs(R1), abs(R2))
+            return _hertz_validity_f(a, R1, R2)
         except _FLOAT_ERRORS:
             return float(_hertz_validity_a(a, R1, R2))
     return _hertz_validity_a(a, R1, R2)
+
+
+# --------------------------------------------------------------------------------------------
+# Everything one contact needs, in one call (the per-sample hot path)
+# --------------------------------------------------------------------------------------------
+
+class ContactCoefficients(NamedTuple):
+    """The coefficients of one contact (floats, or arrays of the broadcast shape)."""
+
+    contact_radius: float
+    normal_stiffness: float
+    tangential_stiffness: float
+    torsional_stiffness: float
+    friction_use: float
+    hertz_ratio: float
+
+
+def contact_coefficients(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, *, partial_slip: bool = True,
+                         normal: str = 'tangent') -> ContactCoefficients:
+    """
+    Return every stiffness coefficient of one contact from its loads and constants.
+
+    Composes, with the same formulas: :func:`relative_radius` (eq. 29), :func:`contact_radius`
+    (eq. 37), :func:`normal_stiffness` (tangent ``2 a E*`` or secant eq. 39),
+    :func:`tangential_stiffness` (eq. 48 with Mindlin partial slip), :func:`torsional_stiffness`
+    (eq. 59 with the exact Lubkin partial slip), :func:`friction_use` and :func:`hertz_validity`.
+    Floats take a dispatch-free path (the node calls this per finger at 1 kHz).
+
+    Parameters
+    ----------
+    P, Q : float or array_like
+        Normal load and tangential force magnitude, in N.
+    Mz : float or array_like
+        Torsion about the normal, in N m.
+    R1, R2 : float or array_like
+        Signed radii of curvature of fingertip and object, in m (``inf`` flat).
+    Estar, S, Gstar : float or array_like
+        :func:`contact_modulus` (Pa), :func:`tangential_compliance` (1/Pa) and
+        :func:`torsional_modulus` (Pa) of the material pair.
+    mu : float or array_like
+        Friction coefficient.
+    partial_slip : bool, optional
+        Apply the partial-slip reductions (default True).
+    normal : {'tangent', 'secant'}, optional
+        Normal stiffness kind (default tangent).
+
+    Returns
+    -------
+    ContactCoefficients
+        ``(contact_radius m, normal_stiffness N/m, tangential_stiffness N/m,
+        torsional_stiffness N m/rad, friction_use, hertz_ratio)``.
+    """
+    c = _NORMAL_KINDS.get(normal) if isinstance(normal, str) else None
+    if c is None:
+        raise ValueError(f"normal must be 'tangent' or 'secant' (got {normal!r})")
+    if _scalars(P, Q, Mz, R1, R2, Estar, S, Gstar, mu):
+        try:
+            Rc = _relative_radius_f(R1, R2)
+            a = _contact_radius_f(P, Rc, Estar)
+            return ContactCoefficients(
+                a, _normal_stiffness_f(P, Rc, Estar, c),
+                _tangential_stiffness_f(a, S, Q, mu, P, partial_slip),
+                _torsional_stiffness_f(a, Gstar, Mz, mu, P, partial_slip),
+                _friction_use_f(float(Q), float(Mz), float(mu), float(P), a),
+                _hertz_validity_f(a, R1, R2))
+        except _FLOAT_ERRORS:
+            pass
+    Rc = relative_radius(R1, R2)
+    a = contact_radius(P, Rc, Estar)
+    return ContactCoefficients(
+        a, normal_stiffness(P, Rc, Estar, kind=normal),
+        tangential_stiffness(a, S, Q, mu, P, partial_slip=partial_slip),
+        torsional_stiffness(a, Gstar, Mz, mu, P, partial_slip=partial_slip),
+        friction_use(Q, Mz, mu, P, a), hertz_validity(a, R1, R2))

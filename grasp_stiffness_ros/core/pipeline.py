@@ -26,11 +26,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import contact_stiffness as cs
-from .alerts import alert_level, alert_message, AlertKey, AlertTracker
+from .alerts import alert_level, alert_message, AlertKey, AlertTracker, track_batch
 from .config import FingerConfig, GraspConfig
 from .contact_frame import contact_frame, contact_frames
 from .contact_sensing import sense_contact, sense_contacts
-from .conventions import Level, STATUS_CODES, STATUS_NAMES
+from .conventions import ALERT_KINDS, ALERT_LEVELS, Level, STATUS_CODES, STATUS_NAMES
 from .fingertip import Fingertip
 from .geometric_stiffness import geometric_stiffness
 from .grasp_stiffness import stiffness_from_springs
@@ -92,7 +92,7 @@ class FingerModel:
         return float(self.fingertip.mean_radius_of_curvature(np.asarray(point, dtype=float)))
 
 
-@dataclass
+@dataclass(slots=True)
 class FingerState:
     """
     One finger's reading at a sample.
@@ -324,8 +324,8 @@ class GraspPipeline:
         w_, v_ = np.linalg.eigh(M)
         weakest = v_[:, 0]
         comps = weakest.tolist()
-        big = max(range(6), key=lambda i: abs(comps[i]))
-        if comps[big] < 0.0:
+        big = max(comps, key=abs)
+        if big < 0.0:
             weakest = -weakest
         lo, hi = float(w_[0]), float(w_[-1])
         pd = hi > 0.0 and lo > PD_RTOL * hi
@@ -349,31 +349,23 @@ class GraspPipeline:
     def _finger_state(self, j: int, fm: FingerModel, point, normal, P: float, ft, tau: float
                       ) -> FingerState:
         cfg = self.config
-        R1 = fm.fingertip_radius(point)
-        Rc = cs.relative_radius(R1, fm.object_radius)
-        a = cs.contact_radius(P, Rc, fm.contact_modulus)
+        R1 = fm.sphere_radius or fm.fingertip_radius(point)
         Q = math.sqrt(ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2])
-        mu = cfg.friction_coefficient
-        slip = cfg.partial_slip
-        kn = cs.normal_stiffness(P, Rc, fm.contact_modulus, kind=cfg.normal_stiffness)
-        kt = cs.tangential_stiffness(a, fm.tangential_compliance, Q, mu, P, partial_slip=slip)
-        ktau = cs.torsional_stiffness(a, fm.torsional_modulus, tau, mu, P, partial_slip=slip)
-        previous = self._previous_x[j]
-        R = contact_frame(normal, ft, previous_x=previous, eps=TANGENT_EPS)
+        a, kn, kt, ktau, use, hertz = cs.contact_coefficients(
+            P, Q, tau, R1, fm.object_radius, fm.contact_modulus, fm.tangential_compliance,
+            fm.torsional_modulus, cfg.friction_coefficient, partial_slip=cfg.partial_slip,
+            normal=cfg.normal_stiffness)
+        R = contact_frame(normal, ft, previous_x=self._previous_x[j], eps=TANGENT_EPS)
         if Q > TANGENT_EPS:
             self._previous_x[j] = (ft[0] / Q, ft[1] / Q, ft[2] / Q)
-        x = (R[0][0], R[1][0], R[2][0])
-        z = (R[0][2], R[1][2], R[2][2])
-        xg = _rotate(fm.rotation, x)
-        zg = _rotate(fm.rotation, z)
+        xg = _rotate(fm.rotation, (R[0][0], R[1][0], R[2][0]))
+        zg = _rotate(fm.rotation, (R[0][2], R[1][2], R[2][2]))
         yg = _cross(zg, xg)
         c = _rotate(fm.rotation, point)
-        pg = (fm.position[0] + c[0], fm.position[1] + c[1], fm.position[2] + c[2])
-        return FingerState(
-            fm.name, 'ok', True, False, tuple(point), tuple(normal), P, tuple(ft), Q, tau,
-            float(cs.friction_use(Q, tau, mu, P, a)), a,
-            float(cs.hertz_validity(a, R1, fm.object_radius)), float(kn), float(kt),
-            float(ktau), pg, tuple(zip(xg, yg, zg)))
+        pos = fm.position
+        pg = (pos[0] + c[0], pos[1] + c[1], pos[2] + c[2])
+        return FingerState(fm.name, 'ok', True, False, point, normal, P, ft, Q, tau, use, a,
+                           hertz, kn, kt, ktau, pg, tuple(zip(xg, yg, zg)))
 
     def _geometric(self, contacts: list[FingerState]) -> NDArray[np.float64]:
         by_name = {f.name: f for f in self.fingers}
@@ -505,18 +497,16 @@ class GraspPipeline:
             else:
                 R1 = np.asarray(fm.fingertip.mean_radius_of_curvature(c), dtype=float)
             R1s[ok, j] = R1
-            Rc = cs.relative_radius(R1, fm.object_radius)
-            a = cs.contact_radius(Pk, Rc, fm.contact_modulus)
             Qk = np.sqrt(np.sum(ft * ft, axis=1))
-            mu = cfg.friction_coefficient
-            slip = cfg.partial_slip
-            kn[ok, j] = cs.normal_stiffness(Pk, Rc, fm.contact_modulus, kind=cfg.normal_stiffness)
-            kt[ok, j] = cs.tangential_stiffness(a, fm.tangential_compliance, Qk, mu, Pk,
-                                                partial_slip=slip)
-            ktau[ok, j] = cs.torsional_stiffness(a, fm.torsional_modulus, tk, mu, Pk,
-                                                 partial_slip=slip)
-            use[ok, j] = cs.friction_use(Qk, tk, mu, Pk, a)
-            hertz[ok, j] = cs.hertz_validity(a, R1, fm.object_radius)
+            coef = cs.contact_coefficients(
+                Pk, Qk, tk, R1, fm.object_radius, fm.contact_modulus, fm.tangential_compliance,
+                fm.torsional_modulus, cfg.friction_coefficient, partial_slip=cfg.partial_slip,
+                normal=cfg.normal_stiffness)
+            kn[ok, j] = coef.normal_stiffness
+            kt[ok, j] = coef.tangential_stiffness
+            ktau[ok, j] = coef.torsional_stiffness
+            use[ok, j] = coef.friction_use
+            hertz[ok, j] = coef.hertz_ratio
             frames = np.asarray(contact_frames(n, ft, eps=TANGENT_EPS))
             Rs = np.asarray(fm.rotation)
             Rg[ok, j] = Rs @ frames
@@ -564,9 +554,9 @@ class GraspPipeline:
         z = R[:, :, :, 2]
         cols.append(np.concatenate([np.zeros_like(z), z], axis=2))
         ks.append(ktau)
-        W = np.stack(cols, axis=2).reshape(N, -1, 6).swapaxes(1, 2)  # finger-major columns
+        W = np.stack(cols, axis=2).reshape(N, -1, 6)  # (N, springs, 6), finger-major
         k = np.stack(ks, axis=2).reshape(N, -1) * np.repeat(in_contact, len(cols), axis=1)
-        K = stiffness_from_springs(W, k)
+        K = (W * k[..., None]).transpose(0, 2, 1) @ W  # W^T diag(k) W, eq. (19)
         if cfg.geometric_stiffness:
             for j, fm in enumerate(self.fingers):
                 rows = in_contact[:, j]
@@ -575,27 +565,85 @@ class GraspPipeline:
                                                    R1[rows, j], fm.object_radius)
         return K
 
+    def _alert_keys(self) -> list[AlertKey]:
+        """Every alert key in canonical order (kind order of DESIGN.md, then fingers)."""
+        keys: list[AlertKey] = []
+        for kind in ALERT_KINDS:
+            if kind in ('unstable', 'not_positive_definite'):
+                keys.append((kind, ''))
+            else:
+                keys.extend((kind, name) for name in self.names)
+        return keys
+
     def _batch_alerts(self, r: BatchResult, rejected: NDArray[np.bool_] | None) -> None:
-        """Run the (sequential) alert logic over the batch, with the scalar path's code."""
-        names = self.names
-        F = len(names)
-        status_names = [[FINGER_STATUS_NAMES[c] for c in row] for row in r.status.tolist()]
-        use = r.friction_use.tolist()
-        hertz = r.hertz_ratio.tolist()
-        inc = r.in_contact.tolist()
-        stale = r.stale.tolist()
-        index = r.index.tolist()
-        pd = r.positive_definite.tolist()
-        rej = rejected.tolist() if rejected is not None else None
-        levels = r.level
-        for i in range(len(index)):
-            states = [FingerState(names[j], status_names[i][j], inc[i][j], stale[i][j],
-                                  friction_use=use[i][j], hertz_ratio=hertz[i][j])
-                      for j in range(F)]
-            raised, released = self._conditions(index[i], pd[i], states,
-                                                rej[i] if rej is not None else None)
-            r.alerts_changed[i] = self.tracker.step(raised, released)
-            active = self.tracker.active
-            r.alerts.append(active)
-            levels[i] = alert_level(active)
-            self._count_contacts(states)
+        """
+        The alert logic of :meth:`_conditions` and :class:`AlertTracker`, vectorised.
+
+        Continues from (and updates) the pipeline's alert and contact state, so batches and
+        per-sample updates can be mixed.
+        """
+        cfg = self.config
+        h = cfg.alert_hysteresis
+        N, F = r.in_contact.shape
+        ic = r.in_contact
+        st = r.status
+        valid = (st != STATUS_STALE) & (st != STATUS_MISSING)
+        any_contact = ic.any(axis=1, keepdims=True)
+        others = (ic.sum(axis=1, keepdims=True) - ic) > 0
+        # Consecutive in-contact samples before each sample (stale/missing keep the count).
+        clear = self.tracker.clear_samples
+        counted = valid & ic
+        cs = np.cumsum(counted, axis=0)
+        reset = valid & ~ic
+        last_reset = np.maximum.accumulate(np.where(reset, np.arange(N)[:, None], -1), axis=0)
+        initial = np.asarray(self._contact_run)
+        base = np.where(last_reset >= 0,
+                        np.take_along_axis(cs, np.maximum(last_reset, 0), axis=0), -initial)
+        run_after = cs - base
+        run_before = np.vstack([initial[None, :], run_after[:-1]]) if N else run_after
+        established = run_before >= clear
+        use = np.nan_to_num(r.friction_use, nan=0.0)
+        hz = np.nan_to_num(r.hertz_ratio, nan=0.0)
+        ratio, hvr = cfg.slip_warning_ratio, cfg.hertz_validity_ratio
+        bad = (st == STATUS_CODES['bad_input']) | (st == STATUS_CODES['inconsistent'])
+        if rejected is not None:
+            bad = bad | np.asarray(rejected, dtype=bool)
+        per_kind = {
+            'slip_risk': (ic & (use > ratio), ~ic | (use < ratio * (1.0 - h))),
+            'contact_lost': (~ic & valid & established & others, ic | (valid & ~any_contact)),
+            'stale': (r.stale, ~r.stale),
+            'bad_input': (bad, ~bad),
+            'sign_inverted': (st == STATUS_CODES['sign_inverted'], st == STATUS_CODES['ok']),
+            'hertz_validity': (ic & (hz > hvr), ~ic | (hz < hvr * (1.0 - h))),
+        }
+        thr = cfg.stability_threshold
+        raised_cols, released_cols = [], []
+        for kind in ALERT_KINDS:
+            if kind == 'unstable':
+                raised_cols.append(r.index[:, None] < thr)
+                released_cols.append(r.index[:, None] > thr * (1.0 + h))
+            elif kind == 'not_positive_definite':
+                raised_cols.append(~r.positive_definite[:, None])
+                released_cols.append(r.positive_definite[:, None])
+            else:
+                raised_cols.append(per_kind[kind][0])
+                released_cols.append(per_kind[kind][1])
+        keys = self._alert_keys()
+        state = self.tracker.state()
+        initial_run = np.array([state.get(k, -1) for k in keys])
+        active, final = track_batch(np.hstack(raised_cols), np.hstack(released_cols), clear,
+                                    initial_run)
+        self.tracker.set_state({k: int(final[i]) for i, k in enumerate(keys) if final[i] >= 0})
+        self._contact_run = [int(v) for v in (run_after[-1] if N else initial)]
+        levels = np.array([int(ALERT_LEVELS[k]) for k, _ in keys])
+        r.level[:] = np.where(active, levels, 0).max(axis=1) if N else 0
+        previous = np.vstack([(initial_run >= 0)[None, :], active[:-1]]) if N else active
+        r.alerts_changed[:] = (active != previous).any(axis=1)
+        alerts: list[tuple[AlertKey, ...]] = []
+        current: tuple[AlertKey, ...] = tuple(k for k in keys if state.get(k, -1) >= 0)
+        changed = r.alerts_changed.tolist()
+        for i in range(N):
+            if changed[i]:
+                current = tuple(k for k, on in zip(keys, active[i].tolist()) if on)
+            alerts.append(current)
+        r.alerts = alerts

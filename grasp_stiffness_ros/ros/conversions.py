@@ -92,7 +92,7 @@ def wrench_from_msg(msg) -> tuple[int, str, tuple[float, float, float, float, fl
 
 
 def level_to_byte(level: Level | int) -> bytes:
-    """
+    r"""
     Convert a level to the 1-byte ``bytes`` of ``DiagnosticStatus.level`` in rclpy.
 
     Parameters
@@ -103,7 +103,7 @@ def level_to_byte(level: Level | int) -> bytes:
     Returns
     -------
     bytes
-        ``b'\\x00'`` ... ``b'\\x03'``.
+        ``b'\x00'`` (OK) ... ``b'\x03'`` (STALE), written ``bytes((level,))``.
     """
     return bytes((int(level),))
 

@@ -4,7 +4,8 @@
 1. Starts ``grasp_monitor`` as a subprocess (``python -m grasp_stiffness_ros monitor``) with the
    bag's ``grasp_monitor.yaml`` (or ``--params``) and QoS overrides: each wrench subscription
    reliable with a 1000-deep queue, so no sample is lost, and deep ``~/stability_index`` /
-   ``~/alert`` publishers so that the demo sees every output.
+   ``~/alert`` publishers so that the demo sees every output (the bag time shown comes from
+   the stamps of ``~/markers``).
 2. Waits until the node's subscriptions and its outputs are matched.
 3. Replays the bag's wrench topics with :func:`grasp_stiffness_ros.bag.replay.replay` (its
    timing scaled by ``--rate``), while printing a live line every 0.25 s (bag time, index,
@@ -40,6 +41,9 @@ DEFAULT_BAG = _ROOT / 'bags' / 'three_finger_hold'
 LIVE_PERIOD = 0.25
 #: Input queue depth of the node's subscriptions during the demo.
 INPUT_DEPTH = 1000
+#: After the replay: stop waiting for outputs once none came for QUIET_S, or after DRAIN_S.
+QUIET_S = 1.0
+DRAIN_S = 30.0
 
 
 def add_demo_arguments(parser: argparse.ArgumentParser) -> None:
@@ -78,10 +82,19 @@ def _node_command(params: Path, topics: list[str]) -> list[str]:
         cmd += ['-p', f'{prefix}.reliability:=reliable', '-p', f'{prefix}.history:=keep_last',
                 '-p', f'{prefix}.depth:={INPUT_DEPTH}']
     for topic, depth in ((f'/{NODE_NAME}/stability_index', 10000),
-                         (f'/{NODE_NAME}/contact_points', 10000),
                          (f'/{NODE_NAME}/alert', 100)):
         cmd += ['-p', f'qos_overrides.{topic}.publisher.depth:={depth}']
     return cmd
+
+
+_PRINT_LOCK = threading.Lock()
+
+
+def _say(text: str) -> None:
+    """Print one line atomically (the node's log thread prints too)."""
+    with _PRINT_LOCK:
+        sys.stdout.write(text + '\n')
+        sys.stdout.flush()
 
 
 class _NodeOutput(threading.Thread):
@@ -97,7 +110,7 @@ class _NodeOutput(threading.Thread):
             line = raw.decode(errors='replace').rstrip()
             self.lines.append(line)
             if '[WARN]' in line or '[ERROR]' in line or '[FATAL]' in line:
-                print(f'  node: {line}', flush=True)
+                _say(f'  node: {line}')
 
 
 class _View:
@@ -187,14 +200,15 @@ def run_demo(args: argparse.Namespace) -> int:
 def _watch(args, bag: Path, topics: list[str], proc: subprocess.Popen, output: _NodeOutput,
            context, replay) -> int:
     from diagnostic_msgs.msg import DiagnosticStatus
-    from geometry_msgs.msg import PoseArray
+    import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from std_msgs.msg import Float64
+    from visualization_msgs.msg import MarkerArray
 
     from .conversions import level_from_byte, stamp_to_ns
 
-    node = rclpy_create_node('grasp_stiffness_demo', context)
+    node = rclpy.create_node('grasp_stiffness_demo', context=context)
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)
     view = _View()
@@ -205,8 +219,10 @@ def _watch(args, bag: Path, topics: list[str], proc: subprocess.Popen, output: _
     def on_index(msg: Float64) -> None:
         view.indices.append(msg.data)
 
-    def on_points(msg: PoseArray) -> None:
-        stamp = stamp_to_ns(msg.header.stamp)
+    def on_markers(msg: MarkerArray) -> None:
+        if not msg.markers:
+            return
+        stamp = stamp_to_ns(msg.markers[0].header.stamp)
         if view.first_ns is None:
             view.first_ns = stamp
         view.last_ns = stamp
@@ -216,16 +232,18 @@ def _watch(args, bag: Path, topics: list[str], proc: subprocess.Popen, output: _
         view.message = msg.message
         values = {kv.key: kv.value for kv in msg.values}
         stamp = values.get('stamp_ns')
+        if stamp and view.first_ns is None:
+            view.first_ns = int(stamp)
         t = view.bag_time(int(stamp)) if stamp else view.bag_time(view.last_ns)
-        if values.get('source') == 'startup':
-            return
+        if values.get('source') == 'startup' or view.first_ns is None:
+            return  # the node's start-up state and its watchdog before any data
         view.alerts.append((t, view.level.name, msg.message))
-        print(f'  alert  t={t:8.3f} s  {view.level.name:<5}  {msg.message or "(clear)"}',
-              flush=True)
+        _say(f'  alert  t={_t(t)} s  {view.level.name:<5}  {msg.message or "(clear)"}')
 
     prefix = f'/{NODE_NAME}'
     node.create_subscription(Float64, f'{prefix}/stability_index', on_index, reliable)
-    node.create_subscription(PoseArray, f'{prefix}/contact_points', on_points, reliable)
+    node.create_subscription(MarkerArray, f'{prefix}/markers', on_markers,
+                             QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
     node.create_subscription(DiagnosticStatus, f'{prefix}/alert', on_alert, latched)
     try:
         deadline = time.monotonic() + args.startup_timeout
@@ -244,15 +262,15 @@ def _watch(args, bag: Path, topics: list[str], proc: subprocess.Popen, output: _
             if time.monotonic() > deadline:
                 print('error: the node did not come up in time', file=sys.stderr)
                 return 1
-        print('node up; replaying', flush=True)
+        _say('node up; replaying')
         stop = threading.Event()
         result: dict[str, object] = {}
 
         def play() -> None:
             try:
-                result['status'] = replay(str(bag), rate=args.rate, topics=topics,
-                                          context=context, stop_event=stop,
-                                          wait_for_subscribers=1, wait_timeout=10.0)
+                result['published'] = replay(
+                    str(bag), rate=args.rate, topics=topics, context=context, stop_event=stop,
+                    wait_for_subscribers=1, wait_timeout=10.0)
             except Exception as err:  # reported below
                 result['error'] = err
 
@@ -265,51 +283,55 @@ def _watch(args, bag: Path, topics: list[str], proc: subprocess.Popen, output: _
                 if time.monotonic() >= next_line:
                     next_line += LIVE_PERIOD
                     _live_line(view)
-            drain = time.monotonic() + 1.0
-            while time.monotonic() < drain:
+            # let the node finish: until no new sample for QUIET_S (at most DRAIN_S)
+            end = time.monotonic() + DRAIN_S
+            seen, quiet_since = len(view.indices), time.monotonic()
+            while time.monotonic() < end and time.monotonic() - quiet_since < QUIET_S:
                 executor.spin_once(timeout_sec=0.05)
+                if len(view.indices) != seen:
+                    seen, quiet_since = len(view.indices), time.monotonic()
         finally:
             stop.set()
             player.join(timeout=5.0)
         _live_line(view)
-        _summary(view, proc)
+        _summary(view, result.get('published'))
         if 'error' in result:
             print(f'error: replay failed: {result["error"]}', file=sys.stderr)
             return 1
-        return 0 if result.get('status', 0) in (0, None) else 1
+        return 0
     finally:
         executor.shutdown(timeout_sec=1.0)
         node.destroy_node()
-
-
-def rclpy_create_node(name: str, context):
-    """Create a plain node in ``context`` (kept separate for tests)."""
-    import rclpy
-    return rclpy.create_node(name, context=context)
 
 
 def _fmt(x: float) -> str:
     return f'{x:12.1f}' if x == x else '         nan'
 
 
+def _t(t: float) -> str:
+    return f'{t:8.3f}' if t == t else '       -'
+
+
 def _live_line(view: _View) -> None:
     index = view.indices[-1] if view.indices else math.nan
     t = view.bag_time(view.last_ns)
-    print(f't={t:8.3f} s  samples {len(view.indices):6d}  index {_fmt(index)}  '
-          f'{view.level.name:<5}  {view.message or "-"}', flush=True)
+    _say(f't={_t(t)} s  samples {len(view.indices):6d}  index {_fmt(index)}  '
+         f'{view.level.name:<5}  {view.message or "-"}')
 
 
-def _summary(view: _View, proc: subprocess.Popen) -> None:
+def _summary(view: _View, published: object) -> None:
     finite = [x for x in view.indices if math.isfinite(x)]
-    print('summary:')
-    print(f'  samples: {len(view.indices)}')
+    _say('summary:')
+    if isinstance(published, int):
+        _say(f'  messages replayed: {published}')
+    _say(f'  samples: {len(view.indices)}')
     if finite:
-        print(f'  index: min {min(finite):.1f}  median {statistics.median(finite):.1f}  '
-              f'max {max(finite):.1f}')
+        _say(f'  index: min {min(finite):.1f}  median {statistics.median(finite):.1f}  '
+             f'max {max(finite):.1f}')
     else:
-        print('  index: no finite value')
+        _say('  index: no finite value')
     kinds = sorted({part.split(':')[0].strip() for _, _, m in view.alerts
                     for part in m.split(';') if part.strip()})
-    print(f'  alert changes: {len(view.alerts)}; kinds seen: {", ".join(kinds) or "none"}')
+    _say(f'  alert changes: {len(view.alerts)}; kinds seen: {", ".join(kinds) or "none"}')
     for t, level, message in view.alerts:
-        print(f'    t={t:8.3f} s  {level:<5}  {message or "(clear)"}')
+        _say(f'    t={_t(t)} s  {level:<5}  {message or "(clear)"}')

@@ -87,7 +87,7 @@ def merge_alerts(active: Iterable[AlertKey], extra: Iterable[AlertKey],
 
 
 def finger_alerts(alerts: Iterable[AlertKey], finger: str) -> tuple[AlertKey, ...]:
-    """The alerts of one finger, in their given order."""
+    """Select the alerts of one finger, in their given order."""
     return tuple(key for key in alerts if key[1] == finger)
 
 
@@ -109,7 +109,7 @@ def grasp_status(node_name: str, config: GraspConfig, monitor: MonitorCore,
                  state: GraspState | None, alerts: Sequence[AlertKey],
                  watchdog: bool = False) -> DiagnosticStatus:
     """
-    The ``'<node_name>: grasp'`` status: level and message of the active alerts, and the indices.
+    Build the ``'<node_name>: grasp'`` status: the active alerts' level and message, indices.
 
     Parameters
     ----------
@@ -162,7 +162,7 @@ def finger_status(node_name: str, config: GraspConfig, monitor: MonitorCore, j: 
                   state: GraspState | None, alerts: Sequence[AlertKey], rate_hz: float,
                   received: int = 0, topic: str = '') -> DiagnosticStatus:
     """
-    The ``'<node_name>: finger <f>'`` status of finger ``j``.
+    Build the ``'<node_name>: finger <f>'`` status of finger ``j``.
 
     Level and message are those of the finger's own alerts (``stale``, ``contact_lost``,
     ``bad_input``, ...); without one the message is the finger's sensing status. The values
@@ -255,5 +255,5 @@ def diagnostic_array(stamp: Time, node_name: str, config: GraspConfig, monitor: 
 
 
 def level_name(level: Level | int) -> str:
-    """``'OK'``, ``'WARN'``, ``'ERROR'`` or ``'STALE'``."""
+    """Name a level: ``'OK'``, ``'WARN'``, ``'ERROR'`` or ``'STALE'``."""
     return Level(int(level)).name

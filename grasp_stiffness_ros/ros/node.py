@@ -94,6 +94,7 @@ def alert_qos() -> QoSProfile:
     """``~/alert``: reliable, transient local, depth 1 (latched, like SCHUNK's ``~/state``)."""
     return _profile(1, ReliabilityPolicy.RELIABLE, DurabilityPolicy.TRANSIENT_LOCAL)
 
+
 #: Seconds between two warnings about rejected input.
 WARN_THROTTLE_S = 5.0
 #: Rejection reasons that are normal operation, not worth a warning.
@@ -150,6 +151,7 @@ class GraspMonitorNode(Node):
         self._warned: Counter[tuple[str, str]] = Counter()
         self._rejected_total = 0
         self.internal_errors = 0
+        self.alerts_published = 0
 
         def publisher(msg_type, topic: str, qos: QoSProfile):
             return self.create_publisher(
@@ -274,6 +276,7 @@ class GraspMonitorNode(Node):
             values += [('stamp_ns', state.stamp_ns), ('index', state.index)]
         self._alert_pub.publish(
             diagnostic_status(self._status_name, self._frame, level, message, values))
+        self.alerts_published += 1
 
     def _publish_diagnostics(self) -> None:
         msg = diagnostic_array(

@@ -131,7 +131,7 @@ def coerce_parameter(parameter: Parameter) -> Parameter:
 
 
 def _ros_value(value: object) -> object:
-    """A resolved core value as rclpy wants it (tuples -> lists)."""
+    """Convert a resolved core value as rclpy wants it (tuples -> lists)."""
     if isinstance(value, tuple):
         return list(value)
     return value
@@ -158,7 +158,7 @@ class NodeParameters:
     # ------------------------------------------------------------------ start-up
     def given_values(self) -> dict[str, object]:
         """
-        The parameter values given to the node (its overrides), by full name.
+        Read the parameter values given to the node (its overrides), by full name.
 
         rclpy keeps the overrides of ``--params-file``, ``-p`` and ``parameter_overrides`` in
         ``Node._parameter_overrides`` and has no public reader for them before a parameter is
@@ -271,6 +271,15 @@ _RosLoader.add_implicit_resolver(
     list('-+0123456789.'))
 
 
+class _RosDumper(yaml.SafeDumper):
+    """SafeDumper that quotes every string, so rcl reads it back as a string (``'1e3'``)."""
+
+
+_RosDumper.add_representer(
+    str, lambda dumper, value: dumper.represent_scalar('tag:yaml.org,2002:str', value,
+                                                       style="'"))
+
+
 def _is_int(value: object) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
 
@@ -368,7 +377,8 @@ def _rewrite_params_file(path: str, files: list[str], errors: list[str]) -> str:
     fd, out = tempfile.mkstemp(prefix='grasp_monitor_', suffix='.yaml')
     with os.fdopen(fd, 'w', encoding='utf-8') as stream:
         stream.write(f'# {path}, integer literals of double parameters as doubles\n')
-        yaml.safe_dump(tree, stream, default_flow_style=None, sort_keys=False)
+        yaml.dump(tree, stream, Dumper=_RosDumper, default_flow_style=None,
+                  sort_keys=False)
     files.append(out)
     return out
 
@@ -384,7 +394,8 @@ def _rewrite_param_arg(arg: str) -> str:
     fixed, did = _fix_value(name, value)
     if not did:
         return arg
-    return f'{name}:={yaml.safe_dump(fixed, default_flow_style=True).strip()}'
+    text = yaml.dump(fixed, Dumper=_RosDumper, default_flow_style=True).strip()
+    return f'{name}:={text}'
 
 
 def prepare_ros_args(args: Sequence[str] | None) -> PreparedArgs:
@@ -435,7 +446,7 @@ def prepare_ros_args(args: Sequence[str] | None) -> PreparedArgs:
 
 
 def parameter_names(config: GraspConfig) -> Iterable[str]:
-    """Every parameter name the node declares for ``config``, in declaration order."""
+    """Yield every parameter name the node declares for ``config``, in declaration order."""
     yield 'model'
     for spec in GLOBAL_PARAMETERS:
         if spec.name != 'model':
@@ -446,5 +457,5 @@ def parameter_names(config: GraspConfig) -> Iterable[str]:
 
 
 def current_values(node: Node, config: GraspConfig) -> Mapping[str, object]:
-    """The node's current values of its spec parameters (for tests and tools)."""
+    """Read the node's current values of its spec parameters (for tests and tools)."""
     return {name: node.get_parameter(name).value for name in parameter_names(config)}

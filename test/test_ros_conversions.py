@@ -1,0 +1,282 @@
+"""
+The node's pure helpers without DDS.
+
+Conversions, markers, diagnostics builders, parameter plumbing and the launch file.
+"""
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+os.environ['ROS_DOMAIN_ID'] = '64'
+os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+
+from builtin_interfaces.msg import Time  # noqa: E402
+from geometry_msgs.msg import WrenchStamped  # noqa: E402
+from grasp_stiffness_ros.core.config import (  # noqa: E402
+    config_from_parameters, load_parameters, parameter_spec)
+from grasp_stiffness_ros.core.conventions import Level  # noqa: E402
+from grasp_stiffness_ros.core.monitor import MonitorCore  # noqa: E402
+from grasp_stiffness_ros.core.spatial import quaternion_from_rotation  # noqa: E402
+from grasp_stiffness_ros.ros import conversions as cv  # noqa: E402
+from grasp_stiffness_ros.ros.diagnostics import (  # noqa: E402
+    diagnostic_array, merge_alerts, RateMeter)
+from grasp_stiffness_ros.ros.markers import markers_message  # noqa: E402
+from grasp_stiffness_ros.ros.params import (  # noqa: E402
+    coerce_parameter, descriptor_for, prepare_ros_args)
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+import rclpy  # noqa: E402
+from rclpy.context import Context  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from visualization_msgs.msg import Marker  # noqa: E402
+import yaml  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = ROOT / 'config' / 'three_finger_paper.yaml'
+
+
+def test_stamps_round_trip():
+    for ns in (0, 1, 999_999_999, 1_000_000_000, 1_700_000_000_123_456_789):
+        stamp = cv.ns_to_stamp(ns)
+        assert 0 <= stamp.nanosec < 1_000_000_000
+        assert cv.stamp_to_ns(stamp) == ns
+    assert cv.stamp_to_ns(Time(sec=3, nanosec=5)) == 3_000_000_005
+
+
+def test_wrench_from_msg():
+    msg = WrenchStamped()
+    msg.header.stamp = Time(sec=12, nanosec=34)
+    msg.header.frame_id = 'f1_ft'
+    msg.wrench.force.x, msg.wrench.force.y, msg.wrench.force.z = 1.0, 2.0, 3.0
+    msg.wrench.torque.x, msg.wrench.torque.y, msg.wrench.torque.z = 4.0, 5.0, 6.0
+    assert cv.wrench_from_msg(msg) == (12_000_000_034, 'f1_ft', (1.0, 2.0, 3.0, 4.0, 5.0, 6.0))
+
+
+def test_levels_as_bytes():
+    for level in Level:
+        b = cv.level_to_byte(level)
+        assert isinstance(b, bytes) and len(b) == 1
+        assert cv.level_from_byte(b) is level
+        assert cv.level_from_byte(int(level)) is level
+    assert cv.level_to_byte(Level.STALE) == b'\x03'
+
+
+def test_quaternion_from_matrix_matches_the_core():
+    rng = np.random.default_rng(3)
+    rotations = []
+    for _ in range(200):
+        q = rng.normal(size=4)
+        q /= np.linalg.norm(q)
+        x, y, z, w = q
+        rotations.append(np.array([
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]))
+    rotations += [np.diag([1.0, -1.0, -1.0]), np.diag([-1.0, 1.0, -1.0]),
+                  np.diag([-1.0, -1.0, 1.0]), np.eye(3)]
+    for R in rotations:
+        got = cv.quaternion_from_matrix(R.tolist())
+        np.testing.assert_allclose(got, quaternion_from_rotation(R), atol=1e-12)
+
+
+@pytest.fixture(scope='module')
+def states():
+    """Two core states: all fingers in contact, and f3 out of contact."""
+    config = config_from_parameters(load_parameters(CONFIG))
+    core = MonitorCore(config)
+    out = []
+    for k, forces in enumerate(((3.0, 3.0, 3.0), (3.0, 3.0, 0.0))):
+        stamp = 1_000_000_000 + k * 1_000_000
+        for j, f in enumerate(config.contacts):
+            n = np.asarray(f.facing)
+            c = 0.01 * n
+            force = -forces[j] * n
+            out += core.on_wrench(j, stamp, '', tuple(np.concatenate([force,
+                                                                      np.cross(c, force)])))
+    assert len(out) == 2
+    return config, core, out
+
+
+def test_stiffness_message(states):
+    _, _, (state, _) = states
+    msg = cv.stiffness_message(state)
+    dims = [(d.label, d.size, d.stride) for d in msg.layout.dim]
+    assert dims == [('row', 6, 36), ('col', 6, 6)]
+    assert list(msg.data) == state.stiffness.ravel().tolist()
+    assert cv.index_message(state).data == state.index
+
+
+def test_contact_points_message(states):
+    config, _, (full, partial) = states
+    msg = cv.contact_points_message(partial, 'object')
+    assert msg.header.frame_id == 'object'
+    assert cv.stamp_to_ns(msg.header.stamp) == partial.stamp_ns
+    assert len(msg.poses) == len(config.fingers)
+    lost = msg.poses[2]
+    assert all(math.isnan(v) for v in (lost.position.x, lost.position.y, lost.position.z))
+    assert (lost.orientation.x, lost.orientation.y, lost.orientation.z,
+            lost.orientation.w) == (0.0, 0.0, 0.0, 1.0)
+    held = msg.poses[0]
+    np.testing.assert_allclose((held.position.x, held.position.y, held.position.z),
+                               partial.fingers[0].point_grasp)
+
+
+def test_markers(states):
+    _, _, (full, partial) = states
+    msg = markers_message(full, 'object')
+    keys = [(m.ns, m.id) for m in msg.markers]
+    assert len(keys) == len(set(keys)) == 3 * 3 + 2
+    assert all(m.action == Marker.ADD for m in msg.markers)
+    assert all(m.header.frame_id == 'object' for m in msg.markers)
+    force = {(m.ns, m.id): m for m in msg.markers}[('force', 0)]
+    start, end = force.points
+    # f1 pushes the object at (0.04, 0, 0) towards its centre: along -x
+    assert end.x < start.x and abs(end.y - start.y) < 1e-12
+    msg = markers_message(partial, 'object')
+    by_key = {(m.ns, m.id): m for m in msg.markers}
+    assert [by_key[(ns, 2)].action for ns in ('contact', 'normal', 'force')] == [
+        Marker.DELETE] * 3
+    assert by_key[('contact', 0)].action == Marker.ADD
+
+
+def test_diagnostic_array_names_levels_and_keys(states):
+    config, core, (_, partial) = states
+    alerts = merge_alerts(partial.alerts, [('stale', 'f1')], config.fingers)
+    msg = diagnostic_array(Time(sec=5), 'grasp_monitor', config, core, partial, alerts,
+                           [1000.0, 999.0, 0.0], [2, 2, 2], ['/f1/wrench'] * 3)
+    assert [s.name for s in msg.status] == [
+        'grasp_monitor: grasp', 'grasp_monitor: finger f1', 'grasp_monitor: finger f2',
+        'grasp_monitor: finger f3']
+    assert cv.level_from_byte(msg.status[0].level) == Level.STALE
+    assert cv.level_from_byte(msg.status[1].level) == Level.STALE
+    values = {kv.key: kv.value for kv in msg.status[3].values}
+    assert values['status'] == 'no_contact'
+    assert values['in_contact'] == 'false'
+    assert values['message_rate_hz'] == '0.0'
+    assert values['rejected.no_contact'] == '1'
+    assert msg.status[3].hardware_id == 'none'
+
+
+def test_merge_alerts_keeps_canonical_order():
+    merged = merge_alerts([('hertz_validity', 'f1'), ('unstable', '')],
+                          [('stale', 'f2'), ('stale', 'f1')], ['f1', 'f2'])
+    assert merged == (('unstable', ''), ('stale', 'f1'), ('stale', 'f2'),
+                      ('hertz_validity', 'f1'))
+
+
+def test_rate_meter():
+    meter = RateMeter(2, start_ns=1_000_000_000)
+    meter.counts[0] += 50
+    assert meter.update(1_500_000_000) == [100.0, 0.0]
+    meter.counts[1] += 10
+    assert meter.update(2_500_000_000) == [0.0, 10.0]
+    assert all(math.isnan(r) for r in RateMeter(1).rates)
+
+
+def test_format_value():
+    assert cv.format_value(np.float64(1.5)) == '1.5'
+    assert cv.format_value(float('nan')) == 'nan'
+    assert cv.format_value(True) == 'true'
+    assert cv.format_value((1.0, 2.0)) == '1.0 2.0'
+    assert cv.format_value(np.int64(3)) == '3'
+
+
+def test_descriptors_from_the_spec():
+    d = descriptor_for(parameter_spec('alert_hysteresis'), 'alert_hysteresis')
+    assert d.floating_point_range[0].from_value == 0.0
+    assert d.floating_point_range[0].to_value == 1.0
+    assert d.dynamic_typing
+    d = descriptor_for(parameter_spec('stability_threshold'), 'stability_threshold')
+    assert d.floating_point_range[0].to_value == math.inf
+    d = descriptor_for(parameter_spec('tare_samples'), 'tare_samples')
+    assert d.integer_range[0].from_value == 1
+    d = descriptor_for(parameter_spec('fingers'), 'fingers')
+    assert d.read_only and not d.floating_point_range and not d.integer_range
+    d = descriptor_for(parameter_spec('contacts.f1.fingertip_radii'),
+                       'contacts.f1.fingertip_radii')
+    assert '[m]' in d.description and 'length 3' in d.additional_constraints
+
+
+def test_coerce_parameter():
+    p = coerce_parameter(Parameter('stability_threshold', value=1000))
+    assert p.type_ == Parameter.Type.DOUBLE and p.value == 1000.0
+    p = coerce_parameter(Parameter('contacts.f1.sensor_position', value=[0, 1, 0]))
+    assert p.type_ == Parameter.Type.DOUBLE_ARRAY and list(p.value) == [0.0, 1.0, 0.0]
+    p = coerce_parameter(Parameter('tare_samples', value=10))
+    assert p.type_ == Parameter.Type.INTEGER
+    p = coerce_parameter(Parameter('use_sim_time', value=True))
+    assert p.value is True
+
+
+def _rcl_overrides(args):
+    """Parse args with rcl (no node, no DDS) and return the node's overrides."""
+    context = Context()
+    rclpy.init(args=args, context=context)
+    try:
+        node = rclpy.create_node('grasp_monitor', context=context,
+                                 start_parameter_services=False)
+        try:
+            return {k: p.value for k, p in node._parameter_overrides.items()}
+        finally:
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)
+
+
+def test_prepare_ros_args_rewrites_mixed_lists(tmp_path):
+    path = tmp_path / 'p.yaml'
+    path.write_text('/**:\n  ros__parameters:\n    stability_threshold: 1000\n'
+                    '    sync_slop: 5e-4\n'
+                    '    contacts:\n      f1:\n        sensor_position: [0, 0.05, 0]\n'
+                    '        wrench_topic: "1e3"\n')
+    prepared = prepare_ros_args(['prog', '--ros-args', '--params-file', str(path), '-p',
+                                 'contacts.f2.sensor_position:=[1, 0.5, 0]', '--', 'x'])
+    with prepared as args:
+        assert len(prepared.files) == 1 and args[3] != str(path)
+        rewritten = yaml.safe_load(Path(args[3]).read_text())
+        overrides = _rcl_overrides(args)
+    assert not any(Path(f).exists() for f in [args[3]])
+    params = rewritten['/**']['ros__parameters']
+    assert params['stability_threshold'] == 1000.0
+    assert list(overrides['contacts.f1.sensor_position']) == [0.0, 0.05, 0.0]
+    assert list(overrides['contacts.f2.sensor_position']) == [1.0, 0.5, 0.0]
+    assert overrides['stability_threshold'] == 1000.0
+    assert overrides['sync_slop'] == 0.0005
+    assert overrides['contacts.f1.wrench_topic'] == '1e3'  # a quoted string stays a string
+    assert args[-2:] == ['--', 'x']
+
+
+def test_prepare_ros_args_leaves_clean_args_alone():
+    prepared = prepare_ros_args(['prog', '--ros-args', '--params-file', str(CONFIG), '-p',
+                                 'stability_threshold:=2.0'])
+    assert prepared.files == [] and prepared.errors == []
+    assert prepared.args == ['prog', '--ros-args', '--params-file', str(CONFIG), '-p',
+                             'stability_threshold:=2.0']
+
+
+def test_prepare_ros_args_reports_unreadable_files(tmp_path):
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('a: [1\n')
+    prepared = prepare_ros_args(['--ros-args', '--params-file', str(bad)])
+    assert prepared.errors and 'not valid YAML' in prepared.errors[0]
+    prepared = prepare_ros_args(['--ros-args', '--params-file', str(tmp_path / 'none.yaml')])
+    assert prepared.errors and 'cannot read' in prepared.errors[0]
+
+
+def test_launch_file_is_valid_python():
+    source = (ROOT / 'launch' / 'grasp_monitor.launch.py').read_text()
+    compile(source, 'grasp_monitor.launch.py', 'exec')
+
+
+def test_launch_file_builds_a_description():
+    pytest.importorskip('launch_ros')
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(
+        'grasp_monitor_launch', ROOT / 'launch' / 'grasp_monitor.launch.py')
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert module.parse_remappings('/f1/wrench:=/ft1/wrench, ', {'f2': '/ft2/wrench'}) == [
+        ('/f1/wrench', '/ft1/wrench'), ('/f2/wrench', '/ft2/wrench')]
+    assert module.generate_launch_description().entities
