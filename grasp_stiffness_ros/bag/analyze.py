@@ -24,7 +24,7 @@ import numpy as np
 from ..core.config import GraspConfig, load_config
 from ..core.conventions import ALERT_LEVELS, NS_PER_S
 from ..core.errors import GraspConfigError
-from ..core.monitor import MonitorCore, stack_samples
+from ..core.monitor import MonitorCore
 from ..core.pipeline import BatchResult, FINGER_STATUS_NAMES
 from .errors import BagError, BagTruncatedError
 from .reader import read_wrenches
@@ -67,35 +67,33 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
     """
     core = MonitorCore(config)
     per_topic = [records.topics[t] for t in topics]
-    stamps = [r.stamp_ns.tolist() for r in per_topic]
-    wrenches = [r.wrench.tolist() for r in per_topic]
-    frames = [r.frame_id_list() for r in per_topic]
-    topic_to_finger = {records.topic_names.index(t): j for j, t in enumerate(topics)}
-    order_topic = records.order_topic.tolist()
-    order_index = records.order_index.tolist()
-    samples = []
-    flags = []
-    ingest = core.ingest
-    total = len(order_topic)
-    for m, (ti, k) in enumerate(zip(order_topic, order_index)):
-        j = topic_to_finger.get(ti)
-        if j is None:
-            continue
-        out = ingest(j, stamps[j][k], frames[j][k], wrenches[j][k])
-        if out:
-            flags.append(core.take_rejected())
-            samples.extend(out)
-            flags.extend([[False] * len(topics)] * (len(out) - 1))
-        if progress is not None and (m & 0xFFFF) == 0:
-            progress(m, total)
-    tail = core.sync.flush()
-    core._collect_sync_counts()
-    if tail:
-        flags.append(core.take_rejected())
-        flags.extend([[False] * len(topics)] * (len(tail) - 1))
-        samples.extend(tail)
-    st, w, stale = stack_samples(samples, len(topics))
-    rejected = np.asarray(flags, dtype=bool).reshape(len(samples), len(topics))
+    frame_ok = []
+    for finger, r in zip(config.contacts, per_topic):
+        table = np.array([fid == finger.frame_id for fid in r.frame_ids] or [True], bool)
+        frame_ok.append(table[r.frame_index] if len(r.frame_index) else np.zeros(0, bool))
+    topic_to_finger = np.full(len(records.topic_names), -1)
+    for j, t in enumerate(topics):
+        topic_to_finger[records.topic_names.index(t)] = j
+    order_finger = topic_to_finger[records.order_topic]
+    keep = order_finger >= 0
+    if progress is not None:
+        progress(0, 2)
+    rec = core.ingest_recording([r.stamp_ns for r in per_topic], frame_ok,
+                                [r.wrench for r in per_topic], order_finger[keep],
+                                records.order_index[keep])
+    samples = rec.samples
+    F = len(topics)
+    n = len(samples)
+    st = np.fromiter((x.stamp_ns for x in samples), dtype=np.int64, count=n)
+    w = np.full((n, F, 6), np.nan)
+    stale = np.zeros((n, F), bool)
+    for j in range(F):
+        idx = np.fromiter((-1 if x.wrenches[j] is None else x.wrenches[j] for x in samples),
+                          dtype=np.int64, count=n)
+        have = idx >= 0
+        w[have, j] = rec.corrected[j][idx[have]]
+        stale[:, j] = np.fromiter((x.stale[j] for x in samples), dtype=bool, count=n)
+    rejected = rec.rejected
     result = core.pipeline.update_batch(st, w, stale, rejected)
     core.samples = len(samples)
     for j in range(len(topics)):
@@ -108,7 +106,7 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
                 core.rejected[name] += n
                 core.finger_rejected[j][name] += n
     if progress is not None:
-        progress(total, total)
+        progress(2, 2)
     return result, core
 
 

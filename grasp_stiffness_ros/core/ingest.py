@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 import math
 from typing import Sequence
 
+import numpy as np
+
 from .conventions import NS_PER_S
 
 Wrench = tuple[float, float, float, float, float, float]
@@ -65,6 +67,7 @@ class FingerGate:
     _tare_left: int = 0
     _tare_sum: list[float] = field(default_factory=lambda: [0.0] * 6)
     _tare_count: int = 0
+    last_batch_rejections: dict[str, int] = field(default_factory=dict)
 
     def admit(self, stamp_ns: int, frame_id: str, wrench: Sequence[float]) -> str | None:
         """
@@ -85,6 +88,75 @@ class FingerGate:
         if self._tare_left:
             self._collect_tare(wrench)
         return None
+
+    def admit_batch(self, stamps: np.ndarray, frame_ok: np.ndarray, wrenches: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
+        """
+        :meth:`admit` then :meth:`correct` for many messages of this finger, in arrival order.
+
+        Parameters
+        ----------
+        stamps : ndarray int64 (n,)
+        frame_ok : ndarray bool (n,)
+            The message's frame_id is the expected one (ignored when none is expected).
+        wrenches : ndarray (n, 6)
+            Raw wrenches.
+
+        Returns
+        -------
+        accepted : ndarray bool (n,)
+        corrected : ndarray (n, 6)
+            Corrected wrenches (NaN rows where rejected). Counts by reason are in
+            ``last_batch_rejections`` and added to ``rejected``; the gate's state (last stamp,
+            tare, filter) advances exactly as ``n`` single calls would.
+        """
+        w = np.asarray(wrenches, dtype=float)
+        n = len(stamps)
+        f2 = np.einsum('ij,ij->i', w[:, :3], w[:, :3])
+        m2 = np.einsum('ij,ij->i', w[:, 3:], w[:, 3:])
+        with np.errstate(invalid='ignore'):
+            fine = (f2 <= self.max_force ** 2) & (m2 <= self.max_torque ** 2)
+        bad = ~fine
+        wrong = fine & ~np.asarray(frame_ok, dtype=bool) if self.expected_frame else \
+            np.zeros(n, dtype=bool)
+        candidate = fine & ~wrong
+        # Accepted iff newer than every earlier candidate (equivalently: than the last accepted).
+        floor = np.iinfo(np.int64).min if self.last_stamp_ns is None else self.last_stamp_ns
+        cand_stamps = np.where(candidate, stamps, np.iinfo(np.int64).min)
+        before = np.maximum.accumulate(np.r_[floor, cand_stamps[:-1]]) if n else cand_stamps
+        before = np.maximum(before, floor)
+        accepted = candidate & (stamps > before)
+        ooo = candidate & ~accepted
+        counts = {'bad_input': int(bad.sum()), 'wrong_frame': int(wrong.sum()),
+                  'out_of_order': int(ooo.sum())}
+        self.last_batch_rejections = counts
+        for reason, count in counts.items():
+            if count:
+                self.rejected[reason] = self.rejected.get(reason, 0) + count
+        rows = np.flatnonzero(accepted)
+        self.accepted += len(rows)
+        if len(rows):
+            self.last_stamp_ns = int(stamps[rows[-1]])
+        bias = np.tile(np.asarray(self.bias, dtype=float), (len(rows), 1))
+        if self._tare_left and len(rows):
+            take = min(self._tare_left, len(rows))
+            raw = w[rows[:take]]
+            total = np.asarray(self._tare_sum) + raw.sum(axis=0)
+            self._tare_count += take
+            self._tare_left -= take
+            self._tare_sum = total.tolist()
+            if self._tare_left == 0:
+                self.bias = tuple((total / self._tare_count).tolist())  # type: ignore[assignment]
+                bias[take - 1:] = self.bias  # the completing message already uses it
+        corrected = np.full((n, 6), np.nan)
+        out = self.wrench_sign * (w[rows] - bias)
+        if self.filter_cutoff_hz > 0.0:
+            acc_stamps = stamps[rows].tolist()
+            out = np.array([self._low_pass(t, list(v)) for t, v in zip(acc_stamps,
+                                                                       out.tolist())]
+                           ).reshape(-1, 6)
+        corrected[rows] = out
+        return accepted, corrected
 
     def correct(self, stamp_ns: int, wrench: Sequence[float]) -> Wrench:
         """

@@ -7,7 +7,7 @@ recorded order. Both therefore produce the same samples, numbers and alerts.
 from __future__ import annotations
 
 from collections import Counter
-from typing import Sequence
+from typing import NamedTuple, Sequence
 
 import numpy as np
 
@@ -102,6 +102,130 @@ class MonitorCore:
         self._collect_sync_counts()
         return [self.evaluate(s) for s in samples]
 
+    # -------------------------------------------------------------- offline (whole recording)
+    def ingest_recording(self, stamps: Sequence[np.ndarray], frame_ok: Sequence[np.ndarray],
+                         wrenches: Sequence[np.ndarray], order_finger: np.ndarray,
+                         order_index: np.ndarray) -> RecordingSamples:
+        """
+        Gate and synchronise a whole recording; same samples as :meth:`ingest` per message.
+
+        Parameters
+        ----------
+        stamps : per finger ndarray int64 (n_j,)
+            Header stamps, in recorded (arrival) order.
+        frame_ok : per finger ndarray bool (n_j,)
+            Whether each message's frame_id is the expected one.
+        wrenches : per finger ndarray (n_j, 6)
+            Raw wrenches.
+        order_finger, order_index : ndarray int (M,)
+            The arrival order across fingers: message ``order_index[k]`` of finger
+            ``order_finger[k]`` is the k-th message of the recording.
+
+        Notes
+        -----
+        The gate is vectorised (an accepted stamp is newer than every earlier candidate of
+        its finger, which equals "newer than the last accepted one"). When no finger ever
+        falls silent for ``stale_timeout`` while others publish, the streaming synchronizer
+        waits for every finger before each sample, so grouping the whole recording at once
+        with the same rule (:meth:`StampSynchronizer.load` + ``flush``) gives the same samples;
+        otherwise the messages are pushed one by one exactly as live.
+        """
+        F = len(self.names)
+        corrected, accepted = [], []
+        order_finger = np.asarray(order_finger)
+        order_index = np.asarray(order_index)
+        position = []
+        for j in range(F):
+            pos = np.empty(len(stamps[j]), dtype=np.int64)
+            sel = order_finger == j
+            pos[order_index[sel]] = np.flatnonzero(sel)
+            position.append(pos)
+            ok, w = self.gates[j].admit_batch(np.asarray(stamps[j], dtype=np.int64),
+                                              np.asarray(frame_ok[j], dtype=bool),
+                                              np.asarray(wrenches[j], dtype=float))
+            for reason, count in self.gates[j].last_batch_rejections.items():
+                if count:
+                    self.rejected[reason] += count
+                    self.finger_rejected[j][reason] += count
+            corrected.append(w)
+            accepted.append(ok)
+        samples, emitted_at = self._group(stamps, accepted, position, order_finger,
+                                          order_index)
+        self._collect_sync_counts()
+        self._rejected_since = [False] * F
+        # Live, a rejection raises bad_input at the first sample evaluated after it: the first
+        # sample emitted at a later arrival position than the previous sample's.
+        flags = np.zeros((len(samples), F), dtype=bool)
+        emitted = np.asarray(emitted_at, dtype=np.int64)
+        for j in range(F):
+            when = np.sort(position[j][~accepted[j]])
+            if when.size and emitted.size:
+                seen = np.searchsorted(when, emitted, side='right')
+                flags[:, j] = np.diff(np.r_[0, seen]) > 0
+            if when.size and (not emitted.size or when[-1] > emitted[-1]):
+                self._rejected_since[j] = True  # still pending, as live
+        return RecordingSamples(samples, corrected, flags)
+
+    def _group(self, stamps, accepted, position, order_finger, order_index
+               ) -> tuple[list[Sample], list[int]]:
+        F = len(self.names)
+        M = len(order_finger)
+        acc_stamps = [np.asarray(stamps[j])[accepted[j]] for j in range(F)]
+        acc_index = [np.flatnonzero(accepted[j]) for j in range(F)]
+        acc_position = [position[j][accepted[j]] for j in range(F)]
+        if self._never_silent(acc_stamps, acc_position):
+            for j in range(F):
+                self.sync.load(j, acc_stamps[j].tolist(), acc_index[j].tolist())
+            samples = self.sync.flush()
+            refs = np.fromiter((x.reference_ns for x in samples), dtype=np.int64,
+                               count=len(samples))
+            emitted = np.zeros(len(samples), dtype=np.int64)
+            for j in range(F):
+                # the sample waits for finger j's first message at or after its reference
+                k = np.searchsorted(acc_stamps[j], refs, side='left')
+                pos = np.where(k < len(acc_stamps[j]),
+                               acc_position[j][np.minimum(k, len(acc_stamps[j]) - 1)], M)
+                emitted = np.maximum(emitted, pos)
+            return samples, np.maximum.accumulate(emitted).tolist() if len(samples) else []
+        samples: list[Sample] = []
+        emitted_at: list[int] = []
+        acc = [a.tolist() for a in accepted]
+        st = [np.asarray(x).tolist() for x in stamps]
+        push = self.sync.push
+        for m, (j, k) in enumerate(zip(order_finger.tolist(), order_index.tolist())):
+            if acc[j][k]:
+                out = push(j, st[j][k], k)
+                if out:
+                    samples.extend(out)
+                    emitted_at.extend([m] * len(out))
+        tail = self.sync.flush()
+        samples.extend(tail)
+        emitted_at.extend([M] * len(tail))
+        return samples, emitted_at
+
+    def _never_silent(self, acc_stamps, acc_position) -> bool:
+        """True when, at every arrival, every finger's last stamp is within stale_timeout of
+        the newest stamp so far (the streaming synchronizer then never stops waiting)."""
+        F = len(acc_stamps)
+        if any(len(a) == 0 for a in acc_stamps) or self.sync.pending():
+            return False
+        pos = np.concatenate(acc_position)
+        stamp = np.concatenate(acc_stamps)
+        finger = np.concatenate([np.full(len(a), j) for j, a in enumerate(acc_stamps)])
+        order = np.argsort(pos, kind='stable')
+        stamp, finger = stamp[order], finger[order]
+        newest = np.maximum.accumulate(stamp)
+        first = np.minimum.accumulate(stamp)
+        timeout = self.sync.stale_timeout_ns
+        for j in range(F):
+            mine = finger == j
+            # last stamp of finger j at each arrival; before its first, the recording's start
+            seen = np.maximum.accumulate(mine)
+            last = np.maximum.accumulate(np.where(mine, stamp, np.iinfo(np.int64).min))
+            if np.any(newest - np.where(seen, last, first) > timeout):
+                return False
+        return True
+
     # -------------------------------------------------------------- control
     def tare(self, samples: int | None = None) -> None:
         """Start averaging the next ``samples`` (default ``tare_samples``) raw wrenches."""
@@ -151,6 +275,14 @@ class MonitorCore:
         """Rejection counts by reason (every reason present, zeros included)."""
         from .conventions import REJECT_REASONS
         return {reason: int(self.rejected.get(reason, 0)) for reason in REJECT_REASONS}
+
+
+class RecordingSamples(NamedTuple):
+    """What :meth:`MonitorCore.ingest_recording` returns."""
+
+    samples: list[Sample]  # payload = index into that finger's arrays
+    corrected: list[np.ndarray]  # per finger (n_j, 6) corrected wrenches
+    rejected: np.ndarray  # bool (N, F): bad_input flags of each sample, as live
 
 
 def stack_samples(samples: Sequence[Sample], finger_count: int

@@ -21,12 +21,10 @@ sample, is dropped as ``out_of_order``.
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any, NamedTuple, Sequence
 
 
-@dataclass(frozen=True)
-class Sample:
+class Sample(NamedTuple):
     """
     One synchronised grasp sample.
 
@@ -68,8 +66,8 @@ class StampSynchronizer:
         self._count = finger_count
         self.sync_slop_ns = int(sync_slop_ns)
         self.stale_timeout_ns = int(stale_timeout_ns)
-        self._queues: list[deque[tuple[int, Any]]] = [deque() for _ in range(finger_count)]
-        # Newest stamp seen per finger (accepted into the queue), and the one before the window.
+        self._stamps: list[deque[int]] = [deque() for _ in range(finger_count)]
+        self._payloads: list[deque[Any]] = [deque() for _ in range(finger_count)]
         self._last_pushed: list[int | None] = [None] * finger_count
         self._last_consumed: list[int | None] = [None] * finger_count
         self._newest: int | None = None  # newest stamp of any finger
@@ -95,13 +93,32 @@ class StampSynchronizer:
                 self._emitted_reference is not None and stamp_ns < self._emitted_reference):
             self.out_of_order[finger] += 1
             return None
+        self._accept(finger, stamp_ns)
+        self._stamps[finger].append(stamp_ns)
+        self._payloads[finger].append(payload)
+        return self._drain(final=False)
+
+    def load(self, finger: int, stamps: Sequence[int], payloads: Sequence[Any]) -> None:
+        """
+        Queue many stamped payloads of one finger without emitting (offline use).
+
+        The stamps must be strictly increasing and newer than the finger's previous ones (the
+        caller has gated them); :meth:`flush` then groups everything with the same rule.
+        """
+        if not len(stamps):
+            return
+        stamps = [int(t) for t in stamps]
+        self._accept(finger, stamps[0])
+        self._accept(finger, stamps[-1])
+        self._stamps[finger].extend(stamps)
+        self._payloads[finger].extend(payloads)
+
+    def _accept(self, finger: int, stamp_ns: int) -> None:
         self._last_pushed[finger] = stamp_ns
-        self._queues[finger].append((stamp_ns, payload))
         if self._newest is None or stamp_ns > self._newest:
             self._newest = stamp_ns
         if self._first is None or stamp_ns < self._first:
             self._first = stamp_ns
-        return self._drain(final=False)
 
     def flush(self) -> list[Sample]:
         """Emit every sample still waiting (end of a recording)."""
@@ -109,23 +126,24 @@ class StampSynchronizer:
 
     def pending(self) -> int:
         """Number of payloads waiting in the queues."""
-        return sum(len(q) for q in self._queues)
+        return sum(len(q) for q in self._stamps)
 
     def _drain(self, final: bool) -> list[Sample]:
         out: list[Sample] = []
-        queues = self._queues
+        queues = self._stamps
+        count = self._count
         while True:
-            heads = [q[0][0] if q else None for q in queues]
-            waiting = [h for h in heads if h is not None]
-            if not waiting:
+            ref = None
+            for j in range(count):
+                q = queues[j]
+                if q:
+                    if ref is None or q[0] < ref:
+                        ref = q[0]
+                elif not final and not self._silent(j):
+                    return out  # finger j may still deliver a wrench for this window
+            if ref is None:
                 return out
-            ref = min(waiting)
-            window_end = ref + self.sync_slop_ns
-            if not final:
-                for j, head in enumerate(heads):
-                    if head is None and not self._silent(j):
-                        return out  # finger j may still deliver a wrench for this window
-            sample = self._take(ref, window_end, heads)
+            sample = self._take(ref)
             if sample is not None:
                 out.append(sample)
 
@@ -136,23 +154,26 @@ class StampSynchronizer:
             last = self._first
         return self._newest - last > self.stale_timeout_ns
 
-    def _take(self, ref: int, window_end: int, heads: Sequence[int | None]) -> Sample | None:
+    def _take(self, ref: int) -> Sample | None:
+        window_end = ref + self.sync_slop_ns
+        stale_before = ref - self.stale_timeout_ns
         wrenches: list[Any] = [None] * self._count
         stale = [False] * self._count
         complete = True
         latest = ref
-        for j, head in enumerate(heads):
-            if head is not None and head <= window_end:
-                stamp, payload = self._queues[j].popleft()
+        for j in range(self._count):
+            q = self._stamps[j]
+            if q and q[0] <= window_end:
+                stamp = q.popleft()
                 self._last_consumed[j] = stamp
-                wrenches[j] = payload
+                wrenches[j] = self._payloads[j].popleft()
                 if stamp > latest:
                     latest = stamp
                 continue
             previous = self._last_consumed[j]
             if previous is None:
                 previous = self._first  # the recording's start counts as a stamp of every finger
-            if previous is None or previous < ref - self.stale_timeout_ns:
+            if previous is None or previous < stale_before:
                 stale[j] = True
             else:
                 complete = False
