@@ -5,7 +5,7 @@ Covers NaN, Inf, zero wrench, 1e9 N, wrong frame_id, duplicated and reversed sta
 no fingertip can produce, a sign-inverted wrench, random garbage, a stale finger, the watchdog
 (every finger silent), contact loss, the tare service, QoS compatibility (reliable and
 best-effort publishers against the default sensor-data subscription) and a clean exit of the
-node process on SIGINT and SIGTERM.
+node process on SIGINT and SIGTERM, and the watchdog on sim time.
 """
 from __future__ import annotations
 
@@ -22,12 +22,14 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from geometry_msgs.msg import WrenchStamped  # noqa: E402
 from grasp_stiffness_ros.core.conventions import Level  # noqa: E402
+from grasp_stiffness_ros.ros.conversions import ns_to_stamp  # noqa: E402
 from node_support import (  # noqa: E402
     base_parameters, CONFIG, diag_values, DT_NS, forward_wrench, Harness, level_of,
     reference_states, start_node, stop_node, T0_NS)
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
+from rosgraph_msgs.msg import Clock  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
 DOMAIN = 63
@@ -360,3 +362,35 @@ def test_signal_stops_the_process_cleanly(sig):
     assert 'monitoring 3 fingers' in text, text
     assert code == 0, text
     assert 'Traceback' not in text
+
+
+def test_watchdog_runs_on_sim_time():
+    """With use_sim_time the watchdog follows /clock: no wall-clock stale, stale on sim time."""
+    params = {**base_parameters(), 'use_sim_time': True}
+    with Harness(params) as h:
+        clock = h.io.create_publisher(Clock, '/clock', 10)
+        assert h.spin_until(lambda: clock.get_subscription_count() >= 1)
+        now = [T0_NS]
+
+        def tick(ns: int) -> None:
+            now[0] += ns
+            clock.publish(Clock(clock=ns_to_stamp(now[0])))
+
+        tick(0)
+        feed = Feed(h)
+        feed.samples(10)
+        feed.settle()
+        start = len(h.alerts)
+        # wall time passes, sim time stands still: no watchdog
+        for _ in range(10):
+            tick(1_000_000)  # 1 ms of sim time per 50 ms of wall time
+            h.spin_for(0.05)
+        assert not [a for a in h.alerts[start:] if diag_values(a).get('source') == 'watchdog']
+        # sim time runs past stale_timeout without data: the watchdog raises stale
+        for _ in range(40):
+            tick(10_000_000)
+            h.spin_for(0.01)
+        assert h.spin_until(lambda: any(diag_values(a).get('source') == 'watchdog'
+                                        for a in h.alerts[start:]))
+        alert = [a for a in h.alerts[start:] if diag_values(a).get('source') == 'watchdog'][0]
+        assert alert.message.startswith('stale: f1, f2, f3')

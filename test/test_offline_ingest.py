@@ -21,9 +21,9 @@ def streaming(config, stamps, frames, wrenches, order):
     out = []
     for j, k in order:
         for s in core.ingest(j, int(stamps[j][k]), frames[j][k], tuple(wrenches[j][k])):
-            out.append((s, core.take_rejected()))
+            out.append((s, core.take_rejected(s)))
     for s in core.sync.flush():
-        out.append((s, core.take_rejected()))
+        out.append((s, core.take_rejected(s)))
     core._collect_sync_counts()
     return core, out
 
@@ -54,6 +54,7 @@ def compare(config, stamps, frames, wrenches, order):
         assert got_flags == list(flags)
     assert dict(core.rejected) == dict(live.rejected)
     assert [dict(c) for c in core.finger_rejected] == [dict(c) for c in live.finger_rejected]
+    assert [sorted(p) for p in core._pending] == [sorted(p) for p in live._pending]
     np.testing.assert_allclose([g.bias for g in core.gates], [g.bias for g in live.gates],
                                rtol=1e-12, atol=1e-15)
     return len(expected)

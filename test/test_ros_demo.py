@@ -1,5 +1,8 @@
 """
-``grasp-stiffness demo``: a small bag written here, replayed through the live node subprocess.
+``grasp-stiffness demo`` end to end.
+
+A small bag written here is replayed through the live node subprocess; the demo's output and
+exit status are checked.
 """
 from __future__ import annotations
 

@@ -44,9 +44,9 @@ class MonitorCore:
         self.finger_rejected: list[Counter[str]] = [Counter() for _ in self.names]
         self.samples = 0
         self.last_state: GraspState | None = None
-        self._rejected_since = [False] * len(self.names)
+        # Stamps of rejected messages not yet attributed to a sample (raises bad_input).
+        self._pending: list[list[int]] = [[] for _ in self.names]
         self._unmatched_seen = [0] * len(self.names)
-        self._sync_ooo_seen = [0] * len(self.names)
         if config.tare_at_start:
             self.tare()
 
@@ -68,25 +68,39 @@ class MonitorCore:
         gate = self.gates[j]
         reason = gate.admit(stamp_ns, frame_id, wrench)
         if reason is not None:
-            self._reject(j, reason)
+            self._reject(j, reason, stamp_ns)
             return []
         samples = self.sync.push(j, stamp_ns, gate.correct(stamp_ns, wrench))
+        if samples is None:  # older than a sample already emitted
+            self._reject(j, 'out_of_order', stamp_ns)
+            return []
         self._collect_sync_counts()
-        return samples or []
+        return samples
 
-    def take_rejected(self) -> list[bool]:
-        """Per finger: was a message rejected since the last call? (resets the flags)."""
-        rejected = self._rejected_since
-        self._rejected_since = [False] * len(self.names)
-        return rejected
+    def take_rejected(self, sample: Sample) -> list[bool]:
+        """
+        Per finger: does a message rejected so far belong to this sample? (consumes them)
+
+        A rejected message raises ``bad_input`` at the first evaluated sample whose stamp is
+        not older than its own: by stamps, so live and offline agree whatever the order in
+        which the fingers' messages arrive.
+        """
+        flags = []
+        for pending in self._pending:
+            if pending and min(pending) <= sample.stamp_ns:
+                pending[:] = [t for t in pending if t > sample.stamp_ns]
+                flags.append(True)
+            else:
+                flags.append(False)
+        return flags
 
     def evaluate(self, sample: Sample) -> GraspState:
         """Run the pipeline and alerts on one sample."""
-        rejected = self.take_rejected()
+        rejected = self.take_rejected(sample)
         state = self.pipeline.update(sample.stamp_ns, sample.wrenches, sample.stale, rejected)
         for j, f in enumerate(state.fingers):
             if f.status not in ('ok', STALE, MISSING):
-                self._reject(j, f.status, flag=False)
+                self._count(j, f.status)
         self.samples += 1
         self.last_state = state
         return state
@@ -145,29 +159,40 @@ class MonitorCore:
                                               np.asarray(wrenches[j], dtype=float))
             for reason, count in self.gates[j].last_batch_rejections.items():
                 if count:
-                    self.rejected[reason] += count
-                    self.finger_rejected[j][reason] += count
+                    self._count(j, reason, count)
             corrected.append(w)
             accepted.append(ok)
-        samples, emitted_at = self._group(stamps, accepted, position, order_finger,
-                                          order_index)
+        samples, emitted_at, late = self._group(stamps, accepted, position, order_finger,
+                                                order_index)
         self._collect_sync_counts()
-        self._rejected_since = [False] * F
-        # Live, a rejection raises bad_input at the first sample evaluated after it: the first
-        # sample emitted at a later arrival position than the previous sample's.
         flags = np.zeros((len(samples), F), dtype=bool)
         emitted = np.asarray(emitted_at, dtype=np.int64)
+        sample_stamps = np.fromiter((x.stamp_ns for x in samples), dtype=np.int64,
+                                    count=len(samples))
+        newest = np.maximum.accumulate(sample_stamps) if len(samples) else sample_stamps
         for j in range(F):
-            when = np.sort(position[j][~accepted[j]])
-            if when.size and emitted.size:
-                seen = np.searchsorted(when, emitted, side='right')
-                flags[:, j] = np.diff(np.r_[0, seen]) > 0
-            if when.size and (not emitted.size or when[-1] > emitted[-1]):
-                self._rejected_since[j] = True  # still pending, as live
+            rejected = ~accepted[j]
+            events = list(zip(np.asarray(stamps[j])[rejected].tolist(),
+                              position[j][rejected].tolist())) + late[j]
+            for t, q in events:
+                # the first sample evaluated after the rejection whose stamp is >= t
+                s0 = int(np.searchsorted(emitted, q, side='right'))
+                if s0 >= len(samples):
+                    self._pending[j].append(int(t))
+                    continue
+                if s0 == 0 or newest[s0 - 1] < t:
+                    s1 = int(np.searchsorted(newest, t, side='left'))
+                else:
+                    hits = np.flatnonzero(sample_stamps[s0:] >= t)
+                    s1 = s0 + int(hits[0]) if hits.size else len(samples)
+                if s1 < len(samples):
+                    flags[s1, j] = True
+                else:
+                    self._pending[j].append(int(t))
         return RecordingSamples(samples, corrected, flags)
 
     def _group(self, stamps, accepted, position, order_finger, order_index
-               ) -> tuple[list[Sample], list[int]]:
+               ) -> tuple[list[Sample], list[int], list[list[tuple[int, int]]]]:
         F = len(self.names)
         M = len(order_finger)
         acc_stamps = [np.asarray(stamps[j])[accepted[j]] for j in range(F)]
@@ -186,22 +211,27 @@ class MonitorCore:
                 pos = np.where(k < len(acc_stamps[j]),
                                acc_position[j][np.minimum(k, len(acc_stamps[j]) - 1)], M)
                 emitted = np.maximum(emitted, pos)
-            return samples, np.maximum.accumulate(emitted).tolist() if len(samples) else []
+            emitted_at = np.maximum.accumulate(emitted).tolist() if len(samples) else []
+            return samples, emitted_at, [[] for _ in range(F)]
         samples: list[Sample] = []
         emitted_at: list[int] = []
+        late: list[list[tuple[int, int]]] = [[] for _ in range(F)]
         acc = [a.tolist() for a in accepted]
         st = [np.asarray(x).tolist() for x in stamps]
         push = self.sync.push
         for m, (j, k) in enumerate(zip(order_finger.tolist(), order_index.tolist())):
             if acc[j][k]:
                 out = push(j, st[j][k], k)
-                if out:
+                if out is None:  # older than a sample already emitted
+                    self._count(j, 'out_of_order')
+                    late[j].append((st[j][k], m))
+                elif out:
                     samples.extend(out)
                     emitted_at.extend([m] * len(out))
         tail = self.sync.flush()
         samples.extend(tail)
         emitted_at.extend([M] * len(tail))
-        return samples, emitted_at
+        return samples, emitted_at, late
 
     def _never_silent(self, acc_stamps, acc_position) -> bool:
         """True when, at every arrival, every finger's last stamp is within stale_timeout of
@@ -251,25 +281,20 @@ class MonitorCore:
         self.config = config
 
     # -------------------------------------------------------------- counters
-    def _reject(self, j: int, reason: str, flag: bool = True) -> None:
-        self.rejected[reason] += 1
-        self.finger_rejected[j][reason] += 1
-        if flag:
-            self._rejected_since[j] = True
+    def _count(self, j: int, reason: str, n: int = 1) -> None:
+        self.rejected[reason] += n
+        self.finger_rejected[j][reason] += n
+
+    def _reject(self, j: int, reason: str, stamp_ns: int) -> None:
+        self._count(j, reason)
+        self._pending[j].append(int(stamp_ns))
 
     def _collect_sync_counts(self) -> None:
         for j in range(len(self.names)):
             new = self.sync.unmatched[j] - self._unmatched_seen[j]
             if new:
                 self._unmatched_seen[j] += new
-                self.rejected['unmatched'] += new
-                self.finger_rejected[j]['unmatched'] += new
-            ooo = self.sync.out_of_order[j] - self._sync_ooo_seen[j]
-            if ooo:
-                self._sync_ooo_seen[j] += ooo
-                self.rejected['out_of_order'] += ooo
-                self.finger_rejected[j]['out_of_order'] += ooo
-                self._rejected_since[j] = True
+                self._count(j, 'unmatched', new)
 
     def rejected_summary(self) -> dict[str, int]:
         """Rejection counts by reason (every reason present, zeros included)."""
