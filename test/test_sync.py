@@ -98,8 +98,11 @@ def test_out_of_order_and_duplicates_are_dropped():
 def test_never_publishing_finger_does_not_block():
     sync = StampSynchronizer(2, SLOP, STALE)
     samples = run(sync, [(0, k * MS) for k in range(300)], final=False)
-    assert len(samples) > 150
+    # the first 100 ms are dropped (finger 1 not yet stale); then samples flow, each held
+    # back stale_timeout / 2 while finger 1 is silent
+    assert len(samples) == 300 - 101 - 50  # refs 0..100 ms dropped, 250..299 ms held
     assert all(s.stale == (False, True) for s in samples)
+    assert len(sync.flush()) == 50
 
 
 def test_every_interleaving_of_small_case_agrees():
@@ -114,3 +117,29 @@ def test_every_interleaving_of_small_case_agrees():
         got = run(StampSynchronizer(3, SLOP, STALE), perm)
         results.add(tuple((s.stamp_ns, s.wrenches) for s in got))
     assert len(results) == 1
+
+
+def test_dropout_result_does_not_depend_on_delivery_bursts():
+    """A finger silent for 300 ms, then back; topics delivered in bursts of up to 20 ms."""
+    rng = random.Random(8)
+    events = []
+    for k in range(1000):
+        for f in range(3):
+            if f == 1 and 400 <= k < 700:
+                continue
+            events.append((f, k * MS + f * 100_000 + rng.randrange(0, 100_000)))
+    reference = run(StampSynchronizer(3, SLOP, STALE), sorted(events, key=lambda e: e[1]))
+    for trial in range(4):
+        # deliver each finger's stream with its own, varying delay of up to 20 ms
+        delay = {f: [rng.randrange(0, 20 * MS) for _ in range(1000)] for f in range(3)}
+        arrivals = []
+        for f in range(3):
+            mine = [e for e in events if e[0] == f]
+            t = 0
+            for i, e in enumerate(mine):
+                t = max(t, e[1] + delay[f][i // 50])  # in order per finger, bursty
+                arrivals.append((t, e))
+        arrivals.sort(key=lambda a: a[0])
+        got = run(StampSynchronizer(3, SLOP, STALE), [e for _, e in arrivals])
+        assert [(s.stamp_ns, s.wrenches, s.stale) for s in got] == \
+               [(s.stamp_ns, s.wrenches, s.stale) for s in reference]

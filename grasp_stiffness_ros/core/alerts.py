@@ -130,13 +130,6 @@ def alert_message(active: Iterable[AlertKey]) -> str:
     return '; '.join(f'{k}: {", ".join(fingers_of[k])}' if fingers_of[k] else k for k in parts)
 
 
-def _last_true_index(mask: np.ndarray) -> np.ndarray:
-    """For each row i (axis 0), the last index k <= i where mask[k] holds, else -1."""
-    n = mask.shape[0]
-    idx = np.arange(n).reshape((n,) + (1,) * (mask.ndim - 1))
-    return np.maximum.accumulate(np.where(mask, idx, -1), axis=0)
-
-
 def track_batch(raised: np.ndarray, released: np.ndarray, clear_samples: int,
                 initial_run: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """
@@ -163,28 +156,36 @@ def track_batch(raised: np.ndarray, released: np.ndarray, clear_samples: int,
         The final state in the ``initial_run`` convention.
     """
     raised = np.asarray(raised, dtype=bool)
-    released = np.asarray(released, dtype=bool) & ~raised
+    released = np.asarray(released, dtype=bool)
     clear = max(1, int(clear_samples))
-    k = raised.shape[1]
+    n, k = raised.shape
     if initial_run is None:
         initial_run = np.full(k, -1)
     initial_run = np.asarray(initial_run, dtype=int)
-    # The state before the batch as virtual rows: a raise, then `run` release samples.
-    pre = int(initial_run.max()) + 1 if (initial_run >= 0).any() else 0
-    if pre:
-        rows = np.arange(pre)[:, None]
-        start = pre - 1 - initial_run
-        pre_raised = (initial_run >= 0) & (rows == start)
-        pre_released = (initial_run >= 0) & (rows > start)
-        raised = np.vstack([pre_raised, raised])
-        released = np.vstack([pre_released, released])
-    n = raised.shape[0]
+    active = np.zeros((n, k), dtype=bool)
     if n == 0:
-        return raised.copy(), initial_run.copy()
-    idx = np.arange(n)[:, None]
-    run = idx - _last_true_index(~released)  # consecutive release samples ending here
-    last_raise = _last_true_index(raised)
-    last_clear = _last_true_index(run >= clear)
-    active = (last_raise >= 0) & (last_clear < last_raise)
-    final = np.where(active[-1], run[-1], -1)
-    return active[pre:], final
+        return active, initial_run.copy()
+    final = np.full(k, -1)
+    # An inactive key that is never raised stays inactive: only the others need the scans,
+    # done per key along contiguous rows (keys x samples).
+    live = np.flatnonzero(raised.any(axis=0) | (initial_run >= 0))
+    if live.size == 0:
+        return active, final
+    run0 = initial_run[live]
+    dtype = np.int32 if max(n, int(run0.max())) < 2 ** 30 else np.int64
+    none = np.iinfo(dtype).min
+    up = np.ascontiguousarray(raised[:, live].T)
+    down = np.ascontiguousarray(released[:, live].T) & ~up
+    idx = np.arange(n, dtype=dtype)
+    # An active key's history before the batch, as virtual samples: its raise at -1 - run0,
+    # then run0 release samples.
+    start = (-1 - np.maximum(run0, 0)).astype(dtype)[:, None]
+    last_hold = np.maximum.accumulate(np.where(down, start, idx), axis=1)
+    run = idx - last_hold  # consecutive release samples ending here
+    first_raise = np.where(run0 >= 0, start[:, 0], none).astype(dtype)[:, None]
+    last_raise = np.maximum.accumulate(np.where(up, idx, first_raise), axis=1)
+    last_clear = np.maximum.accumulate(np.where(run >= clear, idx, none), axis=1)
+    on = last_raise > last_clear
+    active[:, live] = on.T
+    final[live] = np.where(on[:, -1], run[:, -1], -1)
+    return active, final

@@ -156,7 +156,8 @@ def contact_frame(normal: Sequence[float], tangential_force: Sequence[float],
 
 
 def contact_frames(normals: Any, tangential_forces: Any, eps: float = 1e-6,
-                   previous_x: Sequence[float] | None = None) -> np.ndarray:
+                   previous_x: Sequence[float] | None = None, *, return_last: bool = False
+                   ) -> np.ndarray | tuple[np.ndarray, tuple[float, float, float] | None]:
     """
     Contact frames of N samples, vectorised (paper eq. 13-17, corrected).
 
@@ -176,11 +177,15 @@ def contact_frames(normals: Any, tangential_forces: Any, eps: float = 1e-6,
         Threshold on the projected ``|f_t|`` [N]; default 1e-6.
     previous_x : sequence of float, shape (3,), optional
         Tangential direction known before sample 0 (e.g. from a previous chunk).
+    return_last : bool, optional
+        Also return the last well-defined tangential direction (the ``previous_x`` a following
+        chunk needs to continue exactly as one call would), or ``previous_x`` if there is none.
 
     Returns
     -------
     numpy.ndarray, shape (N, 3, 3)
-        ``R[i]`` with columns ``x``, ``y``, ``z``; NaN rows for invalid normals.
+        ``R[i]`` with columns ``x``, ``y``, ``z``; NaN rows for invalid normals. With
+        ``return_last``, the tuple ``(R, last_x)``.
 
     Raises
     ------
@@ -276,7 +281,12 @@ def contact_frames(normals: Any, tangential_forces: Any, eps: float = 1e-6,
         frames[:, 0, 1], frames[:, 1, 1], frames[:, 2, 1] = yx, yy, yz
         frames[:, 0, 2], frames[:, 1, 2], frames[:, 2, 2] = zx, zy, zz
         frames[~valid] = _NAN
-    return frames
+    if not return_last:
+        return frames
+    i = int(last[-1]) if count else -1
+    if i < 0:
+        return frames, previous_x
+    return frames, (float(px[i]), float(py[i]), float(pz[i]))
 
 
 def _zyz_scalar(r: Sequence[Sequence[float]]) -> tuple[float, float, float]:

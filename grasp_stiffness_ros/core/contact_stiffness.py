@@ -841,6 +841,60 @@ class ContactCoefficients(NamedTuple):
     hertz_ratio: float
 
 
+def _coefficients_f(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, c, partial_slip):
+    """
+    Float path of :func:`contact_coefficients`: the float paths of eq. 29, 37, 39/tangent, 48,
+    59, the friction use and the Hertz ratio inlined, with the same operations in the same order
+    (so the same bits). May raise on a zero divisor; the caller then takes the array path.
+    """
+    inv = 1.0 / R1 + 1.0 / R2  # eq. 29
+    Rc = 1.0 / inv if inv != 0.0 else _INF
+    if P > 0.0:
+        base = 0.75 * P * Rc / Estar  # eq. 37
+        a = base ** _THIRD if base >= 0.0 else _NAN
+        base = c * P * Rc * Estar * Estar  # tangent 2 a E* or secant eq. 39
+        kn = base ** _THIRD if base >= 0.0 else _NAN
+    else:
+        a = kn = 0.0 if P <= 0.0 else _NAN
+    # Full-slip spin moment (3 pi/16) mu P a, shared by eq. 59 and the friction use.
+    if mu != mu or P != P or a != a:
+        spin_cap = _NAN
+    elif mu <= 0.0 or P <= 0.0 or a <= 0.0:
+        spin_cap = 0.0
+    else:
+        spin_cap = _SPIN * mu * P * a
+    if a > 0.0:
+        kt = 8.0 * a / S  # eq. 48
+        ktau = (16.0 / 3.0) * Gstar * a * a * a  # eq. 59
+        if partial_slip:
+            if mu != mu or P != P:
+                kt = _NAN
+            elif mu <= 0.0 or P <= 0.0:
+                kt = 0.0
+            else:
+                ratio = abs(Q) / (mu * P)
+                kt = 0.0 if ratio >= 1.0 else kt * (1.0 - ratio) ** _THIRD
+            if spin_cap != spin_cap:
+                ktau = _NAN
+            elif spin_cap <= 0.0:
+                ktau = 0.0
+            else:
+                x = _stick_ratio_f(abs(Mz) / spin_cap)
+                ktau = ktau * x * x * x
+    else:
+        kt = ktau = 0.0 if a <= 0.0 else _NAN
+    if mu != mu or P != P:
+        slide = _NAN
+    else:
+        slide = _use_f(Q, mu * P if (mu > 0.0 and P > 0.0) else 0.0)
+    spin = _use_f(Mz, spin_cap)
+    if slide != slide or spin != spin:
+        use = _NAN
+    else:
+        use = slide if slide >= spin else spin
+    return a, kn, kt, ktau, use, a / min(abs(R1), abs(R2))
+
+
 def contact_coefficients(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, *, partial_slip: bool = True,
                          normal: str = 'tangent') -> ContactCoefficients:
     """
@@ -881,14 +935,9 @@ def contact_coefficients(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, *, partial_slip:
         raise ValueError(f"normal must be 'tangent' or 'secant' (got {normal!r})")
     if _scalars(P, Q, Mz, R1, R2, Estar, S, Gstar, mu):
         try:
-            Rc = _relative_radius_f(R1, R2)
-            a = _contact_radius_f(P, Rc, Estar)
-            return ContactCoefficients(
-                a, _normal_stiffness_f(P, Rc, Estar, c),
-                _tangential_stiffness_f(a, S, Q, mu, P, partial_slip),
-                _torsional_stiffness_f(a, Gstar, Mz, mu, P, partial_slip),
-                _friction_use_f(float(Q), float(Mz), float(mu), float(P), a),
-                _hertz_validity_f(a, R1, R2))
+            return ContactCoefficients._make(_coefficients_f(
+                float(P), float(Q), float(Mz), float(R1), float(R2), float(Estar), float(S),
+                float(Gstar), float(mu), c, partial_slip))
         except _FLOAT_ERRORS:
             pass
     Rc = relative_radius(R1, R2)

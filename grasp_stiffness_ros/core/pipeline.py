@@ -20,6 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cached_property
 import math
+from operator import add, itemgetter
 from typing import Sequence
 
 import numpy as np
@@ -33,7 +34,6 @@ from .contact_sensing import sense_contact, sense_contacts
 from .conventions import ALERT_KINDS, ALERT_LEVELS, Level, STATUS_CODES, STATUS_NAMES
 from .fingertip import Fingertip
 from .geometric_stiffness import geometric_stiffness
-from .grasp_stiffness import stiffness_from_springs
 from .indices import grasp_area, invariant_pair, positive_definite, PD_RTOL
 
 _NAN3 = (math.nan, math.nan, math.nan)
@@ -42,6 +42,8 @@ TANGENT_EPS = 1e-6
 #: Extra finger statuses besides the sensing ones.
 STALE = 'stale'
 MISSING = 'missing'
+#: Samples per block of :meth:`GraspPipeline.update_batch` (its temporaries stay in cache).
+BATCH_CHUNK = 4096
 
 
 @dataclass(frozen=True)
@@ -129,8 +131,9 @@ class GraspState:
     Everything computed for one sample.
 
     ``index`` is the configured index (scaled N/m or raw SI); ``eigenvalues`` (ascending, 6) and
-    ``weakest`` (unit eigenvector of the smallest) belong to the matrix that index decomposes
-    (``S K S`` or ``K``). ``stiffness`` is K in SI, about the grasp-frame origin.
+    ``weakest`` (unit eigenvector of the smallest) belong to ``decomposed``, the matrix that index
+    decomposes (``S K S``, or ``K`` itself for the raw index). ``stiffness`` is K in SI, about the
+    grasp-frame origin.
     """
 
     stamp_ns: int
@@ -138,13 +141,19 @@ class GraspState:
     stiffness: NDArray[np.float64]
     index: float
     eigenvalues: NDArray[np.float64]
-    weakest: NDArray[np.float64]
+    decomposed: NDArray[np.float64]
     positive_definite: bool
     characteristic_length: float
     alerts: tuple[AlertKey, ...] = ()
     alerts_changed: bool = False
     level: Level = Level.OK
     raw_is_index: bool = False
+
+    @cached_property
+    def weakest(self) -> NDArray[np.float64]:
+        """Unit eigenvector of the smallest eigenvalue, largest-magnitude component positive."""
+        # On demand: the node reads it for markers and diagnostics only, far below 1 kHz.
+        return _canonical_sign(np.linalg.eigh(self.decomposed)[1][:, 0])
 
     @cached_property
     def raw_min_eigenvalue(self) -> float:
@@ -185,7 +194,6 @@ class BatchResult:
     index: NDArray[np.float64]
     raw_min_eigenvalue: NDArray[np.float64]
     eigenvalues: NDArray[np.float64]
-    weakest: NDArray[np.float64]
     positive_definite: NDArray[np.bool_]
     characteristic_length: NDArray[np.float64]
     status: NDArray[np.int8]
@@ -203,6 +211,15 @@ class BatchResult:
     level: NDArray[np.int8]
     alerts: list[tuple[AlertKey, ...]]
     alerts_changed: NDArray[np.bool_]
+    raw_is_index: bool = False
+
+    @cached_property
+    def weakest(self) -> NDArray[np.float64]:
+        """(N, 6) unit eigenvectors of the smallest eigenvalues (as :attr:`GraspState.weakest`)."""
+        M = self.stiffness
+        if not self.raw_is_index:
+            M = M * _scaling(self.characteristic_length)
+        return _canonical_sign(np.linalg.eigh(M)[1][..., 0])
 
 
 STATUS_STALE = 5
@@ -210,16 +227,77 @@ STATUS_MISSING = 6
 FINGER_STATUS_NAMES = STATUS_NAMES + (STALE, MISSING)
 
 
-def _rotate(R: tuple[tuple[float, float, float], ...], v: Sequence[float]
-            ) -> tuple[float, float, float]:
+def _rotate(R: tuple[tuple[float, float, float], ...], v: Sequence) -> tuple:
+    """``R v`` for floats or arrays of components (both paths use the same operations)."""
     r0, r1, r2 = R
     return (r0[0] * v[0] + r0[1] * v[1] + r0[2] * v[2],
             r1[0] * v[0] + r1[1] * v[1] + r1[2] * v[2],
             r2[0] * v[0] + r2[1] * v[1] + r2[2] * v[2])
 
 
-def _cross(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, float]:
+def _cross(a: Sequence, b: Sequence) -> tuple:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+#: The 21 independent entries (i, j <= ...) of a symmetric 6x6 matrix, row-major upper triangle.
+_UPPER = [(i, j) for i in range(6) for j in range(i, 6)]
+#: Position in ``_UPPER`` of each of the 36 entries of the full matrix, row-major.
+_FULL = [_UPPER.index((min(i, j), max(i, j))) for i in range(6) for j in range(6)]
+_full_entries = itemgetter(*_FULL)
+
+
+def _soft_finger_terms(kn, kt, ktau, p: Sequence, z: Sequence) -> tuple:
+    """
+    Upper triangle (``_UPPER`` order) of one soft-finger contact's ``Ad K_c Ad^T`` (eq. 19, A-31).
+
+    ``K_c = diag(kt, kt, kn, 0, 0, ktau)``: springs kt along x and y and kn along z through the
+    contact point p, and ktau about z. As ``kt (x x^T + y y^T) = kt (I - z z^T)``, with
+    ``d = kn - kt`` and ``q = p x z``:
+    ``K_tt = kt I + d z z^T``, ``K_tr = -kt [p]x + d z q^T`` and
+    ``K_rr = kt (|p|^2 I - p p^T) + d q q^T + ktau z z^T``.
+    Floats (per-sample path) or arrays (batch path), with the same operations.
+    """
+    px, py, pz = p
+    zx, zy, zz = z
+    qx, qy, qz = _cross(p, z)
+    d = kn - kt
+    ax, ay, az = d * zx, d * zy, d * zz
+    bx, by, bz = d * qx, d * qy, d * qz
+    cx, cy, cz = kt * px, kt * py, kt * pz
+    wx, wy, wz = ktau * zx, ktau * zy, ktau * zz
+    pp = cx * px + cy * py + cz * pz
+    return (kt + ax * zx, ax * zy, ax * zz, ax * qx, ax * qy + cz, ax * qz - cy,
+            kt + ay * zy, ay * zz, ay * qx - cz, ay * qy, ay * qz + cx,
+            kt + az * zz, az * qx + cy, az * qy - cx, az * qz,
+            pp - cx * px + bx * qx + wx * zx, bx * qy - cx * py + wx * zy,
+            bx * qz - cx * pz + wx * zz,
+            pp - cy * py + by * qy + wy * zy, by * qz - cy * pz + wy * zz,
+            pp - cz * pz + bz * qz + wz * zz)
+
+
+def _paper_terms(kn, kt, ktau, p: Sequence, x: Sequence, z: Sequence) -> tuple:
+    """
+    Upper triangle (``_UPPER`` order) of one paper-model contact's ``Ad K_c Ad^T`` (eq. 19, 20).
+
+    ``K_c = J diag(kn, kt, ktau) J^T``: a spring kt along x and kn along z through p, with unit
+    screws ``g = [x; p x x]`` and ``h = [z; p x z]``, and ktau about z (screw ``[0; z]``):
+    ``K = kt g g^T + kn h h^T + ktau [0; z][0; z]^T``. Floats or arrays, as above.
+    """
+    g = tuple(x) + _cross(p, x)
+    h = tuple(z) + _cross(p, z)
+    kg = [kt * v for v in g]
+    kh = [kn * v for v in h]
+    w = (ktau * z[0], ktau * z[1], ktau * z[2])
+    return tuple(kg[i] * g[j] + kh[i] * h[j] + w[i - 3] * z[j - 3] if i >= 3
+                 else kg[i] * g[j] + kh[i] * h[j] for i, j in _UPPER)
+
+
+def _scaling(L) -> NDArray[np.float64]:
+    """Elementwise factor ``s s^T`` turning K into S K S, S = diag(I, I/L) (L float or (N,))."""
+    L = np.asarray(L, dtype=float)
+    s = np.ones(L.shape + (6,))
+    s[..., 3:] = (1.0 / L)[..., None]
+    return s[..., :, None] * s[..., None, :]
 
 
 def _canonical_sign(v: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -228,6 +306,12 @@ def _canonical_sign(v: NDArray[np.float64]) -> NDArray[np.float64]:
     s = np.sign(np.take_along_axis(v, idx[..., None], axis=-1))
     s[s == 0] = 1.0
     return v * s
+
+
+_UNSTABLE: AlertKey = ('unstable', '')
+_NOT_PD: AlertKey = ('not_positive_definite', '')
+_ABSENT = (STALE, MISSING)
+_BAD_STATUSES = ('bad_input', 'inconsistent')
 
 
 class GraspPipeline:
@@ -248,6 +332,13 @@ class GraspPipeline:
         self._previous_x: list[tuple[float, float, float] | None] = [None] * len(self.fingers)
         self._contact_run = [0] * len(self.fingers)  # consecutive in-contact samples
         self._scale_cache: tuple[float, NDArray[np.float64]] | None = None
+        # Per finger: its slip_risk, hertz_validity, contact_lost, stale, bad_input and
+        # sign_inverted keys.
+        self._finger_keys = [tuple((kind, name) for kind in (
+            'slip_risk', 'hertz_validity', 'contact_lost', 'stale', 'bad_input', 'sign_inverted'))
+            for name in self.names]
+        self._level_of: tuple[AlertKey, ...] | None = None  # active set of the cached level
+        self._level = Level.OK
 
     def reconfigure(self, config: GraspConfig) -> None:
         """Apply a new configuration with the same fingers (keeps the alert and frame state)."""
@@ -277,95 +368,89 @@ class GraspPipeline:
             Fingers with a message rejected since the previous sample (raises ``bad_input``).
         """
         cfg = self.config
-        count = len(self.fingers)
-        stale = stale or (False,) * count
-        states: list[FingerState] = []
-        cols: list[tuple[float, ...]] = []
-        ks: list[float] = []
-        contacts = []
+        stale = stale or (False,) * len(self.fingers)
         paper = cfg.model == 'paper'
+        min_force, max_force, max_torque = cfg.min_contact_force, cfg.max_force, cfg.max_torque
+        states: list[FingerState] = []
+        contacts: list[FingerState] = []
+        terms = None  # upper triangle of K, summed over the contacts
         for j, fm in enumerate(self.fingers):
             w = wrenches[j]
             if w is None:
                 states.append(FingerState(fm.name, STALE if stale[j] else MISSING, False,
                                           bool(stale[j])))
                 continue
-            est = sense_contact(w[:3], w[3:], fm.fingertip, min_force=cfg.min_contact_force,
+            est = sense_contact(w[:3], w[3:], fm.fingertip, min_force=min_force,
                                 facing=fm.facing, half_angle=fm.half_angle,
-                                max_force=cfg.max_force, max_torque=cfg.max_torque)
+                                max_force=max_force, max_torque=max_torque)
             if est.status != 'ok':
                 P = est.normal_force
                 states.append(FingerState(fm.name, est.status, False, False,
                                           normal_force=P if P == P else 0.0))
                 continue
-            st = self._finger_state(j, fm, est.point, est.normal, est.normal_force,
-                                    est.tangential_force, est.torsion)
+            st, t = self._contact_state(j, fm, est, paper)
             states.append(st)
-            xg, yg, zg = zip(*st.frame_grasp)  # columns
-            p = st.point_grasp
-            kn, kt, ktau = st.normal_stiffness, st.tangential_stiffness, st.torsional_stiffness
-            axes = ((xg, kt), (zg, kn)) if paper else ((xg, kt), (yg, kt), (zg, kn))
-            for u, k in axes:
-                cols.append(u + _cross(p, u))
-                ks.append(k)
-            cols.append((0.0, 0.0, 0.0) + zg)
-            ks.append(ktau)
             contacts.append(st)
-        if cols:
-            W = np.array(cols)  # (springs, 6): K = W^T diag(k) W
-            K = (W.T * np.array(ks)) @ W
+            terms = t if terms is None else tuple(map(add, terms, t))
+        if terms is None:
+            K = np.zeros((6, 6))
+        else:
+            K = np.fromiter(_full_entries(terms), float, 36).reshape(6, 6)
             if cfg.geometric_stiffness:
                 K = K + self._geometric(contacts)
-        else:
-            K = np.zeros((6, 6))
-        L = self._length([c.point_grasp for c in contacts])
+        L = cfg.characteristic_length
+        if L <= 0.0:
+            L = self._length([c.point_grasp for c in contacts])
         raw = cfg.index == 'raw'
         M = K if raw else K * self._scale_outer(L)
-        w_, v_ = np.linalg.eigh(M)
-        weakest = v_[:, 0]
-        comps = weakest.tolist()
-        big = max(comps, key=abs)
-        if big < 0.0:
-            weakest = -weakest
-        lo, hi = float(w_[0]), float(w_[-1])
+        eig = np.linalg.eigvalsh(M)
+        lo, hi = float(eig[0]), float(eig[5])
         pd = hi > 0.0 and lo > PD_RTOL * hi
-        index = lo
-        raised, released = self._conditions(index, pd, states, rejected)
+        raised, released = self._conditions(lo, pd, states, bool(contacts), rejected)
         changed = self.tracker.step(raised, released)
         active = self.tracker.active
-        self._count_contacts(states)
-        return GraspState(stamp_ns, states, K, index, w_, weakest, pd, L, active, changed,
-                          alert_level(active), raw)
+        if active is not self._level_of:
+            self._level_of, self._level = active, alert_level(active)
+        return GraspState(stamp_ns, states, K, lo, eig, M, pd, L, active, changed, self._level,
+                          raw)
 
-    def _count_contacts(self, states: Sequence[FingerState]) -> None:
-        # A contact counts as established (and its loss as `contact_lost`) after
-        # alert_clear_samples consecutive in-contact samples: noise around min_contact_force
-        # at touch-down is not a lost contact. Stale/missing fingers keep their count.
-        for j, s in enumerate(states):
-            if s.status in (STALE, MISSING):
-                continue
-            self._contact_run[j] = self._contact_run[j] + 1 if s.in_contact else 0
-
-    def _finger_state(self, j: int, fm: FingerModel, point, normal, P: float, ft, tau: float
-                      ) -> FingerState:
+    def _contact_state(self, j: int, fm: FingerModel, est, paper: bool
+                       ) -> tuple[FingerState, tuple[float, ...]]:
+        """
+        One finger in contact: Hertz, Mindlin and Lubkin coefficients (eq. 29-59), the contact
+        frame (eq. 13-17) and point in the grasp frame, and the contact's share of K (eq. 19).
+        """
         cfg = self.config
+        point, normal, P, ft, tau = (est.point, est.normal, est.normal_force,
+                                     est.tangential_force, est.torsion)
         R1 = fm.sphere_radius or fm.fingertip_radius(point)
-        Q = math.sqrt(ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2])
+        fx, fy, fz = ft
+        Q = math.sqrt(fx * fx + fy * fy + fz * fz)
         a, kn, kt, ktau, use, hertz = cs.contact_coefficients(
             P, Q, tau, R1, fm.object_radius, fm.contact_modulus, fm.tangential_compliance,
             fm.torsional_modulus, cfg.friction_coefficient, partial_slip=cfg.partial_slip,
             normal=cfg.normal_stiffness)
-        R = contact_frame(normal, ft, previous_x=self._previous_x[j], eps=TANGENT_EPS)
+        (x0, _, z0), (x1, _, z1), (x2, _, z2) = contact_frame(
+            normal, ft, previous_x=self._previous_x[j], eps=TANGENT_EPS)
         if Q > TANGENT_EPS:
-            self._previous_x[j] = (ft[0] / Q, ft[1] / Q, ft[2] / Q)
-        xg = _rotate(fm.rotation, (R[0][0], R[1][0], R[2][0]))
-        zg = _rotate(fm.rotation, (R[0][2], R[1][2], R[2][2]))
-        yg = _cross(zg, xg)
-        c = _rotate(fm.rotation, point)
-        pos = fm.position
-        pg = (pos[0] + c[0], pos[1] + c[1], pos[2] + c[2])
-        return FingerState(fm.name, 'ok', True, False, point, normal, P, ft, Q, tau, use, a,
-                           hertz, kn, kt, ktau, pg, tuple(zip(xg, yg, zg)))
+            self._previous_x[j] = (fx / Q, fy / Q, fz / Q)
+        # x, z and the point into the grasp frame: _rotate inlined (same operations).
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = fm.rotation
+        xg = (r00 * x0 + r01 * x1 + r02 * x2, r10 * x0 + r11 * x1 + r12 * x2,
+              r20 * x0 + r21 * x1 + r22 * x2)
+        zg = (r00 * z0 + r01 * z1 + r02 * z2, r10 * z0 + r11 * z1 + r12 * z2,
+              r20 * z0 + r21 * z1 + r22 * z2)
+        y0, y1, y2 = _cross(zg, xg)
+        c0, c1, c2 = point
+        o0, o1, o2 = fm.position
+        pg = (o0 + (r00 * c0 + r01 * c1 + r02 * c2), o1 + (r10 * c0 + r11 * c1 + r12 * c2),
+              o2 + (r20 * c0 + r21 * c1 + r22 * c2))
+        state = FingerState(fm.name, 'ok', True, False, point, normal, P, ft, Q, tau, use, a,
+                            hertz, kn, kt, ktau, pg, ((xg[0], y0, zg[0]), (xg[1], y1, zg[1]),
+                                                      (xg[2], y2, zg[2])))
+        terms = (_paper_terms(kn, kt, ktau, pg, xg, zg) if paper
+                 else _soft_finger_terms(kn, kt, ktau, pg, zg))
+        return state, terms
 
     def _geometric(self, contacts: list[FingerState]) -> NDArray[np.float64]:
         by_name = {f.name: f for f in self.fingers}
@@ -387,64 +472,81 @@ class GraspPipeline:
                          / len(points))
 
     def _scale_outer(self, L: float) -> NDArray[np.float64]:
-        """Elementwise factor turning K into S K S, S = diag(I, I/L) (cached per L)."""
+        """:func:`_scaling`, cached per L."""
         cached = self._scale_cache
         if cached is not None and cached[0] == L:
             return cached[1]
-        s = np.array([1.0, 1.0, 1.0, 1.0 / L, 1.0 / L, 1.0 / L])
-        outer = np.outer(s, s)
+        outer = _scaling(L)
         self._scale_cache = (L, outer)
         return outer
 
     def _conditions(self, index: float, pd: bool, states: Sequence[FingerState],
-                    rejected: Sequence[bool] | None
+                    any_contact: bool, rejected: Sequence[bool] | None
                     ) -> tuple[list[AlertKey], list[AlertKey]]:
+        """
+        Raise and release conditions of every alert key (table of :mod:`alerts`) at one sample;
+        also advances the consecutive in-contact counts.
+        """
+        # A contact counts as established (and its loss as `contact_lost`) after
+        # alert_clear_samples consecutive in-contact samples: noise around min_contact_force
+        # at touch-down is not a lost contact. Stale/missing fingers keep their count.
         cfg = self.config
         h = cfg.alert_hysteresis
+        threshold = cfg.stability_threshold
+        slip, hvr = cfg.slip_warning_ratio, cfg.hertz_validity_ratio
+        established = self.tracker.clear_samples
+        runs = self._contact_run
         raised: list[AlertKey] = []
         released: list[AlertKey] = []
-        (raised if index < cfg.stability_threshold else released
-         if index > cfg.stability_threshold * (1.0 + h) else []).append(('unstable', ''))
-        (released if pd else raised).append(('not_positive_definite', ''))
-        any_contact = any(s.in_contact for s in states)
+        if index < threshold:
+            raised.append(_UNSTABLE)
+        elif index > threshold * (1.0 + h):
+            released.append(_UNSTABLE)
+        (released if pd else raised).append(_NOT_PD)
         for j, s in enumerate(states):
-            name = s.name
+            slip_key, hertz_key, lost_key, stale_key, bad_key, sign_key = self._finger_keys[j]
+            status = s.status
             if s.in_contact:
                 use = s.friction_use
-                if use > cfg.slip_warning_ratio:
-                    raised.append(('slip_risk', name))
-                elif use < cfg.slip_warning_ratio * (1.0 - h):
-                    released.append(('slip_risk', name))
-                if s.hertz_ratio > cfg.hertz_validity_ratio:
-                    raised.append(('hertz_validity', name))
-                elif s.hertz_ratio < cfg.hertz_validity_ratio * (1.0 - h):
-                    released.append(('hertz_validity', name))
-                released.append(('contact_lost', name))
+                if use > slip:
+                    raised.append(slip_key)
+                elif use < slip * (1.0 - h):
+                    released.append(slip_key)
+                if s.hertz_ratio > hvr:
+                    raised.append(hertz_key)
+                elif s.hertz_ratio < hvr * (1.0 - h):
+                    released.append(hertz_key)
+                released.append(lost_key)
+                runs[j] += 1
             else:
-                released.append(('slip_risk', name))
-                released.append(('hertz_validity', name))
-                if s.status not in (STALE, MISSING):
-                    others = any(o.in_contact for i, o in enumerate(states) if i != j)
-                    established = self._contact_run[j] >= self.tracker.clear_samples
-                    if established and others:
-                        raised.append(('contact_lost', name))
+                released.append(slip_key)
+                released.append(hertz_key)
+                if status not in _ABSENT:
+                    # Another finger holds exactly when any does (this one does not).
+                    if runs[j] >= established and any_contact:
+                        raised.append(lost_key)
                     elif not any_contact:
-                        released.append(('contact_lost', name))
-            (raised if s.stale else released).append(('stale', name))
-            bad = s.status in ('bad_input', 'inconsistent') or bool(rejected and rejected[j])
-            (raised if bad else released).append(('bad_input', name))
-            if s.status == 'sign_inverted':
-                raised.append(('sign_inverted', name))
-            elif s.status == 'ok':
-                released.append(('sign_inverted', name))
+                        released.append(lost_key)
+                    runs[j] = 0
+            (raised if s.stale else released).append(stale_key)
+            bad = status in _BAD_STATUSES or bool(rejected and rejected[j])
+            (raised if bad else released).append(bad_key)
+            if status == 'sign_inverted':
+                raised.append(sign_key)
+            elif status == 'ok':
+                released.append(sign_key)
         return raised, released
 
     # ------------------------------------------------------------------ batch path
     def update_batch(self, stamps_ns: Sequence[int], wrenches: NDArray[np.float64],
                      stale: NDArray[np.bool_] | None = None,
-                     rejected: NDArray[np.bool_] | None = None) -> BatchResult:
+                     rejected: NDArray[np.bool_] | None = None, *,
+                     chunk_size: int = BATCH_CHUNK) -> BatchResult:
         """
         Evaluate N samples at once; same numbers as N calls of :meth:`update`.
+
+        Continues from (and updates) the pipeline's state — alerts, contact counts and the
+        contact-frame memory — so batches and per-sample updates can be mixed.
 
         Parameters
         ----------
@@ -453,117 +555,133 @@ class GraspPipeline:
             Corrected wrenches; a row of NaN marks an absent finger (stale or missing).
         stale : ndarray of bool, shape (N, F), optional
         rejected : ndarray of bool, shape (N, F), optional
+        chunk_size : int, optional
+            Samples evaluated together (a speed setting; the results do not depend on it).
         """
         cfg = self.config
         wrenches = np.asarray(wrenches, dtype=float)
         N, F = wrenches.shape[:2]
         stale = np.zeros((N, F), bool) if stale is None else np.asarray(stale, bool)
-        absent = np.isnan(wrenches).all(axis=2)
-        status = np.zeros((N, F), np.int8)
-        point = np.full((N, F, 3), np.nan)
-        normal = np.full((N, F, 3), np.nan)
-        tangential = np.full((N, F, 3), np.nan)
-        P = np.zeros((N, F))
-        Q = np.full((N, F), np.nan)
-        tau = np.full((N, F), np.nan)
-        use = np.full((N, F), np.nan)
-        hertz = np.full((N, F), np.nan)
-        kn = np.zeros((N, F))
-        kt = np.zeros((N, F))
-        ktau = np.zeros((N, F))
-        pg = np.full((N, F, 3), np.nan)
-        Rg = np.full((N, F, 3, 3), np.nan)
-        R1s = np.full((N, F), np.nan)
+
+        def per_finger(*shape, dtype=float):
+            return np.empty((N, F) + shape, dtype)
+
+        r = BatchResult(
+            stamp_ns=np.asarray(stamps_ns, dtype=np.int64), stiffness=np.empty((N, 6, 6)),
+            index=np.empty(N), raw_min_eigenvalue=np.empty(N), eigenvalues=np.empty((N, 6)),
+            positive_definite=np.empty(N, bool), characteristic_length=np.empty(N),
+            status=per_finger(dtype=np.int8), in_contact=per_finger(dtype=bool), stale=stale,
+            point=per_finger(3), normal=per_finger(3), normal_force=per_finger(),
+            tangential_force=per_finger(), torsion=per_finger(), friction_use=per_finger(),
+            hertz_ratio=per_finger(), point_grasp=per_finger(3), frame_grasp=per_finger(3, 3),
+            level=np.zeros(N, np.int8), alerts=[], alerts_changed=np.zeros(N, bool),
+            raw_is_index=cfg.index == 'raw')
+        # Contact-frame memory: the batch carries contact_frames' own last direction from
+        # block to block; self._previous_x keeps what the per-sample path would hold.
+        carry = list(self._previous_x)
+        step = max(1, int(chunk_size))
+        for start in range(0, N, step):
+            self._batch_block(r, slice(start, min(N, start + step)), wrenches[start:start + step],
+                              carry)
+        self._batch_alerts(r, rejected)
+        return r
+
+    def _batch_block(self, r: BatchResult, rows: slice, w: NDArray[np.float64],
+                     carry: list) -> None:
+        """Fill ``r[rows]`` (all but the alerts) from the wrenches ``w`` of those samples."""
+        cfg = self.config
+        n = w.shape[0]
+        paper = cfg.model == 'paper'
+        L_fixed = cfg.characteristic_length
+        terms = None
+        geometric = np.zeros((n, 6, 6)) if cfg.geometric_stiffness else None
+        d2 = count = 0.0  # sum of |p|^2 over the contacts, and their number
         for j, fm in enumerate(self.fingers):
-            est = sense_contacts(wrenches[:, j, :3], wrenches[:, j, 3:], fm.fingertip,
+            est = sense_contacts(w[:, j, :3], w[:, j, 3:], fm.fingertip,
                                  min_force=cfg.min_contact_force, facing=fm.facing,
                                  half_angle=fm.half_angle, max_force=cfg.max_force,
                                  max_torque=cfg.max_torque)
-            st = est.status.astype(np.int8)
-            st[absent[:, j]] = np.where(stale[absent[:, j], j], STATUS_STALE, STATUS_MISSING)
-            status[:, j] = st
-            ok = st == STATUS_CODES['ok']
-            Pj = np.where(np.isnan(est.normal_force), 0.0, est.normal_force)
-            P[:, j] = np.where(absent[:, j], 0.0, Pj)
-            if not ok.any():
-                continue
-            c = est.point[ok]
-            n = est.normal[ok]
-            ft = est.tangential_force[ok]
-            Pk = est.normal_force[ok]
-            tk = est.torsion[ok]
+            status = est.status
+            absent = np.isnan(w[:, j]).all(axis=1)
+            if absent.any():
+                status[absent] = np.where(r.stale[rows][absent, j], STATUS_STALE, STATUS_MISSING)
+            ok = status == STATUS_CODES['ok']
+            r.status[rows, j] = status
+            r.in_contact[rows, j] = ok
+            P = est.normal_force
+            r.normal_force[rows, j] = np.where(np.isnan(P), 0.0, P)
+            point, normal, ft = est.point, est.normal, est.tangential_force  # NaN unless ok...
+            ft[~ok] = np.nan  # ... but for the zero tangential force of 'no_contact'
+            tau = np.where(ok, est.torsion, np.nan)
+            fx, fy, fz = ft.T
+            Q = np.sqrt(fx * fx + fy * fy + fz * fz)
             if fm.sphere_radius > 0.0:
-                R1 = np.full(len(Pk), fm.sphere_radius)
+                R1 = fm.sphere_radius
             else:
-                R1 = np.asarray(fm.fingertip.mean_radius_of_curvature(c), dtype=float)
-            R1s[ok, j] = R1
-            Qk = np.sqrt(np.sum(ft * ft, axis=1))
-            coef = cs.contact_coefficients(
-                Pk, Qk, tk, R1, fm.object_radius, fm.contact_modulus, fm.tangential_compliance,
+                R1 = np.asarray(fm.fingertip.mean_radius_of_curvature(point), dtype=float)
+            a, kn, kt, ktau, use, hertz = cs.contact_coefficients(
+                P, Q, tau, R1, fm.object_radius, fm.contact_modulus, fm.tangential_compliance,
                 fm.torsional_modulus, cfg.friction_coefficient, partial_slip=cfg.partial_slip,
                 normal=cfg.normal_stiffness)
-            kn[ok, j] = coef.normal_stiffness
-            kt[ok, j] = coef.tangential_stiffness
-            ktau[ok, j] = coef.torsional_stiffness
-            use[ok, j] = coef.friction_use
-            hertz[ok, j] = coef.hertz_ratio
-            frames = np.asarray(contact_frames(n, ft, eps=TANGENT_EPS))
-            Rs = np.asarray(fm.rotation)
-            Rg[ok, j] = Rs @ frames
-            pg[ok, j] = np.asarray(fm.position) + c @ Rs.T
-            point[ok, j], normal[ok, j], tangential[ok, j] = c, n, ft
-            Q[ok, j], tau[ok, j] = Qk, tk
-        in_contact = status == STATUS_CODES['ok']
-        K = self._batch_stiffness(in_contact, Rg, pg, kn, kt, ktau, P, R1s)
-        if cfg.characteristic_length > 0.0:
-            L = np.full(N, cfg.characteristic_length)
+            frames, carry[j] = contact_frames(normal, ft, eps=TANGENT_EPS, previous_x=carry[j],
+                                              return_last=True)
+            moving = np.flatnonzero(ok & (Q > TANGENT_EPS))
+            if moving.size:
+                i = moving[-1]
+                q = float(Q[i])
+                self._previous_x[j] = (float(fx[i]) / q, float(fy[i]) / q, float(fz[i]) / q)
+            rot = fm.rotation
+            xg = _rotate(rot, frames[:, :, 0].T)
+            zg = _rotate(rot, frames[:, :, 2].T)
+            yg = _cross(zg, xg)
+            c = _rotate(rot, point.T)
+            pos = fm.position
+            pg = (pos[0] + c[0], pos[1] + c[1], pos[2] + c[2])
+            r.point[rows, j] = point
+            r.normal[rows, j] = normal
+            r.tangential_force[rows, j] = Q
+            r.torsion[rows, j] = tau
+            r.hertz_ratio[rows, j] = np.where(ok, hertz, np.nan)
+            r.friction_use[rows, j] = np.where(ok, use, np.nan)
+            r_pg = r.point_grasp[rows, j]
+            r_fg = r.frame_grasp[rows, j]
+            for k in range(3):
+                r_pg[:, k] = pg[k]
+                r_fg[:, k, 0], r_fg[:, k, 1], r_fg[:, k, 2] = xg[k], yg[k], zg[k]
+            # Fingers out of contact add exact zeros (the per-sample path skips them).
+            kn, kt, ktau = (np.where(ok, v, 0.0) for v in (kn, kt, ktau))
+            p = tuple(np.where(ok, v, 0.0) for v in pg)
+            z = tuple(np.where(ok, v, 0.0) for v in zg)
+            if paper:
+                t = _paper_terms(kn, kt, ktau, p, tuple(np.where(ok, v, 0.0) for v in xg), z)
+            else:
+                t = _soft_finger_terms(kn, kt, ktau, p, z)
+            terms = t if terms is None else tuple(map(add, terms, t))
+            if L_fixed <= 0.0:
+                d2 = d2 + (p[0] * p[0] + p[1] * p[1] + p[2] * p[2])
+                count = count + ok
+            if geometric is not None and ok.any():
+                geometric[ok] += geometric_stiffness(
+                    P[ok], np.stack(zg, axis=-1)[ok], np.stack(pg, axis=-1)[ok],
+                    R1 if np.ndim(R1) == 0 else R1[ok], fm.object_radius)
+        K = r.stiffness[rows]
+        K.reshape(n, 36)[:] = np.array(terms)[_FULL].T
+        if geometric is not None:
+            K += geometric
+        if L_fixed > 0.0:
+            L = np.full(n, L_fixed)
+            outer = self._scale_outer(L_fixed)
         else:
-            d2 = np.where(in_contact, np.nansum(pg * pg, axis=2), 0.0)
-            cnt = in_contact.sum(axis=1)
-            L = np.where(cnt > 0, np.sqrt(d2.sum(axis=1) / np.maximum(cnt, 1)), 1.0)
-        raw_mode = cfg.index == 'raw'
-        if raw_mode:
-            M = K
-        else:
-            s = np.ones((N, 6))
-            s[:, 3:] = 1.0 / L[:, None]
-            M = K * s[:, :, None] * s[:, None, :]
-        w_, v_ = np.linalg.eigh(M)
-        raw_min = w_[:, 0] if raw_mode else np.linalg.eigvalsh(K)[:, 0]
-        pd = positive_definite(w_)
-        result = BatchResult(
-            np.asarray(stamps_ns, dtype=np.int64), K, w_[:, 0].copy(), raw_min, w_,
-            _canonical_sign(v_[:, :, 0]), pd, L, status, in_contact, stale, point, normal, P,
-            Q, tau, use, hertz, pg, Rg, np.zeros(N, np.int8), [], np.zeros(N, bool))
-        self._batch_alerts(result, rejected)
-        return result
-
-    def _batch_stiffness(self, in_contact, Rg, pg, kn, kt, ktau, P, R1
-                         ) -> NDArray[np.float64]:
-        cfg = self.config
-        N, F = in_contact.shape
-        R = np.where(in_contact[:, :, None, None], Rg, 0.0)
-        p = np.where(in_contact[:, :, None], pg, 0.0)
-        axes = (0, 2) if cfg.model == 'paper' else (0, 1, 2)
-        gains = {0: kt, 1: kt, 2: kn}
-        cols, ks = [], []
-        for ax in axes:
-            u = R[:, :, :, ax]
-            cols.append(np.concatenate([u, np.cross(p, u)], axis=2))
-            ks.append(gains[ax])
-        z = R[:, :, :, 2]
-        cols.append(np.concatenate([np.zeros_like(z), z], axis=2))
-        ks.append(ktau)
-        W = np.stack(cols, axis=2).reshape(N, -1, 6)  # (N, springs, 6), finger-major
-        k = np.stack(ks, axis=2).reshape(N, -1) * np.repeat(in_contact, len(cols), axis=1)
-        K = (W * k[..., None]).transpose(0, 2, 1) @ W  # W^T diag(k) W, eq. (19)
-        if cfg.geometric_stiffness:
-            for j, fm in enumerate(self.fingers):
-                rows = in_contact[:, j]
-                if rows.any():
-                    K[rows] += geometric_stiffness(P[rows, j], R[rows, j, :, 2], p[rows, j],
-                                                   R1[rows, j], fm.object_radius)
-        return K
+            L = np.where(count > 0, np.sqrt(d2 / np.maximum(count, 1)), 1.0)
+            outer = _scaling(L)
+        r.characteristic_length[rows] = L
+        raw = cfg.index == 'raw'
+        M = K if raw else K * outer
+        eig = np.linalg.eigvalsh(M)
+        r.eigenvalues[rows] = eig
+        r.index[rows] = eig[:, 0]
+        r.raw_min_eigenvalue[rows] = eig[:, 0] if raw else np.linalg.eigvalsh(K)[:, 0]
+        r.positive_definite[rows] = positive_definite(eig)
 
     def _alert_keys(self) -> list[AlertKey]:
         """Every alert key in canonical order (kind order of DESIGN.md, then fingers)."""
@@ -635,15 +753,22 @@ class GraspPipeline:
                                     initial_run)
         self.tracker.set_state({k: int(final[i]) for i, k in enumerate(keys) if final[i] >= 0})
         self._contact_run = [int(v) for v in (run_after[-1] if N else initial)]
-        levels = np.array([int(ALERT_LEVELS[k]) for k, _ in keys])
-        r.level[:] = np.where(active, levels, 0).max(axis=1) if N else 0
-        previous = np.vstack([(initial_run >= 0)[None, :], active[:-1]]) if N else active
-        r.alerts_changed[:] = (active != previous).any(axis=1)
-        alerts: list[tuple[AlertKey, ...]] = []
         current: tuple[AlertKey, ...] = tuple(k for k in keys if state.get(k, -1) >= 0)
-        changed = r.alerts_changed.tolist()
-        for i in range(N):
-            if changed[i]:
-                current = tuple(k for k, on in zip(keys, active[i].tolist()) if on)
-            alerts.append(current)
+        if not N:
+            r.alerts = []
+            return
+        # Only keys active at some point (or before the batch) matter for the level and changes.
+        ever = np.flatnonzero(active.any(axis=0) | (initial_run >= 0))
+        sub = active[:, ever]
+        levels = np.array([int(ALERT_LEVELS[keys[i][0]]) for i in ever], dtype=np.int8)
+        if ever.size:
+            r.level[:] = np.where(sub, levels, 0).max(axis=1)
+            previous = np.vstack([(initial_run[ever] >= 0)[None, :], sub[:-1]])
+            r.alerts_changed[:] = (sub != previous).any(axis=1)
+        # One tuple per run of samples with the same active set.
+        bounds = np.flatnonzero(r.alerts_changed).tolist() + [N]
+        alerts: list[tuple[AlertKey, ...]] = [current] * bounds[0]
+        for start, stop in zip(bounds, bounds[1:]):
+            current = tuple(k for k, on in zip(keys, active[start].tolist()) if on)
+            alerts += [current] * (stop - start)
         r.alerts = alerts

@@ -14,7 +14,9 @@ node and the offline analysis produce the same samples:
 
 A sample is emitted once every finger's situation is known: it has a wrench waiting (present, or
 a later stamp proves it absent), or it is silent and its last stamp is more than ``stale_timeout``
-behind the newest stamp of any finger. :meth:`StampSynchronizer.flush` settles the rest at the end
+behind the newest stamp of any finger; while a finger is silent, a window is also held back
+until the newest stamp is ``stale_timeout / 2`` past it, so that the result does not depend on
+how the topics' deliveries interleave. :meth:`StampSynchronizer.flush` settles the rest at the end
 of a recording. A stamp not newer than its finger's previous stamp, or older than the last emitted
 sample, is dropped as ``out_of_order``.
 """
@@ -134,14 +136,21 @@ class StampSynchronizer:
         count = self._count
         while True:
             ref = None
+            silent_empty = False
             for j in range(count):
                 q = queues[j]
                 if q:
                     if ref is None or q[0] < ref:
                         ref = q[0]
-                elif not final and not self._silent(j):
-                    return out  # finger j may still deliver a wrench for this window
+                elif not final:
+                    if not self._silent(j):
+                        return out  # finger j may still deliver a wrench for this window
+                    silent_empty = True
             if ref is None:
+                return out
+            if silent_empty and self._newest - ref < self.stale_timeout_ns // 2:
+                # Going on without a silent finger: hold the window back long enough that a
+                # late message of it (topics are delivered independently) is not dropped.
                 return out
             sample = self._take(ref)
             if sample is not None:

@@ -301,6 +301,10 @@ class GraspMonitorNode(Node):
             self._watchdog = True
             self.get_logger().warning(
                 f'no wrench from any finger for {self.config.stale_timeout:g} s: stale')
+            # The stream stopped: evaluate the samples still waiting for a partner, as the
+            # offline analysis does at the end of a bag.
+            for state in self.monitor.flush():
+                self._publish_state(state)
             self._update_alerts('watchdog')
 
     def _on_tare(self, request: Trigger.Request, response: Trigger.Response

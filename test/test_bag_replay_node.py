@@ -1,0 +1,175 @@
+"""
+Every bundled bag replayed by ``grasp-stiffness replay`` into the live ``grasp_monitor`` node over
+real DDS: the node publishes the same index sequence as ``analyze`` on the same bag (every sample,
+same stamps, to 1e-9), the same alert changes, and the expected alerts of bags/README.md at their
+ground-truth times.
+"""
+import json
+import os
+
+os.environ['ROS_DOMAIN_ID'] = '66'
+os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+
+from pathlib import Path  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+
+from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
+from geometry_msgs.msg import PoseArray  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+import rclpy  # noqa: E402
+from rclpy.context import Context  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa
+from std_msgs.msg import Float64  # noqa: E402
+
+from grasp_stiffness_ros.bag.analyze import analyze  # noqa: E402
+from grasp_stiffness_ros.core.alerts import alert_message  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+BAGS = sorted(p for p in (ROOT / 'bags').iterdir() if (p / 'metadata.yaml').exists())
+MS = 1_000_000
+
+
+def env():
+    e = dict(os.environ)
+    e['PYTHONPATH'] = str(ROOT) + os.pathsep + e.get('PYTHONPATH', '')
+    e['PYTHONUNBUFFERED'] = '1'
+    return e
+
+
+def node_command(params, topics):
+    cmd = [sys.executable, '-m', 'grasp_stiffness_ros', 'monitor', '--ros-args',
+           '--params-file', str(params)]
+    for t in topics:  # reliable deep inputs: a counting test must not lose messages
+        for key, value in (('reliability', 'reliable'), ('history', 'keep_last'),
+                           ('depth', '5000')):
+            cmd += ['-p', f'qos_overrides.{t}.subscription.{key}:={value}']
+    for name in ('stability_index', 'contact_points', 'stiffness'):
+        cmd += ['-p', f'qos_overrides./grasp_monitor/{name}.publisher.depth:=10000']
+    cmd += ['-p', 'qos_overrides./grasp_monitor/alert.publisher.depth:=500']
+    return cmd
+
+
+class Listener:
+    def __init__(self):
+        self.context = Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node('bag_replay_listener', context=self.context)
+        deep = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10000,
+                          reliability=ReliabilityPolicy.RELIABLE)
+        latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=500,
+                             reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.index, self.points, self.alerts = [], [], []
+        self.node.create_subscription(Float64, '/grasp_monitor/stability_index',
+                                      lambda m: self.index.append(m.data), deep)
+        self.node.create_subscription(PoseArray, '/grasp_monitor/contact_points',
+                                      lambda m: self.points.append(
+                                          m.header.stamp.sec * 1_000_000_000
+                                          + m.header.stamp.nanosec), deep)
+        self.node.create_subscription(DiagnosticStatus, '/grasp_monitor/alert',
+                                      self.alerts.append, latched)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+
+    def spin_until(self, predicate, timeout):
+        end = time.monotonic() + timeout
+        while time.monotonic() < end and not predicate():
+            self.executor.spin_once(timeout_sec=0.05)
+        return predicate()
+
+    def close(self):
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+@pytest.fixture(scope='module')
+def listener():
+    lst = Listener()
+    yield lst
+    lst.close()
+
+
+def values(status):
+    return {kv.key: kv.value for kv in status.values}
+
+
+@pytest.mark.parametrize('bag', BAGS, ids=[b.name for b in BAGS])
+def test_live_node_matches_offline_analysis(bag, listener, tmp_path):
+    params = bag / 'grasp_monitor.yaml'
+    analysis, status = analyze(bag, params, tmp_path / 'offline')
+    assert status == 0
+    r = analysis.result
+    expected_stamps = r.stamp_ns.tolist()
+    topics = list(analysis.topics)
+    listener.index.clear()
+    listener.points.clear()
+    listener.alerts.clear()
+    node = subprocess.Popen(node_command(params, topics), env=env(), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    try:
+        # Outputs are volatile: the listener must be connected before the first sample.
+        outputs = ('/grasp_monitor/stability_index', '/grasp_monitor/contact_points',
+                   '/grasp_monitor/alert')
+        assert listener.spin_until(lambda: all(listener.node.count_publishers(t) >= 1
+                                               for t in outputs), 30.0)
+        listener.spin_until(lambda: False, 1.0)
+        replay = subprocess.Popen(
+            [sys.executable, '-m', 'grasp_stiffness_ros', 'replay', str(bag), '--topics',
+             *topics, '--wait-subscribers', '1', '--wait-timeout', '30',
+             '--qos-depth', '20000'],
+            env=env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        listener.spin_until(lambda: replay.poll() is not None, 120.0)
+        _, err = replay.communicate(timeout=10)
+        assert replay.returncode == 0, err
+        n = len(expected_stamps)
+        # The node evaluates the last samples when its watchdog sees the stream stop.
+        got = listener.spin_until(lambda: len(listener.index) >= n and
+                                  len(listener.points) >= n, 30.0)
+        if not got:
+            missing = sorted(set(expected_stamps) - set(listener.points))
+            print('missing', len(missing), (missing[0] - expected_stamps[0]) / 1e9,
+                  (missing[-1] - expected_stamps[0]) / 1e9)
+            os.killpg(node.pid, 2)
+            print(node.communicate(timeout=20)[0][-3000:])
+        assert got, (len(listener.index), n)
+        listener.spin_until(lambda: False, 0.5)  # nothing more may arrive
+    finally:
+        if node.poll() is None:
+            os.killpg(node.pid, 2)
+        out, _ = node.communicate(timeout=20)
+    assert node.returncode == 0, out[-2000:]
+    assert listener.points == expected_stamps  # every sample, none missing, same stamps
+    np.testing.assert_allclose(listener.index, r.index, rtol=1e-9, atol=1e-9)
+
+    live = [(int(values(a)['stamp_ns']), a.message) for a in listener.alerts
+            if values(a).get('source') == 'sample']
+    offline = [(int(r.stamp_ns[i]), alert_message(r.alerts[i]))
+               for i in np.flatnonzero(r.alerts_changed)]
+    assert live == offline
+
+    # The expected alerts of bags/README.md, from the bag's ground truth, fire live too.
+    with open(bag / 'metadata.yaml'):
+        pass
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import get_typestore, Stores
+    with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
+        conns = [c for c in reader.connections if c.topic == '/ground_truth/events']
+        events = [json.loads(reader.deserialize(raw, c.msgtype).data)
+                  for c, _, raw in reader.messages(connections=conns)]
+    raised_at = {}
+    for stamp, message in live:
+        for part in message.split('; ') if message else []:
+            kind, _, fingers = part.partition(': ')
+            for finger in (fingers.split(', ') if fingers else ['']):
+                raised_at.setdefault((kind, finger), []).append(stamp)
+    for ev in events:
+        t0 = max(ev['start_ns'], expected_stamps[0])
+        tol = 15 * MS
+        stamps = raised_at.get((ev['kind'], ev['finger']), [])
+        # active at the expected start: some change at or before t0 + tol lists it
+        assert any(s <= t0 + tol for s in stamps), (bag.name, ev)
