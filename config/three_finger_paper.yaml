@@ -46,6 +46,7 @@
     slip_warning_ratio: 0.8            # friction use above it: alert slip_risk
     sync_slop: 0.0005                  # s; half a 1 kHz sensor period
     stale_timeout: 0.1                 # s; a finger this far behind the others is stale
+    sync_wait_timeout: 0.5             # s; longest wait (arrival time) for a lagging finger
     # a / R1 reaches 0.2 at about 4.5 N on this soft 10 mm tip (0.21 at 5 N, 0.26 at 10 N), so
     # hertz_validity warns in the upper half of the paper's 0-10 N range: Hertz is only
     # approximate there (CONTACT_MECHANICS section 1.8).

@@ -44,6 +44,7 @@
     slip_warning_ratio: 0.8            # friction use above it: alert slip_risk
     sync_slop: 0.0005                  # s; half a 1 kHz sensor period
     stale_timeout: 0.1                 # s; a finger this far behind the other is stale
+    sync_wait_timeout: 0.5             # s; longest wait (arrival time) for a lagging finger
     hertz_validity_ratio: 0.2          # a / min(R1, |R2|): 0.19 at 5 N, 0.24 at 10 N here
     tare_samples: 100                  # samples averaged per finger by ~/tare
     tare_at_start: false               # true: tare on the first tare_samples messages (fingers open at start)

@@ -56,3 +56,32 @@ def test_vectorised_tracker_equals_sequential():
             first, mid = track_batch(raised[:half], released[:half], clear)
             second, _ = track_batch(raised[half:], released[half:], clear, initial_run=mid)
             assert np.vstack([first, second]).tolist() == expected
+
+
+def test_vectorised_tracker_from_any_carried_state():
+    """A carried count at or beyond clear_samples (clear_samples lowered by reconfigure) too."""
+    import numpy as np
+
+    from grasp_stiffness_ros.core.alerts import track_batch
+    rng = np.random.default_rng(3)
+    keys = [('unstable', ''), ('slip_risk', 'a'), ('stale', 'b'), ('bad_input', 'c'),
+            ('stale', 'a'), ('hertz_validity', 'b')]
+    k = len(keys)
+    for _ in range(500):
+        clear = int(rng.integers(1, 6))
+        n = int(rng.integers(0, 30))
+        roll = rng.random((n, k))
+        raised = roll < rng.uniform(0.0, 0.3) * rng.random(k)
+        released = roll > rng.uniform(0.0, 0.6)
+        initial = np.where(rng.random(k) < 0.5, rng.integers(0, clear + 3, k), -1)
+        t = AlertTracker(['a', 'b', 'c'], clear_samples=clear)
+        t.set_state({keys[j]: int(initial[j]) for j in range(k) if initial[j] >= 0})
+        expected = []
+        for i in range(n):
+            t.step([keys[j] for j in range(k) if raised[i, j]],
+                   [keys[j] for j in range(k) if released[i, j]])
+            expected.append([key in t.active for key in keys])
+        got, final = track_batch(raised, released, clear, initial)
+        assert got.shape == (n, k) and got.tolist() == expected
+        if n:
+            assert {keys[j]: int(final[j]) for j in range(k) if final[j] >= 0} == t.state()

@@ -127,15 +127,20 @@ def test_live_node_matches_offline_analysis(bag, listener, tmp_path):
         _, err = replay.communicate(timeout=10)
         assert replay.returncode == 0, err
         n = len(expected_stamps)
-        # The node evaluates the last samples when its watchdog sees the stream stop.
+        # The node evaluates the last samples when its watchdog sees the stream stop (1 s).
         got = listener.spin_until(lambda: len(listener.index) >= n and
                                   len(listener.points) >= n, 30.0)
         if not got:
             missing = sorted(set(expected_stamps) - set(listener.points))
             print('missing', len(missing), (missing[0] - expected_stamps[0]) / 1e9,
                   (missing[-1] - expected_stamps[0]) / 1e9)
+            extra = sorted(set(listener.points) - set(expected_stamps))
+            t0 = expected_stamps[0]
+            print('extra', len(extra), [(e - t0) / 1e9 for e in extra[:8]])
+            print('missing first', [(e - t0) / 1e9 for e in missing[:8]])
+            print('live around', [(e - t0) / 1e9 for e in listener.points[1495:1510]])
             os.killpg(node.pid, 2)
-            print(node.communicate(timeout=20)[0][-3000:])
+            Path('/tmp/nodeout.txt').write_text(node.communicate(timeout=20)[0])
         assert got, (len(listener.index), n)
         listener.spin_until(lambda: False, 0.5)  # nothing more may arrive
     finally:

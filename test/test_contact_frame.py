@@ -305,3 +305,26 @@ def test_paper_eq18_rebuilds_wrong_rotations():
         lock_gamma = np.arccos(-np.float64(1.0) / np.sqrt(1.0 - np.float64(1.0) ** 2) * 0.0)
         lock_phi = np.arctan(np.float64(0.0) / np.float64(0.0))
     assert np.isnan(lock_gamma) and np.isnan(lock_phi)
+
+
+def test_batch_in_chunks_with_the_returned_memory_equals_one_call():
+    rng = np.random.default_rng(19)
+    count = 3000
+    n = _unit(rng.normal(size=(count, 3)))
+    ft = _tangent(rng, n, rng.uniform(1e-3, 10.0, count))
+    ft[rng.random(count) < 0.5] = 0.0  # long runs that need the memory
+    n[rng.random(count) < 0.02] = np.nan
+    for seed in (None, (0.0, 1.0, 0.0)):
+        whole, last = contact_frames(n, ft, eps=EPS, previous_x=seed, return_last=True)
+        np.testing.assert_array_equal(whole, contact_frames(n, ft, eps=EPS, previous_x=seed))
+        memory, parts = seed, []
+        for lo in range(0, count, 97):
+            frames, memory = contact_frames(n[lo:lo + 97], ft[lo:lo + 97], eps=EPS,
+                                            previous_x=memory, return_last=True)
+            parts.append(frames)
+        np.testing.assert_array_equal(np.concatenate(parts), whole)
+        assert memory == last
+    # No well-defined direction: the memory passed in comes back.
+    _, kept = contact_frames(n[:5], np.zeros((5, 3)), previous_x=(1.0, 0.0, 0.0),
+                             return_last=True)
+    assert kept == (1.0, 0.0, 0.0)

@@ -502,3 +502,43 @@ def test_contact_coefficients_composes_the_single_functions():
                         cs.hertz_validity(a, 0.01, 0.04))
                 np.testing.assert_allclose(got, want, rtol=1e-12)
                 np.testing.assert_allclose([v[i] for v in arr], want, rtol=1e-12)
+
+
+def test_float_fast_path_equals_contact_coefficients():
+    """contact_coefficients_float: the same numbers, also where a zero divisor needs numpy."""
+    rng = np.random.default_rng(8)
+    E = cs.contact_modulus(2.5e6, 0.5, 7.1e10, 0.33)
+    S = cs.tangential_compliance(8.3e5, 0.5, 2.67e10, 0.33)
+    G = cs.torsional_modulus(8.3e5, 2.67e10)
+    cases = [(float(P), float(Q), float(M), 0.01, R2, E, S, G, mu)
+             for P, Q, M in zip(rng.uniform(-1.0, 10.0, 40), rng.uniform(0.0, 9.0, 40),
+                                rng.normal(scale=2e-3, size=40))
+             for R2 in (0.04, math.inf, -0.04) for mu in (0.8, 0.0, math.inf)]
+    cases += [(5.0, 1.0, 1e-3, 0.0, 0.04, E, S, G, 0.8),  # R1 = 0: ZeroDivisionError in floats
+              (5e-324, 0.0, 0.0, 0.01, 0.04, E, S, G, 0.5),  # mu P underflows to 0
+              (math.nan, 1.0, 0.0, 0.01, 0.04, E, S, G, 0.8)]
+    for args in cases:
+        for slip in (True, False):
+            for normal in ('tangent', 'secant'):
+                with warnings.catch_warnings():
+                    warnings.simplefilter('ignore', RuntimeWarning)
+                    got = cs.contact_coefficients_float(*args, slip, normal)
+                    want = cs.contact_coefficients(*args, partial_slip=slip, normal=normal)
+                assert type(got) is tuple and all(type(v) is float for v in got)
+                np.testing.assert_array_equal(got, tuple(want))
+    with pytest.raises(ValueError, match='normal'):
+        cs.contact_coefficients_float(1.0, 0.0, 0.0, 0.01, 0.04, E, S, G, 0.8, True, 'chord')
+
+
+def test_vectorised_stick_ratio_is_numpy_interp_of_the_table():
+    """The bucketed table lookup gives np.interp's numbers exactly, nodes and edges included."""
+    rng = np.random.default_rng(9)
+    u_nodes = cs._TORSION_U
+    r = np.concatenate([rng.uniform(-0.2, 1.2, 200_000), [0.0, -0.0, 1.0, math.nan, 5e-324],
+                        1.0 - u_nodes ** 3, np.nextafter(1.0 - u_nodes ** 3, 2.0)])
+    u = np.cbrt(1.0 - np.clip(np.abs(r), 0.0, 1.0))
+    np.testing.assert_array_equal(cs.stick_radius_ratio_torsion(r),
+                                  np.interp(u, u_nodes, cs._TORSION_X))
+    for v in (u_nodes, np.nextafter(u_nodes, 2.0), np.nextafter(u_nodes, -1.0),
+              np.arange(cs._BUCKETS + 1) / cs._BUCKETS):
+        np.testing.assert_array_equal(cs._interp_torsion(v), np.interp(v, u_nodes, cs._TORSION_X))

@@ -16,11 +16,13 @@ ROOT = Path(__file__).resolve().parents[1]
 BAGS = sorted(p for p in (ROOT / 'bags').iterdir() if (p / 'metadata.yaml').exists())
 
 
-def streaming(config, stamps, frames, wrenches, order):
+def streaming(config, stamps, frames, wrenches, order, arrivals=None):
     core = MonitorCore(config)
     out = []
     for j, k in order:
-        for s in core.ingest(j, int(stamps[j][k]), frames[j][k], tuple(wrenches[j][k])):
+        arrival = None if arrivals is None else int(arrivals[j][k])
+        for s in core.ingest(j, int(stamps[j][k]), frames[j][k], tuple(wrenches[j][k]),
+                             arrival):
             out.append((s, core.take_rejected(s)))
     for s in core.sync.flush():
         out.append((s, core.take_rejected(s)))
@@ -28,19 +30,20 @@ def streaming(config, stamps, frames, wrenches, order):
     return core, out
 
 
-def offline(config, stamps, frames, wrenches, order):
+def offline(config, stamps, frames, wrenches, order, arrivals=None):
     core = MonitorCore(config)
     frame_ok = [np.array([f == c.frame_id for f in fr], bool)
                 for fr, c in zip(frames, config.contacts)]
     order = np.asarray(order)
     rec = core.ingest_recording([np.asarray(s) for s in stamps], frame_ok,
-                                [np.asarray(w) for w in wrenches], order[:, 0], order[:, 1])
+                                [np.asarray(w) for w in wrenches], order[:, 0], order[:, 1],
+                                arrivals)
     return core, rec
 
 
-def compare(config, stamps, frames, wrenches, order):
-    live, expected = streaming(config, stamps, frames, wrenches, order)
-    core, rec = offline(config, stamps, frames, wrenches, order)
+def compare(config, stamps, frames, wrenches, order, arrivals=None):
+    live, expected = streaming(config, stamps, frames, wrenches, order, arrivals)
+    core, rec = offline(config, stamps, frames, wrenches, order, arrivals)
     assert len(rec.samples) == len(expected)
     for (s, flags), got, got_flags in zip(expected, rec.samples, rec.rejected.tolist()):
         assert (got.stamp_ns, got.reference_ns, got.stale) == (s.stamp_ns, s.reference_ns,
@@ -69,7 +72,7 @@ def test_bundled_bags(bag):
     tmap = {rec.topic_names.index(t): j for j, t in enumerate(topics)}
     order = [(tmap[t], k) for t, k in zip(rec.order_topic.tolist(), rec.order_index.tolist())]
     n = compare(config, [p.stamp_ns for p in per], [p.frame_id_list() for p in per],
-                [p.wrench for p in per], order)
+                [p.wrench for p in per], order, [p.log_ns for p in per])
     assert n > 2000
 
 
@@ -112,4 +115,54 @@ def test_fuzzed_streams(seed):
     arrivals = [(by_finger[j][k], j, k) for j in range(3) for k in range(len(stamps[j]))]
     arrivals.sort()
     order = [(j, k) for _, j, k in arrivals]
-    assert compare(config, stamps, frames, wrenches, order) > 100
+    when = [np.zeros(len(stamps[j]), np.int64) for j in range(3)]
+    for t, j, k in arrivals:
+        when[j][k] = t
+    assert compare(config, stamps, frames, wrenches, order, when) > 100
+
+
+def test_backlogged_round_robin_delivery_gives_the_recorded_result():
+    """
+    A node that falls behind takes one message per topic in turn (rclpy's executor), so a
+    finger back from a dropout is processed far ahead of the others: with arrival times the
+    synchronizer keeps waiting for the lagging fingers, and the samples equal the recorded order.
+    """
+    from collections import deque
+    bag = ROOT / 'bags' / 'sensor_dropout'
+    config = load_config(bag / 'grasp_monitor.yaml')
+    topics = ['/f1/wrench', '/f2/wrench', '/f3/wrench']
+    rec = read_wrenches(bag, topics)
+    per = [rec.topics[t] for t in topics]
+    tmap = {rec.topic_names.index(t): j for j, t in enumerate(topics)}
+    log = [(tmap[t], k) for t, k in zip(rec.order_topic.tolist(), rec.order_index.tolist())]
+
+    def samples(order, arrivals):
+        core = MonitorCore(config)
+        out = []
+        for (j, k), arrival in zip(order, arrivals):
+            p = per[j]
+            out += core.ingest(j, int(p.stamp_ns[k]), p.frame_id(k), tuple(p.wrench[k]),
+                               arrival)
+        out += core.sync.flush()
+        return [(s.stamp_ns, s.stale) for s in out], dict(core.rejected)
+
+    reference = samples(log, [int(per[j].log_ns[k]) for j, k in log])
+    for capacity in (2.0, 2.5, 2.9):  # messages processed per ms; 3 arrive per ms
+        queues = [deque() for _ in range(3)]
+        arrivals = sorted((int(per[j].log_ns[k]), j, k) for j, k in log)
+        t, i, budget, turn = arrivals[0][0], 0, 0.0, 0
+        order, when = [], []
+        while i < len(arrivals) or any(queues):
+            while i < len(arrivals) and arrivals[i][0] <= t:
+                queues[arrivals[i][1]].append(arrivals[i][2])
+                i += 1
+            budget += capacity
+            while budget >= 1 and any(queues):
+                j = turn % 3  # one message per ready topic in turn
+                turn += 1
+                if queues[j]:
+                    order.append((j, queues[j].popleft()))
+                    when.append(t)  # processed (arrives at the core) now
+                    budget -= 1
+            t += 1_000_000
+        assert samples(order, when) == reference

@@ -191,3 +191,121 @@ def test_hot_path_never_raises_and_always_gives_a_status(values):
         assert all(f.status in ('ok', 'no_contact', 'inconsistent', 'sign_inverted',
                                 'bad_input', 'stale', 'missing') for f in s.fingers)
         assert np.isfinite(s.index)
+
+
+def _states_as_arrays(states):
+    """The per-sample fields the batch result holds, stacked."""
+    return {
+        'index': np.array([s.index for s in states]),
+        'stiffness': np.stack([s.stiffness for s in states]),
+        'eigenvalues': np.stack([s.eigenvalues for s in states]),
+        'raw_min_eigenvalue': np.array([s.raw_min_eigenvalue for s in states]),
+        'normal_force': np.array([[f.normal_force for f in s.fingers] for s in states]),
+        'point_grasp': np.array([[f.point_grasp for f in s.fingers] for s in states]),
+        'frame_grasp': np.array([[f.frame_grasp if f.frame_grasp is not None else
+                                  np.full((3, 3), np.nan) for f in s.fingers] for s in states]),
+    }
+
+
+def _per_sample(pipe, W, stale, rejected, rows):
+    return [pipe.update(i, [None if np.isnan(W[i, j, 0]) else tuple(W[i, j]) for j in range(3)],
+                        tuple(stale[i]), tuple(rejected[i])) for i in rows]
+
+
+@pytest.mark.parametrize('model', ['soft_finger', 'paper'])
+def test_mixing_update_and_update_batch_equals_all_per_sample(model):
+    # The batch continues the per-sample state (alerts, contact counts, contact-frame memory)
+    # and hands it back, whatever its internal block size.
+    rng = np.random.default_rng(23)
+    n = 400
+    W, stale = random_sample_wrenches(rng, n)
+    rejected = rng.random((n, 3)) < 0.02
+    cfg = config_from_parameters(paper_grasp_parameters(
+        model=model, characteristic_length=0.0, alert_clear_samples=3))
+    reference = GraspPipeline(cfg)
+    want = _per_sample(reference, W, stale, rejected, range(n))
+    mixed = GraspPipeline(cfg)
+    got: list = []
+    for kind, lo, hi, chunk in (('one', 0, 90, 0), ('batch', 90, 230, 37), ('one', 230, 260, 0),
+                                ('batch', 260, 261, 5), ('batch', 261, 400, 4096)):
+        if kind == 'one':
+            got += [('state', s) for s in _per_sample(mixed, W, stale, rejected, range(lo, hi))]
+        else:
+            got.append(('batch', mixed.update_batch(np.arange(lo, hi), W[lo:hi], stale[lo:hi],
+                                                    rejected[lo:hi], chunk_size=chunk)))
+    # Every sample's alerts and level are exactly the per-sample ones.
+    alerts, levels, index = [], [], []
+    for kind, item in got:
+        if kind == 'state':
+            alerts.append(item.alerts)
+            levels.append(int(item.level))
+            index.append(item.index)
+        else:
+            alerts += item.alerts
+            levels += item.level.tolist()
+            index += item.index.tolist()
+    assert alerts == [s.alerts for s in want]
+    assert levels == [int(s.level) for s in want]
+    np.testing.assert_allclose(index, [s.index for s in want], rtol=1e-9, atol=1e-9)
+    ref = _states_as_arrays(want)
+    batch = next(item for kind, item in got if kind == 'batch')
+    np.testing.assert_allclose(batch.stiffness, ref['stiffness'][90:230], rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(batch.frame_grasp, ref['frame_grasp'][90:230], atol=1e-12)
+    np.testing.assert_allclose(batch.point_grasp, ref['point_grasp'][90:230], atol=1e-12)
+    # The state handed back is the one the per-sample path reaches.
+    assert mixed.tracker.state() == reference.tracker.state()
+    assert mixed._contact_run == reference._contact_run
+    for a, b in zip(mixed._previous_x, reference._previous_x):
+        np.testing.assert_allclose(a, b, atol=1e-15)
+
+
+@pytest.mark.parametrize('model,geometric', [('soft_finger', False), ('paper', False),
+                                             ('soft_finger', True)])
+def test_batch_chunk_boundaries_do_not_change_results(model, geometric):
+    rng = np.random.default_rng(29)
+    n = 300
+    W, stale = random_sample_wrenches(rng, n)
+    rejected = rng.random((n, 3)) < 0.02
+    cfg = config_from_parameters(paper_grasp_parameters(
+        model=model, geometric_stiffness=geometric, characteristic_length=0.0,
+        alert_clear_samples=3))
+    results = []
+    for chunk in (n, 1, 7, 64):
+        pipe = GraspPipeline(cfg)
+        r = pipe.update_batch(np.arange(n), W, stale, rejected, chunk_size=chunk)
+        results.append((r, pipe.tracker.state(), pipe._contact_run, pipe._previous_x))
+    one, state, runs, previous = results[0]
+    for r, s, c, p in results[1:]:
+        for name in ('stiffness', 'index', 'raw_min_eigenvalue', 'eigenvalues',
+                     'positive_definite', 'characteristic_length', 'status', 'in_contact',
+                     'point', 'normal', 'normal_force', 'tangential_force', 'torsion',
+                     'friction_use', 'hertz_ratio', 'point_grasp', 'frame_grasp', 'level',
+                     'alerts_changed'):
+            np.testing.assert_array_equal(getattr(r, name), getattr(one, name), err_msg=name)
+        assert r.alerts == one.alerts
+        assert (s, c, p) == (state, runs, previous)
+
+
+def test_eigenvalues_and_weakest_direction_of_both_paths():
+    # The per-sample eigenvalues are those of numpy's eigvalsh (the batch path's), and the
+    # on-demand weakest direction is the batch's, a unit eigenvector of the smallest one.
+    rng = np.random.default_rng(31)
+    W, stale = random_sample_wrenches(rng, 60)
+    for index in ('scaled', 'raw'):
+        cfg = config_from_parameters(paper_grasp_parameters(index=index,
+                                                            characteristic_length=0.0))
+        pipe = GraspPipeline(cfg)
+        states = _per_sample(pipe, W, stale, np.zeros((60, 3), bool), range(60))
+        batch = GraspPipeline(cfg).update_batch(np.arange(60), W, stale)
+        for i, s in enumerate(states):
+            top = abs(s.eigenvalues).max()
+            np.testing.assert_allclose(s.eigenvalues, np.linalg.eigvalsh(s.decomposed),
+                                       rtol=0, atol=1e-13 * top)
+            np.testing.assert_allclose(batch.eigenvalues[i], s.eigenvalues, rtol=0,
+                                       atol=1e-9 * top)
+            v = s.weakest
+            assert abs(np.linalg.norm(v) - 1.0) < 1e-12
+            assert np.linalg.norm(s.decomposed @ v - s.eigenvalues[0] * v) < 1e-9 * top
+            if s.eigenvalues[1] - s.eigenvalues[0] > 1e-6 * top:  # a simple eigenvalue
+                np.testing.assert_allclose(batch.weakest[i], v, atol=1e-6)
+        assert batch.weakest.shape == (60, 6)

@@ -17,6 +17,7 @@
     slip_warning_ratio: 0.8
     sync_slop: 0.0005
     stale_timeout: 0.1
+    sync_wait_timeout: 0.5
     hertz_validity_ratio: 0.2
     tare_samples: 100
     tare_at_start: true

@@ -80,7 +80,7 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
         progress(0, 2)
     rec = core.ingest_recording([r.stamp_ns for r in per_topic], frame_ok,
                                 [r.wrench for r in per_topic], order_finger[keep],
-                                records.order_index[keep])
+                                records.order_index[keep], [r.log_ns for r in per_topic])
     samples = rec.samples
     F = len(topics)
     n = len(samples)

@@ -748,6 +748,7 @@ def _params_document(sc: Scenario) -> dict[str, Any]:
         'slip_warning_ratio': float(sc.slip_warning_ratio),
         'sync_slop': float(sc.sync_slop),
         'stale_timeout': float(sc.stale_timeout),
+        'sync_wait_timeout': 0.5,
         'hertz_validity_ratio': float(sc.hertz_validity_ratio),
         'tare_samples': 100,
         'tare_at_start': True,

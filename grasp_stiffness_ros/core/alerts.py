@@ -162,7 +162,7 @@ def track_batch(raised: np.ndarray, released: np.ndarray, clear_samples: int,
     if initial_run is None:
         initial_run = np.full(k, -1)
     initial_run = np.asarray(initial_run, dtype=int)
-    active = np.zeros((n, k), dtype=bool)
+    active = np.zeros((k, n), dtype=bool).T  # each key's samples contiguous
     if n == 0:
         return active, initial_run.copy()
     final = np.full(k, -1)

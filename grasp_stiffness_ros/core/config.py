@@ -267,6 +267,11 @@ GLOBAL_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
     _P('stale_timeout', 'double', 0.1,
        'a finger whose last stamp is this far behind the newest raises alert stale '
        '(must exceed sync_slop)', unit='s', minimum=0.0, exclusive_minimum=True),
+    _P('sync_wait_timeout', 'double', 0.5,
+       'longest the node waits (arrival time) for a finger whose messages lag behind the '
+       "others' before going on without it; the stamps alone decide each sample, this only "
+       'bounds the wait (a busy executor or a DDS resend delays one topic)', unit='s',
+       minimum=0.0),
     _P('hertz_validity_ratio', 'double', 0.2,
        'a / min(R1, |R2|) above this raises alert hertz_validity', minimum=0.0),
     _P('tare_samples', 'integer', 100, 'samples averaged per finger by ~/tare', minimum=1),
@@ -434,6 +439,7 @@ class GraspConfig:
     slip_warning_ratio: float
     sync_slop: float
     stale_timeout: float
+    sync_wait_timeout: float
     hertz_validity_ratio: float
     tare_samples: int
     tare_at_start: bool

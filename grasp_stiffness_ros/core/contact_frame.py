@@ -198,6 +198,12 @@ def contact_frames(normals: Any, tangential_forces: Any, eps: float = 1e-6,
         raise ValueError('normals and tangential_forces must both have shape (N, 3) '
                          f'(got {n_all.shape} and {t_all.shape})')
     count = n_all.shape[0]
+    v0 = None
+    if previous_x is not None:
+        v0 = np.asarray(previous_x, dtype=float)
+        if v0.shape != (3,):
+            raise ValueError(f'previous_x: expected shape (3,) (got {v0.shape})')
+        v0 = tuple(float(v) for v in v0)
     with np.errstate(all='ignore'):
         nx, ny, nz = np.ascontiguousarray(n_all.T)
         nm = np.maximum(np.maximum(np.abs(nx), np.abs(ny)), np.abs(nz))
@@ -225,54 +231,54 @@ def contact_frames(normals: Any, tangential_forces: Any, eps: float = 1e-6,
         py = py / pn
         pz = pz / pn
 
-        # Forward fill of the last well-defined direction strictly before each sample.
-        last = np.maximum.accumulate(np.where(defined, np.arange(count), -1))
-        prev = np.empty(count, dtype=np.intp)
-        prev[:1] = -1
-        prev[1:] = last[:-1]
-        has_prev = prev >= 0
-        vx = px[prev]
-        vy = py[prev]
-        vz = pz[prev]
-        if previous_x is not None:
-            v0 = np.asarray(previous_x, dtype=float)
-            if v0.shape != (3,):
-                raise ValueError(f'previous_x: expected shape (3,) (got {v0.shape})')
-            vx[~has_prev], vy[~has_prev], vz[~has_prev] = (float(v) for v in v0)
-            has_prev[:] = True
-        vn = np.sqrt(vx * vx + vy * vy + vz * vz)
-        has_prev &= (vn > 0.0) & (vn < _INF)
-        vx = vx / vn
-        vy = vy / vn
-        vz = vz / vn
-        d = vx * zx + vy * zy + vz * zz
-        qx = vx - d * zx
-        qy = vy - d * zy
-        qz = vz - d * zz
-        d = qx * zx + qy * zy + qz * zz
-        qx = qx - d * zx
-        qy = qy - d * zy
-        qz = qz - d * zz
-        qn = np.sqrt(qx * qx + qy * qy + qz * qz)
-        use_prev = ~defined & has_prev & (qn > PREVIOUS_MIN_NORM)
+        xx, xy, xz = px, py, pz
+        # The other valid samples fall back on the memory or on a sensor axis.
+        fallback = np.flatnonzero(valid & ~defined)
+        if fallback.size:
+            xx, xy, xz = px.copy(), py.copy(), pz.copy()
+            # Forward fill of the last well-defined direction strictly before each sample.
+            last = np.maximum.accumulate(np.where(defined, np.arange(count), -1))
+            prev = np.where(fallback > 0, last[fallback - 1], -1)
+            has_prev = prev >= 0
+            vx = px[prev]
+            vy = py[prev]
+            vz = pz[prev]
+            if v0 is not None:
+                vx[~has_prev], vy[~has_prev], vz[~has_prev] = v0
+                has_prev[:] = True
+            fx, fy, fz = zx[fallback], zy[fallback], zz[fallback]
+            vn = np.sqrt(vx * vx + vy * vy + vz * vz)
+            has_prev &= (vn > 0.0) & (vn < _INF)
+            vx = vx / vn
+            vy = vy / vn
+            vz = vz / vn
+            d = vx * fx + vy * fy + vz * fz
+            qx = vx - d * fx
+            qy = vy - d * fy
+            qz = vz - d * fz
+            d = qx * fx + qy * fy + qz * fz
+            qx = qx - d * fx
+            qy = qy - d * fy
+            qz = qz - d * fz
+            qn = np.sqrt(qx * qx + qy * qy + qz * qz)
+            use_prev = has_prev & (qn > PREVIOUS_MIN_NORM)
 
-        ax = np.abs(zx)
-        ay = np.abs(zy)
-        az = np.abs(zz)
-        kx = (ax <= ay) & (ax <= az)
-        ky = ~kx & (ay <= az)
-        zk = np.where(kx, zx, np.where(ky, zy, zz))
-        ex = np.where(kx, 1.0, 0.0)
-        ey = np.where(ky, 1.0, 0.0)
-        ez = np.where(~kx & ~ky, 1.0, 0.0)
-        ax = ex - zk * zx
-        ay = ey - zk * zy
-        az = ez - zk * zz
-        an = np.sqrt(ax * ax + ay * ay + az * az)
-
-        xx = np.where(defined, px, np.where(use_prev, qx / qn, ax / an))
-        xy = np.where(defined, py, np.where(use_prev, qy / qn, ay / an))
-        xz = np.where(defined, pz, np.where(use_prev, qz / qn, az / an))
+            ax = np.abs(fx)
+            ay = np.abs(fy)
+            az = np.abs(fz)
+            kx = (ax <= ay) & (ax <= az)
+            ky = ~kx & (ay <= az)
+            zk = np.where(kx, fx, np.where(ky, fy, fz))
+            ex = np.where(kx, 1.0, 0.0)
+            ey = np.where(ky, 1.0, 0.0)
+            ez = np.where(~kx & ~ky, 1.0, 0.0)
+            ax = ex - zk * fx
+            ay = ey - zk * fy
+            az = ez - zk * fz
+            an = np.sqrt(ax * ax + ay * ay + az * az)
+            xx[fallback] = np.where(use_prev, qx / qn, ax / an)
+            xy[fallback] = np.where(use_prev, qy / qn, ay / an)
+            xz[fallback] = np.where(use_prev, qz / qn, az / an)
         yx = zy * xz - zz * xy
         yy = zz * xx - zx * xz
         yz = zx * xy - zy * xx
@@ -283,9 +289,10 @@ def contact_frames(normals: Any, tangential_forces: Any, eps: float = 1e-6,
         frames[~valid] = _NAN
     if not return_last:
         return frames
-    i = int(last[-1]) if count else -1
-    if i < 0:
+    i = np.flatnonzero(defined)
+    if not i.size:
         return frames, previous_x
+    i = i[-1]
     return frames, (float(px[i]), float(py[i]), float(pz[i]))
 
 

@@ -556,14 +556,15 @@ def sense_contacts(forces: Any, torques: Any, fingertip: Fingertip, *, min_force
         if facing is not None:
             cos_half = math.cos(half_angle) * un if abs(half_angle) < _INF else _NAN
             outside = ok & ~(nx * ux + ny * uy + nz * uz >= cos_half)
-            px = (ux_ - vx) * ia
-            py = (uy_ - vy) * ib
-            pz = (uz_ - vz) * ic
-            q = np.sqrt(px * px + py * py + pz * pz)
-            neg_in = px * ux + py * uy + pz * uz >= cos_half * q
-            sign = outside & neg_in
-            incons |= outside & ~neg_in
-            ok &= ~outside
+            if outside.any():
+                px = (ux_ - vx) * ia
+                py = (uy_ - vy) * ib
+                pz = (uz_ - vz) * ic
+                q = np.sqrt(px * px + py * py + pz * pz)
+                neg_in = px * ux + py * uy + pz * uz >= cos_half * q
+                sign = outside & neg_in
+                incons |= outside & ~neg_in
+                ok &= ~outside
         none = none1 | none2
         status[bad] = _BAD_INPUT
         status[none] = _NO_CONTACT
@@ -574,10 +575,11 @@ def sense_contacts(forces: Any, torques: Any, fingertip: Fingertip, *, min_force
         point = np.stack((ox + dx, oy + dy, oz + dz), axis=-1)
         normal = np.stack((nx, ny, nz), axis=-1)
         tangential = np.stack((fx + p * nx, fy + p * ny, fz + p * nz), axis=-1)
-        point[not_ok] = _NAN
-        normal[not_ok] = _NAN
-        tangential[not_ok] = _NAN
-        tangential[none] = 0.0
+        if not_ok.any():
+            point[not_ok] = _NAN
+            normal[not_ok] = _NAN
+            tangential[not_ok] = _NAN
+            tangential[none] = 0.0
         p = np.where(ok, p, np.where(none, 0.0, _NAN))
         tau = np.where(ok, tau, np.where(none, 0.0, _NAN))
         res = np.where(ok, res, _NAN)

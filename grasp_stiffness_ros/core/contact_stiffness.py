@@ -25,6 +25,7 @@ from scipy.special import ellipe
 __all__ = [
     'ContactCoefficients',
     'contact_coefficients',
+    'contact_coefficients_float',
     'contact_modulus',
     'contact_radius',
     'friction_use',
@@ -570,10 +571,32 @@ def _stick_ratio_f(r: float) -> float:
     return x0 + (u - u0) * (x1 - x0) / (u1 - u0)
 
 
+# np.interp(u, _TORSION_U, _TORSION_X) for many u at once, without its per-value bisection:
+# u in bucket floor(u B) lies at most one table node above the bucket's first (checked below).
+_BUCKETS = 16384
+_BUCKET_START = np.searchsorted(_TORSION_U, np.arange(_BUCKETS + 1) / _BUCKETS, 'right') - 1
+if np.diff(_BUCKET_START).max() > 1:  # pragma: no cover - a build error, not a runtime case
+    raise RuntimeError('torsion table: more than one node per bucket')
+_TORSION_U_NEXT = np.append(_TORSION_U[1:], _INF)
+_TORSION_SLOPE = np.diff(_TORSION_X) / np.diff(_TORSION_U)
+
+
+def _interp_torsion(u):
+    """``np.interp(u, _TORSION_U, _TORSION_X)``, with the same operations (so the same bits)."""
+    nan = np.isnan(u)
+    u0 = np.clip(np.where(nan, 0.0, u), 0.0, 1.0)  # the table spans [0, 1]
+    j = _BUCKET_START[(u0 * _BUCKETS).astype(np.intp)]
+    j += _TORSION_U_NEXT[j] <= u0
+    k = np.minimum(j, _TORSION_LAST - 1)
+    x = _TORSION_SLOPE[k] * (u0 - _TORSION_U[k]) + _TORSION_X[k]
+    x = np.where(_TORSION_U[j] == u0, _TORSION_X[j], x)
+    return np.where(nan, _NAN, x)
+
+
 def _stick_ratio_a(r):
     r = np.abs(np.asarray(r, dtype=float))
     u = np.cbrt(1.0 - np.clip(r, 0.0, 1.0))
-    return np.interp(u, _TORSION_U, _TORSION_X)
+    return _interp_torsion(u)
 
 
 def stick_radius_ratio_torsion(moment_ratio):
@@ -841,58 +864,77 @@ class ContactCoefficients(NamedTuple):
     hertz_ratio: float
 
 
-def _coefficients_f(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, c, partial_slip):
+def contact_coefficients_float(P: float, Q: float, Mz: float, R1: float, R2: float,
+                               Estar: float, S: float, Gstar: float, mu: float,
+                               partial_slip: bool = True, normal: str = 'tangent'
+                               ) -> tuple[float, float, float, float, float, float]:
     """
-    Float path of :func:`contact_coefficients`: the float paths of eq. 29, 37, 39/tangent, 48,
-    59, the friction use and the Hertz ratio inlined, with the same operations in the same order
-    (so the same bits). May raise on a zero divisor; the caller then takes the array path.
+    :func:`contact_coefficients` for Python floats, without dispatch (the 1 kHz hot path).
+
+    The float paths of eq. 29, 37, 39 (or tangent), 48, 59, the friction use and the Hertz
+    ratio inlined with the same operations in the same order, so the same numbers. Every
+    argument must be a ``float`` (pass them positionally); ``normal`` as in
+    :func:`contact_coefficients`.
+
+    Returns
+    -------
+    tuple of float
+        The six :class:`ContactCoefficients` fields, as a plain tuple.
     """
-    inv = 1.0 / R1 + 1.0 / R2  # eq. 29
-    Rc = 1.0 / inv if inv != 0.0 else _INF
-    if P > 0.0:
-        base = 0.75 * P * Rc / Estar  # eq. 37
-        a = base ** _THIRD if base >= 0.0 else _NAN
-        base = c * P * Rc * Estar * Estar  # tangent 2 a E* or secant eq. 39
-        kn = base ** _THIRD if base >= 0.0 else _NAN
-    else:
-        a = kn = 0.0 if P <= 0.0 else _NAN
-    # Full-slip spin moment (3 pi/16) mu P a, shared by eq. 59 and the friction use.
-    if mu != mu or P != P or a != a:
-        spin_cap = _NAN
-    elif mu <= 0.0 or P <= 0.0 or a <= 0.0:
-        spin_cap = 0.0
-    else:
-        spin_cap = _SPIN * mu * P * a
-    if a > 0.0:
-        kt = 8.0 * a / S  # eq. 48
-        ktau = (16.0 / 3.0) * Gstar * a * a * a  # eq. 59
-        if partial_slip:
-            if mu != mu or P != P:
-                kt = _NAN
-            elif mu <= 0.0 or P <= 0.0:
-                kt = 0.0
-            else:
-                ratio = abs(Q) / (mu * P)
-                kt = 0.0 if ratio >= 1.0 else kt * (1.0 - ratio) ** _THIRD
-            if spin_cap != spin_cap:
-                ktau = _NAN
-            elif spin_cap <= 0.0:
-                ktau = 0.0
-            else:
-                x = _stick_ratio_f(abs(Mz) / spin_cap)
-                ktau = ktau * x * x * x
-    else:
-        kt = ktau = 0.0 if a <= 0.0 else _NAN
-    if mu != mu or P != P:
-        slide = _NAN
-    else:
-        slide = _use_f(Q, mu * P if (mu > 0.0 and P > 0.0) else 0.0)
-    spin = _use_f(Mz, spin_cap)
-    if slide != slide or spin != spin:
-        use = _NAN
-    else:
-        use = slide if slide >= spin else spin
-    return a, kn, kt, ktau, use, a / min(abs(R1), abs(R2))
+    c = _NORMAL_KINDS.get(normal) if isinstance(normal, str) else None
+    if c is None:
+        raise ValueError(f"normal must be 'tangent' or 'secant' (got {normal!r})")
+    try:
+        inv = 1.0 / R1 + 1.0 / R2  # eq. 29
+        Rc = 1.0 / inv if inv != 0.0 else _INF
+        if P > 0.0:
+            base = 0.75 * P * Rc / Estar  # eq. 37
+            a = base ** _THIRD if base >= 0.0 else _NAN
+            base = c * P * Rc * Estar * Estar  # tangent 2 a E* or secant eq. 39
+            kn = base ** _THIRD if base >= 0.0 else _NAN
+        else:
+            a = kn = 0.0 if P <= 0.0 else _NAN
+        # Full-slip spin moment (3 pi/16) mu P a, shared by eq. 59 and the friction use.
+        if mu != mu or P != P or a != a:
+            spin_cap = _NAN
+        elif mu <= 0.0 or P <= 0.0 or a <= 0.0:
+            spin_cap = 0.0
+        else:
+            spin_cap = _SPIN * mu * P * a
+        if a > 0.0:
+            kt = 8.0 * a / S  # eq. 48
+            ktau = (16.0 / 3.0) * Gstar * a * a * a  # eq. 59
+            if partial_slip:
+                if mu != mu or P != P:
+                    kt = _NAN
+                elif mu <= 0.0 or P <= 0.0:
+                    kt = 0.0
+                else:
+                    ratio = abs(Q) / (mu * P)
+                    kt = 0.0 if ratio >= 1.0 else kt * (1.0 - ratio) ** _THIRD
+                if spin_cap != spin_cap:
+                    ktau = _NAN
+                elif spin_cap <= 0.0:
+                    ktau = 0.0
+                else:
+                    x = _stick_ratio_f(abs(Mz) / spin_cap)
+                    ktau = ktau * x * x * x
+        else:
+            kt = ktau = 0.0 if a <= 0.0 else _NAN
+        if mu != mu or P != P:
+            slide = _NAN
+        else:
+            slide = _use_f(Q, mu * P if (mu > 0.0 and P > 0.0) else 0.0)
+        spin = _use_f(Mz, spin_cap)
+        if slide != slide or spin != spin:
+            use = _NAN
+        else:
+            use = slide if slide >= spin else spin
+        return a, kn, kt, ktau, use, a / min(abs(R1), abs(R2))
+    except _FLOAT_ERRORS:
+        # A zero divisor (e.g. mu P underflowing): numpy's rules give inf/NaN instead.
+        return tuple(float(v) for v in _coefficients_a(P, Q, Mz, R1, R2, Estar, S, Gstar, mu,
+                                                       partial_slip, normal))
 
 
 def contact_coefficients(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, *, partial_slip: bool = True,
@@ -934,12 +976,14 @@ def contact_coefficients(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, *, partial_slip:
     if c is None:
         raise ValueError(f"normal must be 'tangent' or 'secant' (got {normal!r})")
     if _scalars(P, Q, Mz, R1, R2, Estar, S, Gstar, mu):
-        try:
-            return ContactCoefficients._make(_coefficients_f(
-                float(P), float(Q), float(Mz), float(R1), float(R2), float(Estar), float(S),
-                float(Gstar), float(mu), c, partial_slip))
-        except _FLOAT_ERRORS:
-            pass
+        return ContactCoefficients._make(contact_coefficients_float(
+            float(P), float(Q), float(Mz), float(R1), float(R2), float(Estar), float(S),
+            float(Gstar), float(mu), partial_slip, normal))
+    return _coefficients_a(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, partial_slip, normal)
+
+
+def _coefficients_a(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, partial_slip, normal):
+    """Array path of :func:`contact_coefficients` (the single functions composed)."""
     Rc = relative_radius(R1, R2)
     a = contact_radius(P, Rc, Estar)
     return ContactCoefficients(

@@ -38,7 +38,8 @@ class MonitorCore:
         self._index = {name: j for j, name in enumerate(self.names)}
         self.gates = [self._make_gate(f, config) for f in config.contacts]
         self.sync = StampSynchronizer(len(self.names), _seconds_to_ns(config.sync_slop),
-                                      _seconds_to_ns(config.stale_timeout))
+                                      _seconds_to_ns(config.stale_timeout),
+                                      _seconds_to_ns(config.sync_wait_timeout))
         self.pipeline = GraspPipeline(config)
         self.rejected: Counter[str] = Counter()
         self.finger_rejected: list[Counter[str]] = [Counter() for _ in self.names]
@@ -62,15 +63,20 @@ class MonitorCore:
 
     # -------------------------------------------------------------- streaming interface
     def ingest(self, finger: int | str, stamp_ns: int, frame_id: str,
-               wrench: Sequence[float]) -> list[Sample]:
-        """Gate one raw message and return the samples it completes (no evaluation)."""
+               wrench: Sequence[float], arrival_ns: int | None = None) -> list[Sample]:
+        """
+        Gate one raw message and return the samples it completes (no evaluation).
+
+        ``arrival_ns``: when it arrived (the node's steady clock; a bag's log time), see
+        :meth:`StampSynchronizer.push`.
+        """
         j = self.finger_index(finger)
         gate = self.gates[j]
         reason = gate.admit(stamp_ns, frame_id, wrench)
         if reason is not None:
             self._reject(j, reason, stamp_ns)
             return []
-        samples = self.sync.push(j, stamp_ns, gate.correct(stamp_ns, wrench))
+        samples = self.sync.push(j, stamp_ns, gate.correct(stamp_ns, wrench), arrival_ns)
         if samples is None:  # older than a sample already emitted
             self._reject(j, 'out_of_order', stamp_ns)
             return []
@@ -81,14 +87,17 @@ class MonitorCore:
         """
         Per finger: does a message rejected so far belong to this sample? (consumes them)
 
-        A rejected message raises ``bad_input`` at the first evaluated sample whose stamp is
-        not older than its own: by stamps, so live and offline agree whatever the order in
-        which the fingers' messages arrive.
+        A rejected message raises ``bad_input`` at the first evaluated sample whose reference
+        stamp is newer than its own. That sample needs a later message of the same finger (or
+        its silence), which arrives after the rejected one, so the choice depends on stamps
+        only, not on how the fingers' deliveries interleave. (A message older than samples
+        already evaluated goes to the next one.)
         """
         flags = []
+        ref = sample.reference_ns
         for pending in self._pending:
-            if pending and min(pending) <= sample.stamp_ns:
-                pending[:] = [t for t in pending if t > sample.stamp_ns]
+            if pending and min(pending) < ref:
+                pending[:] = [t for t in pending if t >= ref]
                 flags.append(True)
             else:
                 flags.append(False)
@@ -106,9 +115,10 @@ class MonitorCore:
         return state
 
     def on_wrench(self, finger: int | str, stamp_ns: int, frame_id: str,
-                  wrench: Sequence[float]) -> list[GraspState]:
+                  wrench: Sequence[float], arrival_ns: int | None = None) -> list[GraspState]:
         """Gate, synchronise and evaluate one raw message."""
-        return [self.evaluate(s) for s in self.ingest(finger, stamp_ns, frame_id, wrench)]
+        return [self.evaluate(s)
+                for s in self.ingest(finger, stamp_ns, frame_id, wrench, arrival_ns)]
 
     def flush(self) -> list[GraspState]:
         """Evaluate every sample still waiting (end of a recording)."""
@@ -119,7 +129,8 @@ class MonitorCore:
     # -------------------------------------------------------------- offline (whole recording)
     def ingest_recording(self, stamps: Sequence[np.ndarray], frame_ok: Sequence[np.ndarray],
                          wrenches: Sequence[np.ndarray], order_finger: np.ndarray,
-                         order_index: np.ndarray) -> RecordingSamples:
+                         order_index: np.ndarray,
+                         arrivals: Sequence[np.ndarray] | None = None) -> RecordingSamples:
         """
         Gate and synchronise a whole recording; same samples as :meth:`ingest` per message.
 
@@ -134,6 +145,8 @@ class MonitorCore:
         order_finger, order_index : ndarray int (M,)
             The arrival order across fingers: message ``order_index[k]`` of finger
             ``order_finger[k]`` is the k-th message of the recording.
+        arrivals : per finger ndarray int64 (n_j,), optional
+            Arrival times (a bag's log times), as ``arrival_ns`` of :meth:`ingest`.
 
         Notes
         -----
@@ -163,35 +176,27 @@ class MonitorCore:
             corrected.append(w)
             accepted.append(ok)
         samples, emitted_at, late = self._group(stamps, accepted, position, order_finger,
-                                                order_index)
+                                                order_index, arrivals)
         self._collect_sync_counts()
         flags = np.zeros((len(samples), F), dtype=bool)
         emitted = np.asarray(emitted_at, dtype=np.int64)
-        sample_stamps = np.fromiter((x.stamp_ns for x in samples), dtype=np.int64,
-                                    count=len(samples))
-        newest = np.maximum.accumulate(sample_stamps) if len(samples) else sample_stamps
+        refs = np.fromiter((x.reference_ns for x in samples), dtype=np.int64,
+                           count=len(samples))  # strictly increasing
         for j in range(F):
             rejected = ~accepted[j]
             events = list(zip(np.asarray(stamps[j])[rejected].tolist(),
                               position[j][rejected].tolist())) + late[j]
             for t, q in events:
-                # the first sample evaluated after the rejection whose stamp is >= t
+                # the first sample evaluated after the rejection whose reference is > t
                 s0 = int(np.searchsorted(emitted, q, side='right'))
-                if s0 >= len(samples):
-                    self._pending[j].append(int(t))
-                    continue
-                if s0 == 0 or newest[s0 - 1] < t:
-                    s1 = int(np.searchsorted(newest, t, side='left'))
-                else:
-                    hits = np.flatnonzero(sample_stamps[s0:] >= t)
-                    s1 = s0 + int(hits[0]) if hits.size else len(samples)
+                s1 = max(s0, int(np.searchsorted(refs, t, side='right')))
                 if s1 < len(samples):
                     flags[s1, j] = True
                 else:
                     self._pending[j].append(int(t))
         return RecordingSamples(samples, corrected, flags)
 
-    def _group(self, stamps, accepted, position, order_finger, order_index
+    def _group(self, stamps, accepted, position, order_finger, order_index, arrivals
                ) -> tuple[list[Sample], list[int], list[list[tuple[int, int]]]]:
         F = len(self.names)
         M = len(order_finger)
@@ -218,10 +223,12 @@ class MonitorCore:
         late: list[list[tuple[int, int]]] = [[] for _ in range(F)]
         acc = [a.tolist() for a in accepted]
         st = [np.asarray(x).tolist() for x in stamps]
+        at = ([np.asarray(x).tolist() for x in arrivals] if arrivals is not None
+              else [[None] * len(x) for x in st])
         push = self.sync.push
         for m, (j, k) in enumerate(zip(order_finger.tolist(), order_index.tolist())):
             if acc[j][k]:
-                out = push(j, st[j][k], k)
+                out = push(j, st[j][k], k, at[j][k])
                 if out is None:  # older than a sample already emitted
                     self._count(j, 'out_of_order')
                     late[j].append((st[j][k], m))
@@ -277,7 +284,8 @@ class MonitorCore:
             gate.max_torque = config.max_torque
             gate.filter_cutoff_hz = config.wrench_filter_cutoff
         self.sync.set_timing(_seconds_to_ns(config.sync_slop),
-                             _seconds_to_ns(config.stale_timeout))
+                             _seconds_to_ns(config.stale_timeout),
+                             _seconds_to_ns(config.sync_wait_timeout))
         self.config = config
 
     # -------------------------------------------------------------- counters

@@ -11,9 +11,10 @@ For one synchronised sample (one corrected wrench per finger, or none):
 5. indices (:mod:`indices`) and alert conditions (:mod:`alerts`).
 
 :meth:`GraspPipeline.update` is the scalar fast path the node runs at 1 kHz; it evaluates the
-per-finger parts in pure Python floats and only the 6x6 algebra in numpy.
-:meth:`GraspPipeline.update_batch` evaluates N samples at once with numpy and gives the same
-numbers (``test/test_pipeline.py``); the offline analysis uses it.
+per-finger parts and K (from its closed-form blocks) in pure Python floats, and only the
+eigenvalues with LAPACK. :meth:`GraspPipeline.update_batch` evaluates N samples at once with numpy,
+in blocks of :data:`BATCH_CHUNK` samples, with the same formulas, so the same numbers
+(``test/test_pipeline.py``); the offline analysis uses it.
 """
 from __future__ import annotations
 
@@ -25,6 +26,7 @@ from typing import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.linalg.lapack import dsyevd
 
 from . import contact_stiffness as cs
 from .alerts import alert_level, alert_message, AlertKey, AlertTracker, track_batch
@@ -239,7 +241,7 @@ def _cross(a: Sequence, b: Sequence) -> tuple:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-#: The 21 independent entries (i, j <= ...) of a symmetric 6x6 matrix, row-major upper triangle.
+#: The 21 independent entries (i, j >= i) of a symmetric 6x6 matrix, row-major upper triangle.
 _UPPER = [(i, j) for i in range(6) for j in range(i, 6)]
 #: Position in ``_UPPER`` of each of the 36 entries of the full matrix, row-major.
 _FULL = [_UPPER.index((min(i, j), max(i, j))) for i in range(6) for j in range(6)]
@@ -326,7 +328,7 @@ class GraspPipeline:
 
     def __init__(self, config: GraspConfig) -> None:
         self.config = config
-        self.fingers = [FingerModel.from_config(f, config) for f in config.contacts]
+        self._set_fingers(config)
         self.names = tuple(f.name for f in self.fingers)
         self.tracker = AlertTracker(self.names, config.alert_clear_samples)
         self._previous_x: list[tuple[float, float, float] | None] = [None] * len(self.fingers)
@@ -345,8 +347,17 @@ class GraspPipeline:
         if tuple(f.name for f in config.contacts) != self.names:
             raise ValueError('reconfigure cannot change the fingers')
         self.config = config
-        self.fingers = [FingerModel.from_config(f, config) for f in config.contacts]
+        self._set_fingers(config)
         self.tracker.clear_samples = max(1, int(config.alert_clear_samples))
+
+    def _set_fingers(self, config: GraspConfig) -> None:
+        self.fingers = [FingerModel.from_config(f, config) for f in config.contacts]
+        # The per-sample path's constants of each finger, unpacked once per finger:
+        # name, R1 (0.0 for an ellipsoid), R2, E*, S, G*, sensor rotation (rows), position.
+        self._finger_constants = [
+            (fm.name, fm.sphere_radius, fm.object_radius, fm.contact_modulus,
+             fm.tangential_compliance, fm.torsional_modulus) + sum(fm.rotation, ())
+            + fm.position for fm in self.fingers]
 
     # ------------------------------------------------------------------ per-sample fast path
     def update(self, stamp_ns: int, wrenches: Sequence[Sequence[float] | None],
@@ -371,6 +382,8 @@ class GraspPipeline:
         stale = stale or (False,) * len(self.fingers)
         paper = cfg.model == 'paper'
         min_force, max_force, max_torque = cfg.min_contact_force, cfg.max_force, cfg.max_torque
+        mu, slip, normal_kind = cfg.friction_coefficient, cfg.partial_slip, cfg.normal_stiffness
+        previous_x = self._previous_x
         states: list[FingerState] = []
         contacts: list[FingerState] = []
         terms = None  # upper triangle of K, summed over the contacts
@@ -380,6 +393,7 @@ class GraspPipeline:
                 states.append(FingerState(fm.name, STALE if stale[j] else MISSING, False,
                                           bool(stale[j])))
                 continue
+            # Intrinsic contact sensing (eq. 1-8).
             est = sense_contact(w[:3], w[3:], fm.fingertip, min_force=min_force,
                                 facing=fm.facing, half_angle=fm.half_angle,
                                 max_force=max_force, max_torque=max_torque)
@@ -388,9 +402,38 @@ class GraspPipeline:
                 states.append(FingerState(fm.name, est.status, False, False,
                                           normal_force=P if P == P else 0.0))
                 continue
-            st, t = self._contact_state(j, fm, est, paper)
+            point, normal, P, ft, tau = (est.point, est.normal, est.normal_force,
+                                         est.tangential_force, est.torsion)
+            (name, R1, R2, Estar, S, Gstar, r00, r01, r02, r10, r11, r12, r20, r21, r22,
+             o0, o1, o2) = self._finger_constants[j]
+            R1 = R1 or fm.fingertip_radius(point)
+            fx, fy, fz = ft
+            Q = math.sqrt(fx * fx + fy * fy + fz * fz)
+            # Hertz, Mindlin and Lubkin coefficients (eq. 29-59).
+            a, kn, kt, ktau, use, hertz = cs.contact_coefficients_float(
+                P, Q, tau, R1, R2, Estar, S, Gstar, mu, slip, normal_kind)
+            # Contact frame (eq. 13-17); x, z and the point into the grasp frame (_rotate
+            # inlined: the same operations as the batch path).
+            (x0, _, z0), (x1, _, z1), (x2, _, z2) = contact_frame(
+                normal, ft, previous_x=previous_x[j], eps=TANGENT_EPS)
+            if Q > TANGENT_EPS:
+                previous_x[j] = (fx / Q, fy / Q, fz / Q)
+            xg = (r00 * x0 + r01 * x1 + r02 * x2, r10 * x0 + r11 * x1 + r12 * x2,
+                  r20 * x0 + r21 * x1 + r22 * x2)
+            zg = (r00 * z0 + r01 * z1 + r02 * z2, r10 * z0 + r11 * z1 + r12 * z2,
+                  r20 * z0 + r21 * z1 + r22 * z2)
+            y0, y1, y2 = _cross(zg, xg)
+            c0, c1, c2 = point
+            pg = (o0 + (r00 * c0 + r01 * c1 + r02 * c2), o1 + (r10 * c0 + r11 * c1 + r12 * c2),
+                  o2 + (r20 * c0 + r21 * c1 + r22 * c2))
+            st = FingerState(name, 'ok', True, False, point, normal, P, ft, Q, tau, use, a,
+                             hertz, kn, kt, ktau, pg, ((xg[0], y0, zg[0]), (xg[1], y1, zg[1]),
+                                                       (xg[2], y2, zg[2])))
             states.append(st)
             contacts.append(st)
+            # The contact's springs in K = W diag(k) W^T (eq. 19).
+            t = (_paper_terms(kn, kt, ktau, pg, xg, zg) if paper
+                 else _soft_finger_terms(kn, kt, ktau, pg, zg))
             terms = t if terms is None else tuple(map(add, terms, t))
         if terms is None:
             K = np.zeros((6, 6))
@@ -403,7 +446,11 @@ class GraspPipeline:
             L = self._length([c.point_grasp for c in contacts])
         raw = cfg.index == 'raw'
         M = K if raw else K * self._scale_outer(L)
-        eig = np.linalg.eigvalsh(M)
+        # np.linalg.eigvalsh (the batch path's) is LAPACK dsyevd on the lower triangle; called
+        # directly it costs a few microseconds less, with the same eigenvalues.
+        eig, _, info = dsyevd(M, 0, 1)
+        if info:
+            eig = np.linalg.eigvalsh(M)
         lo, hi = float(eig[0]), float(eig[5])
         pd = hi > 0.0 and lo > PD_RTOL * hi
         raised, released = self._conditions(lo, pd, states, bool(contacts), rejected)
@@ -413,44 +460,6 @@ class GraspPipeline:
             self._level_of, self._level = active, alert_level(active)
         return GraspState(stamp_ns, states, K, lo, eig, M, pd, L, active, changed, self._level,
                           raw)
-
-    def _contact_state(self, j: int, fm: FingerModel, est, paper: bool
-                       ) -> tuple[FingerState, tuple[float, ...]]:
-        """
-        One finger in contact: Hertz, Mindlin and Lubkin coefficients (eq. 29-59), the contact
-        frame (eq. 13-17) and point in the grasp frame, and the contact's share of K (eq. 19).
-        """
-        cfg = self.config
-        point, normal, P, ft, tau = (est.point, est.normal, est.normal_force,
-                                     est.tangential_force, est.torsion)
-        R1 = fm.sphere_radius or fm.fingertip_radius(point)
-        fx, fy, fz = ft
-        Q = math.sqrt(fx * fx + fy * fy + fz * fz)
-        a, kn, kt, ktau, use, hertz = cs.contact_coefficients(
-            P, Q, tau, R1, fm.object_radius, fm.contact_modulus, fm.tangential_compliance,
-            fm.torsional_modulus, cfg.friction_coefficient, partial_slip=cfg.partial_slip,
-            normal=cfg.normal_stiffness)
-        (x0, _, z0), (x1, _, z1), (x2, _, z2) = contact_frame(
-            normal, ft, previous_x=self._previous_x[j], eps=TANGENT_EPS)
-        if Q > TANGENT_EPS:
-            self._previous_x[j] = (fx / Q, fy / Q, fz / Q)
-        # x, z and the point into the grasp frame: _rotate inlined (same operations).
-        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = fm.rotation
-        xg = (r00 * x0 + r01 * x1 + r02 * x2, r10 * x0 + r11 * x1 + r12 * x2,
-              r20 * x0 + r21 * x1 + r22 * x2)
-        zg = (r00 * z0 + r01 * z1 + r02 * z2, r10 * z0 + r11 * z1 + r12 * z2,
-              r20 * z0 + r21 * z1 + r22 * z2)
-        y0, y1, y2 = _cross(zg, xg)
-        c0, c1, c2 = point
-        o0, o1, o2 = fm.position
-        pg = (o0 + (r00 * c0 + r01 * c1 + r02 * c2), o1 + (r10 * c0 + r11 * c1 + r12 * c2),
-              o2 + (r20 * c0 + r21 * c1 + r22 * c2))
-        state = FingerState(fm.name, 'ok', True, False, point, normal, P, ft, Q, tau, use, a,
-                            hertz, kn, kt, ktau, pg, ((xg[0], y0, zg[0]), (xg[1], y1, zg[1]),
-                                                      (xg[2], y2, zg[2])))
-        terms = (_paper_terms(kn, kt, ktau, pg, xg, zg) if paper
-                 else _soft_finger_terms(kn, kt, ktau, pg, zg))
-        return state, terms
 
     def _geometric(self, contacts: list[FingerState]) -> NDArray[np.float64]:
         by_name = {f.name: f for f in self.fingers}
@@ -579,11 +588,12 @@ class GraspPipeline:
         # Contact-frame memory: the batch carries contact_frames' own last direction from
         # block to block; self._previous_x keeps what the per-sample path would hold.
         carry = list(self._previous_x)
+        rejected = None if rejected is None else np.asarray(rejected, dtype=bool)
         step = max(1, int(chunk_size))
         for start in range(0, N, step):
-            self._batch_block(r, slice(start, min(N, start + step)), wrenches[start:start + step],
-                              carry)
-        self._batch_alerts(r, rejected)
+            rows = slice(start, min(N, start + step))
+            self._batch_block(r, rows, wrenches[rows], carry)
+            self._batch_alerts(r, rows, None if rejected is None else rejected[rows])
         return r
 
     def _batch_block(self, r: BatchResult, rows: slice, w: NDArray[np.float64],
@@ -602,8 +612,10 @@ class GraspPipeline:
                                  half_angle=fm.half_angle, max_force=cfg.max_force,
                                  max_torque=cfg.max_torque)
             status = est.status
-            absent = np.isnan(w[:, j]).all(axis=1)
-            if absent.any():
+            # Absent (all-NaN) rows are among the 'bad_input' ones.
+            bad = np.flatnonzero(status == STATUS_CODES['bad_input'])
+            if bad.size:
+                absent = bad[np.isnan(w[bad, j]).all(axis=1)]
                 status[absent] = np.where(r.stale[rows][absent, j], STATUS_STALE, STATUS_MISSING)
             ok = status == STATUS_CODES['ok']
             r.status[rows, j] = status
@@ -643,11 +655,8 @@ class GraspPipeline:
             r.torsion[rows, j] = tau
             r.hertz_ratio[rows, j] = np.where(ok, hertz, np.nan)
             r.friction_use[rows, j] = np.where(ok, use, np.nan)
-            r_pg = r.point_grasp[rows, j]
-            r_fg = r.frame_grasp[rows, j]
-            for k in range(3):
-                r_pg[:, k] = pg[k]
-                r_fg[:, k, 0], r_fg[:, k, 1], r_fg[:, k, 2] = xg[k], yg[k], zg[k]
+            r.point_grasp[rows, j] = np.array(pg).T
+            r.frame_grasp[rows, j] = np.array((xg, yg, zg)).T  # [sample, component, column]
             # Fingers out of contact add exact zeros (the per-sample path skips them).
             kn, kt, ktau = (np.where(ok, v, 0.0) for v in (kn, kt, ktau))
             p = tuple(np.where(ok, v, 0.0) for v in pg)
@@ -665,7 +674,7 @@ class GraspPipeline:
                     P[ok], np.stack(zg, axis=-1)[ok], np.stack(pg, axis=-1)[ok],
                     R1 if np.ndim(R1) == 0 else R1[ok], fm.object_radius)
         K = r.stiffness[rows]
-        K.reshape(n, 36)[:] = np.array(terms)[_FULL].T
+        K.reshape(n, 36)[:] = np.array(_full_entries(terms)).T
         if geometric is not None:
             K += geometric
         if L_fixed > 0.0:
@@ -693,82 +702,83 @@ class GraspPipeline:
                 keys.extend((kind, name) for name in self.names)
         return keys
 
-    def _batch_alerts(self, r: BatchResult, rejected: NDArray[np.bool_] | None) -> None:
+    def _batch_alerts(self, r: BatchResult, rows: slice,
+                      rejected: NDArray[np.bool_] | None) -> None:
         """
-        The alert logic of :meth:`_conditions` and :class:`AlertTracker`, vectorised.
+        The alert logic of :meth:`_conditions` and :class:`AlertTracker`, vectorised, for
+        ``r[rows]``.
 
-        Continues from (and updates) the pipeline's alert and contact state, so batches and
-        per-sample updates can be mixed.
+        Continues from (and updates) the pipeline's alert and contact state, so consecutive
+        blocks, batches and per-sample updates can be mixed.
         """
         cfg = self.config
         h = cfg.alert_hysteresis
-        N, F = r.in_contact.shape
-        ic = r.in_contact
-        st = r.status
+        # Per-finger arrays as (F, N): each finger's samples contiguous for the scans.
+        ic = np.ascontiguousarray(r.in_contact[rows].T)
+        st = np.ascontiguousarray(r.status[rows].T)
+        stale = r.stale[rows].T
+        F, N = ic.shape
         valid = (st != STATUS_STALE) & (st != STATUS_MISSING)
-        any_contact = ic.any(axis=1, keepdims=True)
-        others = (ic.sum(axis=1, keepdims=True) - ic) > 0
+        n_contact = ic.sum(axis=0)
+        any_contact = n_contact > 0
+        others = (n_contact - ic) > 0
         # Consecutive in-contact samples before each sample (stale/missing keep the count).
         clear = self.tracker.clear_samples
-        counted = valid & ic
-        cs = np.cumsum(counted, axis=0)
-        reset = valid & ~ic
-        last_reset = np.maximum.accumulate(np.where(reset, np.arange(N)[:, None], -1), axis=0)
+        counted = np.cumsum(valid & ic, axis=1)
+        last_reset = np.maximum.accumulate(np.where(valid & ~ic, np.arange(N), -1), axis=1)
         initial = np.asarray(self._contact_run)
         base = np.where(last_reset >= 0,
-                        np.take_along_axis(cs, np.maximum(last_reset, 0), axis=0), -initial)
-        run_after = cs - base
-        run_before = np.vstack([initial[None, :], run_after[:-1]]) if N else run_after
-        established = run_before >= clear
-        use = np.nan_to_num(r.friction_use, nan=0.0)
-        hz = np.nan_to_num(r.hertz_ratio, nan=0.0)
+                        np.take_along_axis(counted, np.maximum(last_reset, 0), axis=1),
+                        -initial[:, None])
+        run_after = counted - base
+        established = np.hstack([initial[:, None], run_after[:, :-1]]) >= clear
+        # NaN (not in contact) compares False, as in the per-sample path.
+        use, hz = r.friction_use[rows].T, r.hertz_ratio[rows].T
         ratio, hvr = cfg.slip_warning_ratio, cfg.hertz_validity_ratio
         bad = (st == STATUS_CODES['bad_input']) | (st == STATUS_CODES['inconsistent'])
         if rejected is not None:
-            bad = bad | np.asarray(rejected, dtype=bool)
+            bad = bad | rejected.T
         per_kind = {
             'slip_risk': (ic & (use > ratio), ~ic | (use < ratio * (1.0 - h))),
             'contact_lost': (~ic & valid & established & others, ic | (valid & ~any_contact)),
-            'stale': (r.stale, ~r.stale),
+            'stale': (stale, ~stale),
             'bad_input': (bad, ~bad),
             'sign_inverted': (st == STATUS_CODES['sign_inverted'], st == STATUS_CODES['ok']),
             'hertz_validity': (ic & (hz > hvr), ~ic | (hz < hvr * (1.0 - h))),
         }
         thr = cfg.stability_threshold
-        raised_cols, released_cols = [], []
+        index, pd = r.index[rows], r.positive_definite[rows]
+        raised_rows, released_rows = [], []
         for kind in ALERT_KINDS:
             if kind == 'unstable':
-                raised_cols.append(r.index[:, None] < thr)
-                released_cols.append(r.index[:, None] > thr * (1.0 + h))
+                raised_rows.append((index < thr)[None])
+                released_rows.append((index > thr * (1.0 + h))[None])
             elif kind == 'not_positive_definite':
-                raised_cols.append(~r.positive_definite[:, None])
-                released_cols.append(r.positive_definite[:, None])
+                raised_rows.append(~pd[None])
+                released_rows.append(pd[None])
             else:
-                raised_cols.append(per_kind[kind][0])
-                released_cols.append(per_kind[kind][1])
+                raised_rows.append(per_kind[kind][0])
+                released_rows.append(per_kind[kind][1])
         keys = self._alert_keys()
         state = self.tracker.state()
         initial_run = np.array([state.get(k, -1) for k in keys])
-        active, final = track_batch(np.hstack(raised_cols), np.hstack(released_cols), clear,
-                                    initial_run)
+        active, final = track_batch(np.concatenate(raised_rows).T,
+                                    np.concatenate(released_rows).T, clear, initial_run)
         self.tracker.set_state({k: int(final[i]) for i, k in enumerate(keys) if final[i] >= 0})
-        self._contact_run = [int(v) for v in (run_after[-1] if N else initial)]
-        current: tuple[AlertKey, ...] = tuple(k for k in keys if state.get(k, -1) >= 0)
-        if not N:
-            r.alerts = []
-            return
-        # Only keys active at some point (or before the batch) matter for the level and changes.
-        ever = np.flatnonzero(active.any(axis=0) | (initial_run >= 0))
-        sub = active[:, ever]
-        levels = np.array([int(ALERT_LEVELS[keys[i][0]]) for i in ever], dtype=np.int8)
-        if ever.size:
-            r.level[:] = np.where(sub, levels, 0).max(axis=1)
-            previous = np.vstack([(initial_run[ever] >= 0)[None, :], sub[:-1]])
-            r.alerts_changed[:] = (sub != previous).any(axis=1)
+        self._contact_run = [int(v) for v in run_after[:, -1]]
+        # Only keys active at some point (or before) matter for the level and the changes.
+        level, changed = r.level[rows], r.alerts_changed[rows]
+        for i in np.flatnonzero(active.any(axis=0) | (initial_run >= 0)):
+            on = active[:, i]
+            np.maximum(level, np.where(on, np.int8(ALERT_LEVELS[keys[i][0]]), np.int8(0)),
+                       out=level)
+            changed[0] |= on[0] != (initial_run[i] >= 0)
+            changed[1:] |= on[1:] != on[:-1]
         # One tuple per run of samples with the same active set.
-        bounds = np.flatnonzero(r.alerts_changed).tolist() + [N]
-        alerts: list[tuple[AlertKey, ...]] = [current] * bounds[0]
+        current: tuple[AlertKey, ...] = tuple(k for k in keys if state.get(k, -1) >= 0)
+        bounds = np.flatnonzero(changed).tolist() + [N]
+        alerts = r.alerts
+        alerts += [current] * bounds[0]
         for start, stop in zip(bounds, bounds[1:]):
             current = tuple(k for k, on in zip(keys, active[start].tolist()) if on)
             alerts += [current] * (stop - start)
-        r.alerts = alerts

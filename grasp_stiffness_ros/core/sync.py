@@ -60,14 +60,20 @@ class StampSynchronizer:
         Window half-width in nanoseconds (``sync_slop``).
     stale_timeout_ns : int
         Silence after which a finger is stale, in nanoseconds (``stale_timeout``).
+    wait_timeout_ns : int, optional
+        With arrival times: how long nothing of a finger must arrive before the others go on
+        without it (``sync_wait_timeout``, at least ``stale_timeout``).
     """
 
-    def __init__(self, finger_count: int, sync_slop_ns: int, stale_timeout_ns: int) -> None:
+    def __init__(self, finger_count: int, sync_slop_ns: int, stale_timeout_ns: int,
+                 wait_timeout_ns: int | None = None) -> None:
         if finger_count < 1:
             raise ValueError('finger_count must be >= 1')
         self._count = finger_count
         self.sync_slop_ns = int(sync_slop_ns)
         self.stale_timeout_ns = int(stale_timeout_ns)
+        self.wait_timeout_ns = int(stale_timeout_ns if wait_timeout_ns is None
+                                   else max(wait_timeout_ns, stale_timeout_ns))
         self._stamps: list[deque[int]] = [deque() for _ in range(finger_count)]
         self._payloads: list[deque[Any]] = [deque() for _ in range(finger_count)]
         self._last_pushed: list[int | None] = [None] * finger_count
@@ -75,17 +81,29 @@ class StampSynchronizer:
         self._newest: int | None = None  # newest stamp of any finger
         self._first: int | None = None  # first stamp of any finger
         self._emitted_reference: int | None = None
+        self._arrived: list[int | None] = [None] * finger_count
+        self._latest_arrival: int | None = None
+        self._first_arrival: int | None = None
         self.out_of_order = [0] * finger_count
         self.unmatched = [0] * finger_count
 
-    def set_timing(self, sync_slop_ns: int, stale_timeout_ns: int) -> None:
-        """Change the window and the stale timeout (applies to samples not yet emitted)."""
+    def set_timing(self, sync_slop_ns: int, stale_timeout_ns: int,
+                   wait_timeout_ns: int | None = None) -> None:
+        """Change the window and the timeouts (applies to samples not yet emitted)."""
         self.sync_slop_ns = int(sync_slop_ns)
         self.stale_timeout_ns = int(stale_timeout_ns)
+        self.wait_timeout_ns = int(stale_timeout_ns if wait_timeout_ns is None
+                                   else max(wait_timeout_ns, stale_timeout_ns))
 
-    def push(self, finger: int, stamp_ns: int, payload: Any) -> list[Sample] | None:
+    def push(self, finger: int, stamp_ns: int, payload: Any,
+             arrival_ns: int | None = None) -> list[Sample] | None:
         """
         Add one stamped payload of finger ``finger``; return the samples it completes.
+
+        ``arrival_ns`` is when the message arrived (any monotonic clock: the node's steady
+        clock, a bag's log time). A finger counts as silent only when it is behind on the
+        stamps *and* nothing of it has arrived for ``stale_timeout``: a finger whose messages
+        are merely delivered late (a busy executor serving the topics in turn) is waited for.
 
         Returns None when the stamp is rejected as ``out_of_order`` (counted), else a list
         (possibly empty) of completed samples in stamp order.
@@ -96,6 +114,12 @@ class StampSynchronizer:
             self.out_of_order[finger] += 1
             return None
         self._accept(finger, stamp_ns)
+        if arrival_ns is not None:
+            self._arrived[finger] = arrival_ns
+            if self._latest_arrival is None or arrival_ns > self._latest_arrival:
+                self._latest_arrival = arrival_ns
+            if self._first_arrival is None:
+                self._first_arrival = arrival_ns
         self._stamps[finger].append(stamp_ns)
         self._payloads[finger].append(payload)
         return self._drain(final=False)
@@ -161,7 +185,14 @@ class StampSynchronizer:
         last = self._last_pushed[finger]
         if last is None:
             last = self._first
-        return self._newest - last > self.stale_timeout_ns
+        if self._newest - last <= self.stale_timeout_ns:
+            return False
+        if self._latest_arrival is None:
+            return True
+        arrived = self._arrived[finger]
+        if arrived is None:
+            arrived = self._first_arrival
+        return self._latest_arrival - arrived > self.wait_timeout_ns
 
     def _take(self, ref: int) -> Sample | None:
         window_end = ref + self.sync_slop_ns

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 from collections import Counter
 import sys
+import time
 from typing import Sequence
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
@@ -143,6 +144,7 @@ class GraspMonitorNode(Node):
         self._rate = RateMeter(len(self._names), self.get_clock().now().nanoseconds)
         self._alerts: tuple[AlertKey, ...] = ()
         self._watchdog = False
+        self._flushed = False
         self._wd_counts: list[int] | None = None
         self._wd_last_ns = self.get_clock().now().nanoseconds
         self._tare_pending = False
@@ -196,6 +198,7 @@ class GraspMonitorNode(Node):
     # ------------------------------------------------------------------ input
     def _on_wrench(self, j: int, msg: WrenchStamped) -> None:
         self._rate.counts[j] += 1
+        self._flushed = False
         if self._watchdog:
             self._watchdog = False
             self._wd_counts = None
@@ -203,7 +206,7 @@ class GraspMonitorNode(Node):
             self._update_alerts('watchdog')
         try:
             stamp_ns, frame_id, wrench = wrench_from_msg(msg)
-            states = self.monitor.on_wrench(j, stamp_ns, frame_id, wrench)
+            states = self.monitor.on_wrench(j, stamp_ns, frame_id, wrench, time.monotonic_ns())
         except Exception as err:  # the node never dies of its input
             self.internal_errors += 1
             self.get_logger().error(f'{self._names[j]}: message dropped: {err!r}',
@@ -301,11 +304,14 @@ class GraspMonitorNode(Node):
             self._watchdog = True
             self.get_logger().warning(
                 f'no wrench from any finger for {self.config.stale_timeout:g} s: stale')
-            # The stream stopped: evaluate the samples still waiting for a partner, as the
-            # offline analysis does at the end of a bag.
+            self._update_alerts('watchdog')
+        if (self._watchdog and not self._flushed
+                and now - self._wd_last_ns >= _period_ns(max(1.0, 5 * self.config.stale_timeout))):
+            # The stream has stopped (not merely paused): evaluate the samples still waiting
+            # for a partner, as the offline analysis does at the end of a bag.
+            self._flushed = True
             for state in self.monitor.flush():
                 self._publish_state(state)
-            self._update_alerts('watchdog')
 
     def _on_tare(self, request: Trigger.Request, response: Trigger.Response
                  ) -> Trigger.Response:
