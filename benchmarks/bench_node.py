@@ -33,6 +33,10 @@ transport and the listener's own delay. CPU of the node / relay process is user+
 core; ``other`` is the rest of the machine (/proc/stat busy time minus the benchmark's processes),
 i.e. concurrent work that competes for the cores.
 
+Observed with this Fast DDS: a reader holds at most 5000 samples per topic (Fast DDS' default
+``max_samples``), so a ``--depth`` above 5000 does not deepen the input queue; a backlog beyond
+about 5 s is pushed back onto the publisher by reliable flow control (its tick lateness grows).
+
 Verdict (DESIGN.md section 7): zero lost samples for the node at reliable QoS (every sent tick
 arrives, on both ``~/contact_points`` and ``~/stability_index``, with the sent stamps) and node
 p99 <= 1.5 x relay p99 (same run, same QoS). Exit 0 when met, 1 otherwise, 2 on a set-up error.

@@ -241,7 +241,9 @@ def test_random_garbage_never_kills_the_node():
 
 
 def test_stale_finger_and_watchdog():
-    params = {**base_parameters(), 'alert_clear_samples': 3, 'diagnostic_period': 0.2}
+    # The feed publishes faster than real time: decide on stamps only (sync_wait_timeout 0).
+    params = {**base_parameters(), 'alert_clear_samples': 3, 'diagnostic_period': 0.2,
+              'sync_wait_timeout': 0.0}
     with Harness(params) as h:
         stale_timeout_ns = int(h.config.stale_timeout * 1e9)
         feed = Feed(h)

@@ -270,7 +270,8 @@ GLOBAL_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
     _P('sync_wait_timeout', 'double', 0.5,
        'longest the node waits (arrival time) for a finger whose messages lag behind the '
        "others' before going on without it; the stamps alone decide each sample, this only "
-       'bounds the wait (a busy executor or a DDS resend delays one topic)', unit='s',
+       'bounds the wait (a busy executor or a DDS resend delays one topic); 0.0 = stamps '
+       'only (for streams published faster than real time)', unit='s',
        minimum=0.0),
     _P('hertz_validity_ratio', 'double', 0.2,
        'a / min(R1, |R2|) above this raises alert hertz_validity', minimum=0.0),

@@ -62,7 +62,7 @@ class StampSynchronizer:
         Silence after which a finger is stale, in nanoseconds (``stale_timeout``).
     wait_timeout_ns : int, optional
         With arrival times: how long nothing of a finger must arrive before the others go on
-        without it (``sync_wait_timeout``, at least ``stale_timeout``).
+        without it (``sync_wait_timeout``, at least ``stale_timeout``; 0 = stamps only).
     """
 
     def __init__(self, finger_count: int, sync_slop_ns: int, stale_timeout_ns: int,
@@ -72,8 +72,7 @@ class StampSynchronizer:
         self._count = finger_count
         self.sync_slop_ns = int(sync_slop_ns)
         self.stale_timeout_ns = int(stale_timeout_ns)
-        self.wait_timeout_ns = int(stale_timeout_ns if wait_timeout_ns is None
-                                   else max(wait_timeout_ns, stale_timeout_ns))
+        self.wait_timeout_ns = self._wait(stale_timeout_ns, wait_timeout_ns)
         self._stamps: list[deque[int]] = [deque() for _ in range(finger_count)]
         self._payloads: list[deque[Any]] = [deque() for _ in range(finger_count)]
         self._last_pushed: list[int | None] = [None] * finger_count
@@ -92,8 +91,14 @@ class StampSynchronizer:
         """Change the window and the timeouts (applies to samples not yet emitted)."""
         self.sync_slop_ns = int(sync_slop_ns)
         self.stale_timeout_ns = int(stale_timeout_ns)
-        self.wait_timeout_ns = int(stale_timeout_ns if wait_timeout_ns is None
-                                   else max(wait_timeout_ns, stale_timeout_ns))
+        self.wait_timeout_ns = self._wait(stale_timeout_ns, wait_timeout_ns)
+
+    @staticmethod
+    def _wait(stale_timeout_ns: int, wait_timeout_ns: int | None) -> int:
+        # 0 (or None) = stamps only: never wait on arrival times
+        if not wait_timeout_ns:
+            return 0
+        return int(max(wait_timeout_ns, stale_timeout_ns))
 
     def push(self, finger: int, stamp_ns: int, payload: Any,
              arrival_ns: int | None = None) -> list[Sample] | None:
@@ -187,7 +192,7 @@ class StampSynchronizer:
             last = self._first
         if self._newest - last <= self.stale_timeout_ns:
             return False
-        if self._latest_arrival is None:
+        if self._latest_arrival is None or not self.wait_timeout_ns:
             return True
         arrived = self._arrived[finger]
         if arrived is None:
