@@ -162,15 +162,16 @@ class StampSynchronizer:
     def _drain(self, final: bool) -> list[Sample]:
         out: list[Sample] = []
         queues = self._stamps
-        count = self._count
+        fingers = range(self._count)
         while True:
             ref = None
             silent_empty = False
-            for j in range(count):
+            for j in fingers:
                 q = queues[j]
                 if q:
-                    if ref is None or q[0] < ref:
-                        ref = q[0]
+                    head = q[0]
+                    if ref is None or head < ref:
+                        ref = head
                 elif not final:
                     if not self._silent(j):
                         return out  # finger j may still deliver a wrench for this window
@@ -202,25 +203,30 @@ class StampSynchronizer:
     def _take(self, ref: int) -> Sample | None:
         window_end = ref + self.sync_slop_ns
         stale_before = ref - self.stale_timeout_ns
-        wrenches: list[Any] = [None] * self._count
-        stale = [False] * self._count
+        queues = self._stamps
+        consumed = self._last_consumed
+        wrenches = []
+        stale = []
         complete = True
         latest = ref
         for j in range(self._count):
-            q = self._stamps[j]
+            q = queues[j]
             if q and q[0] <= window_end:
                 stamp = q.popleft()
-                self._last_consumed[j] = stamp
-                wrenches[j] = self._payloads[j].popleft()
+                consumed[j] = stamp
+                wrenches.append(self._payloads[j].popleft())
+                stale.append(False)
                 if stamp > latest:
                     latest = stamp
                 continue
-            previous = self._last_consumed[j]
+            wrenches.append(None)
+            previous = consumed[j]
             if previous is None:
                 previous = self._first  # the recording's start counts as a stamp of every finger
             if previous is None or previous < stale_before:
-                stale[j] = True
+                stale.append(True)
             else:
+                stale.append(False)
                 complete = False
         self._emitted_reference = ref
         if not complete:

@@ -245,12 +245,16 @@ class GraspMonitorNode(Node):
     # ------------------------------------------------------------------ output
     def _publish_state(self, state: GraspState) -> None:
         self._index_pub.publish(index_message(state))
-        self._stiffness_pub.publish(stiffness_message(state))
-        self._points_pub.publish(contact_points_message(state, self._frame))
+        # The larger messages are only built for someone listening (1 kHz budget).
+        if self._stiffness_pub.get_subscription_count():
+            self._stiffness_pub.publish(stiffness_message(state))
+        if self._points_pub.get_subscription_count():
+            self._points_pub.publish(contact_points_message(state, self._frame))
         stamp = state.stamp_ns
         if self._next_marker_ns is None or stamp >= self._next_marker_ns:
             self._next_marker_ns = stamp + self._marker_period_ns
-            self._markers_pub.publish(markers_message(state, self._frame))
+            if self._markers_pub.get_subscription_count():
+                self._markers_pub.publish(markers_message(state, self._frame))
         if state.alerts_changed:
             self._update_alerts('sample', state)
 
