@@ -308,10 +308,7 @@ def test_cli_rejects_an_unusable_out(tmp_path, capsys):
 
 def test_top_level_command(tmp_path):
     from grasp_stiffness_ros import cli
-    try:
-        parser = cli.build_parser()
-    except ImportError as exc:  # another subcommand's module is not written yet
-        pytest.skip(f'grasp-stiffness parser not complete: {exc}')
+    parser = cli.build_parser()
     args = parser.parse_args(['reproduce', 'fig9', '--out', str(tmp_path)])
     assert args.experiment == 'fig9' and args.seed == 0
     assert cli.main(['reproduce', 'fig9', '--out', str(tmp_path)]) == 0
