@@ -86,13 +86,17 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
     n = len(samples)
     st = np.fromiter((x.stamp_ns for x in samples), dtype=np.int64, count=n)
     w = np.full((n, F, 6), np.nan)
-    stale = np.zeros((n, F), bool)
-    for j in range(F):
-        idx = np.fromiter((-1 if x.wrenches[j] is None else x.wrenches[j] for x in samples),
-                          dtype=np.int64, count=n)
-        have = idx >= 0
-        w[have, j] = rec.corrected[j][idx[have]]
-        stale[:, j] = np.fromiter((x.stale[j] for x in samples), dtype=bool, count=n)
+    if n:
+        payload = np.array([x.wrenches for x in samples], dtype=object).reshape(n, F)
+        absent = payload == None  # noqa: E711 (elementwise on an object array)
+        payload[absent] = -1
+        idx = payload.astype(np.int64)
+        stale = np.array([x.stale for x in samples], dtype=bool).reshape(n, F)
+        for j in range(F):
+            have = ~absent[:, j]
+            w[have, j] = rec.corrected[j][idx[have, j]]
+    else:
+        stale = np.zeros((0, F), bool)
     rejected = rec.rejected
     result = core.pipeline.update_batch(st, w, stale, rejected)
     core.samples = len(samples)

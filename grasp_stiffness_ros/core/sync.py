@@ -48,6 +48,11 @@ class Sample(NamedTuple):
     stale: tuple[bool, ...]
 
 
+# Sample(...) goes through a Python-level __new__; the tuple constructor is the same object,
+# built without it (this runs once per sample, 1000 times a second).
+_new_sample = tuple.__new__
+
+
 class StampSynchronizer:
     """
     Group per-finger stamped payloads into samples, by stamps only.
@@ -234,4 +239,4 @@ class StampSynchronizer:
                 if payload is not None:
                     self.unmatched[j] += 1
             return None
-        return Sample(latest, ref, tuple(wrenches), tuple(stale))
+        return _new_sample(Sample, (latest, ref, tuple(wrenches), tuple(stale)))
