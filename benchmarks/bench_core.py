@@ -11,7 +11,6 @@ Baseline run alongside: a straightforward numpy implementation of the same sampl
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 import statistics
 import sys

@@ -4,7 +4,6 @@ expected alerts, closed-form index, and the documented errors for bad bags.
 """
 import csv
 import json
-import math
 from pathlib import Path
 import shutil
 import subprocess

@@ -7,9 +7,11 @@ contact frame, so every contact is a set of independent springs along unit screw
 spring along axis ``u`` through point ``p`` has the unit wrench screw ``g = [u; p x u]`` (the column
 ``Ad e_j``), a torsion spring about ``u`` has ``g = [0; u]``. Hence
 
-.. math:: K = \\sum_j k_j g_j g_j^T = W \\, \\mathrm{diag}(k) \\, W^T,
+.. math:: K = \\sum_j k_j g_j g_j^T = W \\, \\mathrm{diag}(k) \\, W^T.
 
-which is what the hot paths evaluate (one product instead of 6x6 congruences). The two contact
+The hot paths evaluate each contact's 21 independent entries from these closed forms
+(:func:`soft_finger_terms`, :func:`paper_terms`), for floats (per sample) or arrays (batch);
+:func:`grasp_stiffness` is the literal 6x6 congruence they are tested against. The two contact
 models (DESIGN.md section 3):
 
 * ``soft_finger`` (default): ``K_c = diag(kt, kt, kn, 0, 0, ktau)``, isotropic tangential stiffness.
@@ -18,19 +20,15 @@ models (DESIGN.md section 3):
 """
 from __future__ import annotations
 
+from operator import itemgetter
+from typing import Sequence
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .spatial import adjoint, transform_stiffness
 
 MODELS = ('soft_finger', 'paper')
-
-#: Eq. (20): J picks (z translation, x translation, z rotation) from the contact twist.
-PAPER_J = np.zeros((6, 3))
-PAPER_J[2, 0] = 1.0
-PAPER_J[0, 1] = 1.0
-PAPER_J[5, 2] = 1.0
-
 
 def contact_stiffness_matrix(kn: ArrayLike, kt: ArrayLike, ktau: ArrayLike,
                              model: str = 'soft_finger') -> NDArray[np.float64]:
@@ -88,73 +86,60 @@ def grasp_stiffness(R_contacts: ArrayLike, p_contacts: ArrayLike,
     return transform_stiffness(Ad, np.asarray(Kc, dtype=float)).sum(axis=-3)
 
 
-def spring_screws(R_contacts: ArrayLike, p_contacts: ArrayLike,
-                  model: str = 'soft_finger') -> NDArray[np.float64]:
+def cross3(a: Sequence, b: Sequence) -> tuple:
+    """``a x b`` for 3-sequences of floats or of arrays (both hot paths)."""
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+#: The 21 independent entries (i, j >= i) of a symmetric 6x6 matrix, row-major upper triangle.
+UPPER = [(i, j) for i in range(6) for j in range(i, 6)]
+#: Position in ``UPPER`` of each of the 36 entries of the full matrix, row-major.
+_FULL_INDEX = [UPPER.index((min(i, j), max(i, j))) for i in range(6) for j in range(6)]
+#: ``full_entries(terms)``: the 36 row-major entries of the full matrix from the 21 terms.
+full_entries = itemgetter(*_FULL_INDEX)
+
+
+def soft_finger_terms(kn, kt, ktau, p: Sequence, z: Sequence) -> tuple:
     """
-    Unit wrench screws of every contact spring, the columns of W in ``K = W diag(k) W^T``.
+    Upper triangle (``UPPER`` order) of one soft-finger contact's ``Ad K_c Ad^T`` (eq. 19, A-31).
 
-    Parameters
-    ----------
-    R_contacts : array-like, shape (..., F, 3, 3)
-        Contact frames in the grasp frame.
-    p_contacts : array-like, shape (..., F, 3)
-        Contact points in the grasp frame, m.
-    model : {'soft_finger', 'paper'}
-        ``soft_finger`` gives 4 springs per contact (x, y, z translation; z torsion) with
-        stiffness (kt, kt, kn, ktau); ``paper`` gives 3 (x, z translation; z torsion) with
-        (kt, kn, ktau).
-
-    Returns
-    -------
-    W : ndarray, shape (..., 6, F * springs)
-        Spring screws, contact-major order.
+    ``K_c = diag(kt, kt, kn, 0, 0, ktau)``: springs kt along x and y and kn along z through the
+    contact point p, and ktau about z. As ``kt (x x^T + y y^T) = kt (I - z z^T)``, with
+    ``d = kn - kt`` and ``q = p x z``:
+    ``K_tt = kt I + d z z^T``, ``K_tr = -kt [p]x + d z q^T`` and
+    ``K_rr = kt (|p|^2 I - p p^T) + d q q^T + ktau z z^T``.
+    Floats (per-sample path) or arrays (batch path), with the same operations.
     """
-    R = np.asarray(R_contacts, dtype=float)
-    p = np.asarray(p_contacts, dtype=float)
-    axes = (0, 1, 2) if model == 'soft_finger' else (0, 2)
-    cols = []
-    for a in axes:
-        u = R[..., :, a]
-        cols.append(np.concatenate([u, np.cross(p, u)], axis=-1))
-    z = R[..., :, 2]
-    cols.append(np.concatenate([np.zeros_like(z), z], axis=-1))
-    W = np.stack(cols, axis=-2)  # (..., F, springs, 6)
-    return np.swapaxes(W.reshape(W.shape[:-3] + (-1, 6)), -1, -2)
+    px, py, pz = p
+    zx, zy, zz = z
+    qx, qy, qz = cross3(p, z)
+    d = kn - kt
+    ax, ay, az = d * zx, d * zy, d * zz
+    bx, by, bz = d * qx, d * qy, d * qz
+    cx, cy, cz = kt * px, kt * py, kt * pz
+    wx, wy, wz = ktau * zx, ktau * zy, ktau * zz
+    pp = cx * px + cy * py + cz * pz
+    return (kt + ax * zx, ax * zy, ax * zz, ax * qx, ax * qy + cz, ax * qz - cy,
+            kt + ay * zy, ay * zz, ay * qx - cz, ay * qy, ay * qz + cx,
+            kt + az * zz, az * qx + cy, az * qy - cx, az * qz,
+            pp - cx * px + bx * qx + wx * zx, bx * qy - cx * py + wx * zy,
+            bx * qz - cx * pz + wx * zz,
+            pp - cy * py + by * qy + wy * zy, by * qz - cy * pz + wy * zz,
+            pp - cz * pz + bz * qz + wz * zz)
 
 
-def spring_stiffnesses(kn: ArrayLike, kt: ArrayLike, ktau: ArrayLike,
-                       model: str = 'soft_finger') -> NDArray[np.float64]:
+def paper_terms(kn, kt, ktau, p: Sequence, x: Sequence, z: Sequence) -> tuple:
     """
-    Spring stiffness vector k matching :func:`spring_screws` (shape (..., F * springs)).
+    Upper triangle (``UPPER`` order) of one paper-model contact's ``Ad K_c Ad^T`` (eq. 19, 20).
 
-    Parameters
-    ----------
-    kn, kt, ktau : array-like, shape (..., F)
-        Contact stiffness coefficients (N/m, N/m, N*m/rad).
-    model : {'soft_finger', 'paper'}
-        Contact model.
+    ``K_c = J diag(kn, kt, ktau) J^T``: a spring kt along x and kn along z through p, with unit
+    screws ``g = [x; p x x]`` and ``h = [z; p x z]``, and ktau about z (screw ``[0; z]``):
+    ``K = kt g g^T + kn h h^T + ktau [0; z][0; z]^T``. Floats or arrays, as above.
     """
-    kn, kt, ktau = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (kn, kt, ktau)))
-    parts = (kt, kt, kn, ktau) if model == 'soft_finger' else (kt, kn, ktau)
-    k = np.stack(parts, axis=-1)
-    return k.reshape(k.shape[:-2] + (-1,))
-
-
-def stiffness_from_springs(W: ArrayLike, k: ArrayLike) -> NDArray[np.float64]:
-    """
-    Grasp stiffness ``K = W diag(k) W^T`` (eq. 19 with diagonal contact stiffness).
-
-    Parameters
-    ----------
-    W : array-like, shape (..., 6, S)
-        Spring screws.
-    k : array-like, shape (..., S)
-        Spring stiffnesses.
-
-    Returns
-    -------
-    K : ndarray, shape (..., 6, 6)
-    """
-    W = np.asarray(W, dtype=float)
-    k = np.asarray(k, dtype=float)
-    return (W * k[..., None, :]) @ np.swapaxes(W, -1, -2)
+    g = tuple(x) + cross3(p, x)
+    h = tuple(z) + cross3(p, z)
+    kg = [kt * v for v in g]
+    kh = [kn * v for v in h]
+    w = (ktau * z[0], ktau * z[1], ktau * z[2])
+    return tuple(kg[i] * g[j] + kh[i] * h[j] + w[i - 3] * z[j - 3] if i >= 3
+                 else kg[i] * g[j] + kh[i] * h[j] for i, j in UPPER)

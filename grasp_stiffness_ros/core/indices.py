@@ -55,16 +55,6 @@ def positive_definite(eigenvalues: ArrayLike) -> NDArray[np.bool_]:
     return (top > 0.0) & (w[..., 0] > PD_RTOL * top)
 
 
-def rms_contact_distance(points: ArrayLike) -> float:
-    """
-    RMS distance of contact points (F, 3) from the grasp origin, m (0.0 when there are none).
-    """
-    p = np.asarray(points, dtype=float).reshape(-1, 3)
-    if p.shape[0] == 0:
-        return 0.0
-    return float(np.sqrt(np.mean(np.sum(p * p, axis=1))))
-
-
 def invariant_pair(K: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """
     Reference-point-invariant stiffness pair (CONTACT_MECHANICS.md section 4.6, item 3).

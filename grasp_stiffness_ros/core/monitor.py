@@ -316,26 +316,3 @@ class RecordingSamples(NamedTuple):
     samples: list[Sample]  # payload = index into that finger's arrays
     corrected: list[np.ndarray]  # per finger (n_j, 6) corrected wrenches
     rejected: np.ndarray  # bool (N, F): bad_input flags of each sample, as live
-
-
-def stack_samples(samples: Sequence[Sample], finger_count: int
-                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """
-    Samples as arrays for :meth:`GraspPipeline.update_batch`.
-
-    Returns
-    -------
-    stamps : ndarray int64 (N,)
-    wrenches : ndarray (N, F, 6), NaN rows for absent fingers
-    stale : ndarray bool (N, F)
-    """
-    n = len(samples)
-    stamps = np.fromiter((s.stamp_ns for s in samples), dtype=np.int64, count=n)
-    wrenches = np.full((n, finger_count, 6), np.nan)
-    stale = np.zeros((n, finger_count), bool)
-    for i, s in enumerate(samples):
-        for j, w in enumerate(s.wrenches):
-            if w is not None:
-                wrenches[i, j] = w
-        stale[i] = s.stale
-    return stamps, wrenches, stale

@@ -21,7 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cached_property
 import math
-from operator import add, itemgetter
+from operator import add
 from typing import Sequence
 
 import numpy as np
@@ -36,6 +36,7 @@ from .contact_sensing import sense_contact, sense_contacts
 from .conventions import ALERT_KINDS, ALERT_LEVELS, Level, STATUS_CODES, STATUS_NAMES
 from .fingertip import Fingertip
 from .geometric_stiffness import geometric_stiffness
+from .grasp_stiffness import cross3, full_entries, paper_terms, soft_finger_terms
 from .indices import grasp_area, invariant_pair, positive_definite, PD_RTOL
 
 _NAN3 = (math.nan, math.nan, math.nan)
@@ -237,63 +238,6 @@ def _rotate(R: tuple[tuple[float, float, float], ...], v: Sequence) -> tuple:
             r2[0] * v[0] + r2[1] * v[1] + r2[2] * v[2])
 
 
-def _cross(a: Sequence, b: Sequence) -> tuple:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-#: The 21 independent entries (i, j >= i) of a symmetric 6x6 matrix, row-major upper triangle.
-_UPPER = [(i, j) for i in range(6) for j in range(i, 6)]
-#: Position in ``_UPPER`` of each of the 36 entries of the full matrix, row-major.
-_FULL = [_UPPER.index((min(i, j), max(i, j))) for i in range(6) for j in range(6)]
-_full_entries = itemgetter(*_FULL)
-
-
-def _soft_finger_terms(kn, kt, ktau, p: Sequence, z: Sequence) -> tuple:
-    """
-    Upper triangle (``_UPPER`` order) of one soft-finger contact's ``Ad K_c Ad^T`` (eq. 19, A-31).
-
-    ``K_c = diag(kt, kt, kn, 0, 0, ktau)``: springs kt along x and y and kn along z through the
-    contact point p, and ktau about z. As ``kt (x x^T + y y^T) = kt (I - z z^T)``, with
-    ``d = kn - kt`` and ``q = p x z``:
-    ``K_tt = kt I + d z z^T``, ``K_tr = -kt [p]x + d z q^T`` and
-    ``K_rr = kt (|p|^2 I - p p^T) + d q q^T + ktau z z^T``.
-    Floats (per-sample path) or arrays (batch path), with the same operations.
-    """
-    px, py, pz = p
-    zx, zy, zz = z
-    qx, qy, qz = _cross(p, z)
-    d = kn - kt
-    ax, ay, az = d * zx, d * zy, d * zz
-    bx, by, bz = d * qx, d * qy, d * qz
-    cx, cy, cz = kt * px, kt * py, kt * pz
-    wx, wy, wz = ktau * zx, ktau * zy, ktau * zz
-    pp = cx * px + cy * py + cz * pz
-    return (kt + ax * zx, ax * zy, ax * zz, ax * qx, ax * qy + cz, ax * qz - cy,
-            kt + ay * zy, ay * zz, ay * qx - cz, ay * qy, ay * qz + cx,
-            kt + az * zz, az * qx + cy, az * qy - cx, az * qz,
-            pp - cx * px + bx * qx + wx * zx, bx * qy - cx * py + wx * zy,
-            bx * qz - cx * pz + wx * zz,
-            pp - cy * py + by * qy + wy * zy, by * qz - cy * pz + wy * zz,
-            pp - cz * pz + bz * qz + wz * zz)
-
-
-def _paper_terms(kn, kt, ktau, p: Sequence, x: Sequence, z: Sequence) -> tuple:
-    """
-    Upper triangle (``_UPPER`` order) of one paper-model contact's ``Ad K_c Ad^T`` (eq. 19, 20).
-
-    ``K_c = J diag(kn, kt, ktau) J^T``: a spring kt along x and kn along z through p, with unit
-    screws ``g = [x; p x x]`` and ``h = [z; p x z]``, and ktau about z (screw ``[0; z]``):
-    ``K = kt g g^T + kn h h^T + ktau [0; z][0; z]^T``. Floats or arrays, as above.
-    """
-    g = tuple(x) + _cross(p, x)
-    h = tuple(z) + _cross(p, z)
-    kg = [kt * v for v in g]
-    kh = [kn * v for v in h]
-    w = (ktau * z[0], ktau * z[1], ktau * z[2])
-    return tuple(kg[i] * g[j] + kh[i] * h[j] + w[i - 3] * z[j - 3] if i >= 3
-                 else kg[i] * g[j] + kh[i] * h[j] for i, j in _UPPER)
-
-
 def _scaling(L) -> NDArray[np.float64]:
     """Elementwise factor ``s s^T`` turning K into S K S, S = diag(I, I/L) (L float or (N,))."""
     L = np.asarray(L, dtype=float)
@@ -422,7 +366,7 @@ class GraspPipeline:
                   r20 * x0 + r21 * x1 + r22 * x2)
             zg = (r00 * z0 + r01 * z1 + r02 * z2, r10 * z0 + r11 * z1 + r12 * z2,
                   r20 * z0 + r21 * z1 + r22 * z2)
-            y0, y1, y2 = _cross(zg, xg)
+            y0, y1, y2 = cross3(zg, xg)
             c0, c1, c2 = point
             pg = (o0 + (r00 * c0 + r01 * c1 + r02 * c2), o1 + (r10 * c0 + r11 * c1 + r12 * c2),
                   o2 + (r20 * c0 + r21 * c1 + r22 * c2))
@@ -432,13 +376,13 @@ class GraspPipeline:
             states.append(st)
             contacts.append(st)
             # The contact's springs in K = W diag(k) W^T (eq. 19).
-            t = (_paper_terms(kn, kt, ktau, pg, xg, zg) if paper
-                 else _soft_finger_terms(kn, kt, ktau, pg, zg))
+            t = (paper_terms(kn, kt, ktau, pg, xg, zg) if paper
+                 else soft_finger_terms(kn, kt, ktau, pg, zg))
             terms = t if terms is None else tuple(map(add, terms, t))
         if terms is None:
             K = np.zeros((6, 6))
         else:
-            K = np.fromiter(_full_entries(terms), float, 36).reshape(6, 6)
+            K = np.fromiter(full_entries(terms), float, 36).reshape(6, 6)
             if cfg.geometric_stiffness:
                 K = K + self._geometric(contacts)
         L = cfg.characteristic_length
@@ -645,7 +589,7 @@ class GraspPipeline:
             rot = fm.rotation
             xg = _rotate(rot, frames[:, :, 0].T)
             zg = _rotate(rot, frames[:, :, 2].T)
-            yg = _cross(zg, xg)
+            yg = cross3(zg, xg)
             c = _rotate(rot, point.T)
             pos = fm.position
             pg = (pos[0] + c[0], pos[1] + c[1], pos[2] + c[2])
@@ -662,9 +606,9 @@ class GraspPipeline:
             p = tuple(np.where(ok, v, 0.0) for v in pg)
             z = tuple(np.where(ok, v, 0.0) for v in zg)
             if paper:
-                t = _paper_terms(kn, kt, ktau, p, tuple(np.where(ok, v, 0.0) for v in xg), z)
+                t = paper_terms(kn, kt, ktau, p, tuple(np.where(ok, v, 0.0) for v in xg), z)
             else:
-                t = _soft_finger_terms(kn, kt, ktau, p, z)
+                t = soft_finger_terms(kn, kt, ktau, p, z)
             terms = t if terms is None else tuple(map(add, terms, t))
             if L_fixed <= 0.0:
                 d2 = d2 + (p[0] * p[0] + p[1] * p[1] + p[2] * p[2])
@@ -674,7 +618,7 @@ class GraspPipeline:
                     P[ok], np.stack(zg, axis=-1)[ok], np.stack(pg, axis=-1)[ok],
                     R1 if np.ndim(R1) == 0 else R1[ok], fm.object_radius)
         K = r.stiffness[rows]
-        K.reshape(n, 36)[:] = np.array(_full_entries(terms)).T
+        K.reshape(n, 36)[:] = np.array(full_entries(terms)).T
         if geometric is not None:
             K += geometric
         if L_fixed > 0.0:
