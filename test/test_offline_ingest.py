@@ -45,14 +45,15 @@ def compare(config, stamps, frames, wrenches, order, arrivals=None):
     live, expected = streaming(config, stamps, frames, wrenches, order, arrivals)
     core, rec = offline(config, stamps, frames, wrenches, order, arrivals)
     assert len(rec.samples) == len(expected)
-    for (s, flags), got, got_flags in zip(expected, rec.samples, rec.rejected.tolist()):
-        assert (got.stamp_ns, got.reference_ns, got.stale) == (s.stamp_ns, s.reference_ns,
-                                                              s.stale)
+    got = rec.samples
+    for i, ((s, flags), got_flags) in enumerate(zip(expected, rec.rejected.tolist())):
+        assert (int(got.stamp_ns[i]), int(got.reference_ns[i]), tuple(got.stale[i].tolist())) \
+            == (s.stamp_ns, s.reference_ns, s.stale)
         for j, w in enumerate(s.wrenches):
             if w is None:
-                assert got.wrenches[j] is None
+                assert got.index[i, j] == -1
             else:
-                np.testing.assert_allclose(rec.corrected[j][got.wrenches[j]], w, rtol=1e-12,
+                np.testing.assert_allclose(rec.corrected[j][got.index[i, j]], w, rtol=1e-12,
                                            atol=1e-12)
         assert got_flags == list(flags)
     assert dict(core.rejected) == dict(live.rejected)

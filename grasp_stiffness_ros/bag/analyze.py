@@ -84,21 +84,12 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
     samples = rec.samples
     F = len(topics)
     n = len(samples)
-    st = np.fromiter((x.stamp_ns for x in samples), dtype=np.int64, count=n)
     w = np.full((n, F, 6), np.nan)
-    if n:
-        payload = np.array([x.wrenches for x in samples], dtype=object).reshape(n, F)
-        absent = payload == None  # noqa: E711 (elementwise on an object array)
-        payload[absent] = -1
-        idx = payload.astype(np.int64)
-        stale = np.array([x.stale for x in samples], dtype=bool).reshape(n, F)
-        for j in range(F):
-            have = ~absent[:, j]
-            w[have, j] = rec.corrected[j][idx[have, j]]
-    else:
-        stale = np.zeros((0, F), bool)
+    for j in range(F):
+        have = samples.index[:, j] >= 0
+        w[have, j] = rec.corrected[j][samples.index[have, j]]
     rejected = rec.rejected
-    result = core.pipeline.update_batch(st, w, stale, rejected)
+    result = core.pipeline.update_batch(samples.stamp_ns, w, samples.stale, rejected)
     core.samples = len(samples)
     for j in range(len(topics)):
         codes = result.status[:, j]

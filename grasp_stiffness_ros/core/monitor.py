@@ -15,7 +15,7 @@ from .config import GraspConfig
 from .conventions import NS_PER_S
 from .ingest import FingerGate
 from .pipeline import GraspPipeline, GraspState, MISSING, STALE
-from .sync import Sample, StampSynchronizer
+from .sync import Sample, SampleArrays, StampSynchronizer
 
 
 def _seconds_to_ns(seconds: float) -> int:
@@ -154,7 +154,7 @@ class MonitorCore:
         its finger, which equals "newer than the last accepted one"). When no finger ever
         falls silent for ``stale_timeout`` while others publish, the streaming synchronizer
         waits for every finger before each sample, so grouping the whole recording at once
-        with the same rule (:meth:`StampSynchronizer.load` + ``flush``) gives the same samples;
+        with the same rule (:meth:`StampSynchronizer.group`) gives the same samples;
         otherwise the messages are pushed one by one exactly as live.
         """
         F = len(self.names)
@@ -179,9 +179,8 @@ class MonitorCore:
                                                 order_index, arrivals)
         self._collect_sync_counts()
         flags = np.zeros((len(samples), F), dtype=bool)
-        emitted = np.asarray(emitted_at, dtype=np.int64)
-        refs = np.fromiter((x.reference_ns for x in samples), dtype=np.int64,
-                           count=len(samples))  # strictly increasing
+        emitted = emitted_at
+        refs = samples.reference_ns  # strictly increasing
         for j in range(F):
             rejected = ~accepted[j]
             events = list(zip(np.asarray(stamps[j])[rejected].tolist(),
@@ -197,27 +196,29 @@ class MonitorCore:
         return RecordingSamples(samples, corrected, flags)
 
     def _group(self, stamps, accepted, position, order_finger, order_index, arrivals
-               ) -> tuple[list[Sample], list[int], list[list[tuple[int, int]]]]:
+               ) -> tuple[SampleArrays, np.ndarray, list[list[tuple[int, int]]]]:
         F = len(self.names)
         M = len(order_finger)
         acc_stamps = [np.asarray(stamps[j])[accepted[j]] for j in range(F)]
         acc_index = [np.flatnonzero(accepted[j]) for j in range(F)]
         acc_position = [position[j][accepted[j]] for j in range(F)]
         if self._never_silent(acc_stamps, acc_position):
+            grouped = self.sync.group(acc_stamps)
+            index = np.full_like(grouped.index, -1)
             for j in range(F):
-                self.sync.load(j, acc_stamps[j].tolist(), acc_index[j].tolist())
-            samples = self.sync.flush()
-            refs = np.fromiter((x.reference_ns for x in samples), dtype=np.int64,
-                               count=len(samples))
-            emitted = np.zeros(len(samples), dtype=np.int64)
+                have = grouped.index[:, j] >= 0
+                index[have, j] = acc_index[j][grouped.index[have, j]]
+            refs = grouped.reference_ns
+            emitted = np.zeros(len(refs), dtype=np.int64)
             for j in range(F):
                 # the sample waits for finger j's first message at or after its reference
                 k = np.searchsorted(acc_stamps[j], refs, side='left')
                 pos = np.where(k < len(acc_stamps[j]),
                                acc_position[j][np.minimum(k, len(acc_stamps[j]) - 1)], M)
                 emitted = np.maximum(emitted, pos)
-            emitted_at = np.maximum.accumulate(emitted).tolist() if len(samples) else []
-            return samples, emitted_at, [[] for _ in range(F)]
+            emitted_at = np.maximum.accumulate(emitted) if len(refs) else emitted
+            return (SampleArrays(grouped.stamp_ns, refs, index, grouped.stale), emitted_at,
+                    [[] for _ in range(F)])
         samples: list[Sample] = []
         emitted_at: list[int] = []
         late: list[list[tuple[int, int]]] = [[] for _ in range(F)]
@@ -238,7 +239,8 @@ class MonitorCore:
         tail = self.sync.flush()
         samples.extend(tail)
         emitted_at.extend([M] * len(tail))
-        return samples, emitted_at, late
+        return (SampleArrays.from_samples(samples, F), np.asarray(emitted_at, dtype=np.int64),
+                late)
 
     def _never_silent(self, acc_stamps, acc_position) -> bool:
         """True when, at every arrival, every finger's last stamp is within stale_timeout of
@@ -289,6 +291,10 @@ class MonitorCore:
         self.config = config
 
     # -------------------------------------------------------------- counters
+    def reject_undecodable(self, finger: int | str) -> None:
+        """Count a message of ``finger`` that could not be decoded at all (``bad_input``)."""
+        self._count(self.finger_index(finger), 'bad_input')
+
     def _count(self, j: int, reason: str, n: int = 1) -> None:
         self.rejected[reason] += n
         self.finger_rejected[j][reason] += n
@@ -313,6 +319,6 @@ class MonitorCore:
 class RecordingSamples(NamedTuple):
     """What :meth:`MonitorCore.ingest_recording` returns."""
 
-    samples: list[Sample]  # payload = index into that finger's arrays
+    samples: SampleArrays  # index = position in that finger's arrays, -1 absent
     corrected: list[np.ndarray]  # per finger (n_j, 6) corrected wrenches
     rejected: np.ndarray  # bool (N, F): bad_input flags of each sample, as live

@@ -23,7 +23,10 @@ sample, is dropped as ``out_of_order``.
 from __future__ import annotations
 
 from collections import deque
+from dataclasses import dataclass
 from typing import Any, NamedTuple, Sequence
+
+import numpy as np
 
 
 class Sample(NamedTuple):
@@ -46,6 +49,47 @@ class Sample(NamedTuple):
     reference_ns: int
     wrenches: tuple[Any, ...]
     stale: tuple[bool, ...]
+
+
+@dataclass(frozen=True)
+class SampleArrays:
+    """
+    Many samples as arrays (what :meth:`StampSynchronizer.group` returns), N samples, F fingers.
+
+    Attributes
+    ----------
+    stamp_ns, reference_ns : ndarray int64 (N,)
+        As :class:`Sample`.
+    index : ndarray int64 (N, F)
+        Per finger the position of its wrench in that finger's input, -1 when absent.
+    stale : ndarray bool (N, F)
+    """
+
+    stamp_ns: np.ndarray
+    reference_ns: np.ndarray
+    index: np.ndarray
+    stale: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.stamp_ns)
+
+    @classmethod
+    def from_samples(cls, samples: Sequence[Sample], finger_count: int) -> 'SampleArrays':
+        """Arrays of :class:`Sample` objects whose payloads are integer positions (or None)."""
+        n = len(samples)
+        index = np.array([[-1 if w is None else w for w in s.wrenches] for s in samples],
+                         dtype=np.int64).reshape(n, finger_count)
+        return cls(np.array([s.stamp_ns for s in samples], dtype=np.int64),
+                   np.array([s.reference_ns for s in samples], dtype=np.int64), index,
+                   np.array([s.stale for s in samples], dtype=bool).reshape(n, finger_count))
+
+    @classmethod
+    def concatenate(cls, parts: Sequence['SampleArrays'], finger_count: int) -> 'SampleArrays':
+        if not parts:
+            return cls(np.zeros(0, np.int64), np.zeros(0, np.int64),
+                       np.zeros((0, finger_count), np.int64), np.zeros((0, finger_count), bool))
+        return cls(*(np.concatenate([getattr(p, name) for p in parts])
+                     for name in ('stamp_ns', 'reference_ns', 'index', 'stale')))
 
 
 # Sample(...) goes through a Python-level __new__; the tuple constructor is the same object,
@@ -134,21 +178,6 @@ class StampSynchronizer:
         self._payloads[finger].append(payload)
         return self._drain(final=False)
 
-    def load(self, finger: int, stamps: Sequence[int], payloads: Sequence[Any]) -> None:
-        """
-        Queue many stamped payloads of one finger without emitting (offline use).
-
-        The stamps must be strictly increasing and newer than the finger's previous ones (the
-        caller has gated them); :meth:`flush` then groups everything with the same rule.
-        """
-        if not len(stamps):
-            return
-        stamps = [int(t) for t in stamps]
-        self._accept(finger, stamps[0])
-        self._accept(finger, stamps[-1])
-        self._stamps[finger].extend(stamps)
-        self._payloads[finger].extend(payloads)
-
     def _accept(self, finger: int, stamp_ns: int) -> None:
         self._last_pushed[finger] = stamp_ns
         if self._newest is None or stamp_ns > self._newest:
@@ -159,6 +188,97 @@ class StampSynchronizer:
     def flush(self) -> list[Sample]:
         """Emit every sample still waiting (end of a recording)."""
         return self._drain(final=True)
+
+    def group(self, stamps: Sequence[np.ndarray]) -> SampleArrays:
+        """
+        Group whole recordings at once: the samples of :meth:`push` of every stamp then
+        :meth:`flush`, when no finger falls silent while others publish (offline use).
+
+        ``stamps`` holds each finger's stamps, strictly increasing and newer than its previous
+        ones (the caller has gated them); the queues must be empty. The samples'
+        ``index`` refers to positions in these arrays.
+
+        While every finger's next stamp lies within ``sync_slop`` of the earliest (the usual
+        case), each step of the rule takes one wrench of every finger, so runs of such steps
+        are found with array operations; elsewhere the rule itself (:meth:`_take`) runs on the
+        few stamps concerned.
+        """
+        if self.pending():
+            raise RuntimeError('group() needs empty queues')
+        F = self._count
+        s = [np.asarray(a, dtype=np.int64) for a in stamps]
+        sizes = [len(a) for a in s]
+        for j, a in enumerate(s):
+            if len(a):
+                self._accept(j, int(a[0]))
+                self._accept(j, int(a[-1]))
+        pos = [0] * F
+        parts: list[SampleArrays] = []
+        run = 64  # lockstep steps tried at once; doubles while they succeed
+        while any(p < n for p, n in zip(pos, sizes)):
+            steps = min(n - p for p, n in zip(pos, sizes))
+            if steps > 0:
+                steps = min(steps, run)
+                heads = np.stack([a[p:p + steps] for a, p in zip(s, pos)])
+                ref = heads.min(axis=0)
+                latest = heads.max(axis=0)
+                together = latest - ref <= self.sync_slop_ns
+                k = steps if together.all() else int(np.argmin(together))
+                if k:
+                    base = np.asarray(pos, dtype=np.int64)
+                    parts.append(SampleArrays(latest[:k], ref[:k],
+                                              base + np.arange(k, dtype=np.int64)[:, None],
+                                              np.zeros((k, F), dtype=bool)))
+                    for j in range(F):
+                        pos[j] += k
+                        self._last_consumed[j] = int(s[j][pos[j] - 1])
+                    self._emitted_reference = int(ref[k - 1])
+                if k == steps:
+                    run = min(2 * run, 1 << 16)
+                    continue
+                run = 64
+            taken = self._rule_steps(s, pos, sizes)
+            parts.append(SampleArrays.from_samples(taken, F))
+        return SampleArrays.concatenate(parts, F)
+
+    def _rule_steps(self, s: list[np.ndarray], pos: list[int], sizes: list[int],
+                    steps: int = 32) -> list[Sample]:
+        """
+        Apply the rule (:meth:`_take`) for about ``steps`` steps from ``pos`` (advanced).
+
+        Queues get every stamp up to a bound T; a step at reference r is decided by the stamps
+        up to r + sync_slop alone, so it runs while r + sync_slop <= T (or nothing lies beyond T).
+        """
+        F = self._count
+        before = sum(pos)
+        while True:
+            # T: the steps-th next stamp of the fingers that have more than that left
+            ahead = [int(s[j][pos[j] + steps - 1]) for j in range(F) if pos[j] + steps < sizes[j]]
+            bound = min(ahead) if ahead else None
+            loaded = []
+            for j in range(F):
+                stop = sizes[j] if bound is None else max(
+                    pos[j], int(np.searchsorted(s[j], bound, side='right')))
+                self._stamps[j].extend(s[j][pos[j]:stop].tolist())
+                self._payloads[j].extend(range(pos[j], stop))
+                loaded.append(stop)
+            beyond = any(loaded[j] < sizes[j] for j in range(F))
+            out: list[Sample] = []
+            queues = self._stamps
+            while any(queues):
+                ref = min(q[0] for q in queues if q)
+                if beyond and ref + self.sync_slop_ns > bound:
+                    break
+                sample = self._take(ref)
+                if sample is not None:
+                    out.append(sample)
+            for j in range(F):
+                pos[j] = loaded[j] - len(queues[j])
+                queues[j].clear()
+                self._payloads[j].clear()
+            if sum(pos) > before:
+                return out
+            steps *= 2  # r + sync_slop passed T before any step: look further ahead
 
     def pending(self) -> int:
         """Number of payloads waiting in the queues."""
