@@ -571,6 +571,9 @@ def run_one(kind: str, reliable: bool, args, domain: int, work, tmp: Path) -> di
 
         out = np.asarray(listener.out, dtype=np.int64).reshape(-1, 4)
         recv_stamps = out[:, 1]
+        if args.dump:  # (listener wall ns, input stamp, DDS source ns, DDS reception ns)
+            Path(args.dump).mkdir(parents=True, exist_ok=True)
+            np.save(Path(args.dump) / f'{kind}_{"reliable" if reliable else "sensor"}.npy', out)
         sent_set = set(sent.tolist())
         unique = np.unique(recv_stamps)
         result.update({
@@ -753,6 +756,8 @@ def main() -> int:
                         help='stop draining after this many seconds without a new sample')
     parser.add_argument('--runs', default='node/reliable,relay/reliable,node/sensor,relay/sensor',
                         help='comma-separated subset of the four runs')
+    parser.add_argument('--dump', metavar='DIR',
+                        help='save each run\'s per-sample listener records (.npy) in DIR')
     parser.add_argument('--listener-executor', choices=('events', 'single'), default='events',
                         help="the listener's executor: rclpy.experimental.EventsExecutor "
                         '(default: a third of the CPU, callback times only) or '

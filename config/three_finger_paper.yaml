@@ -60,6 +60,7 @@
     max_torque: 200.0                  # N m; larger |m| is bad_input
     marker_rate: 30.0                  # Hz; ~/markers throttle
     diagnostic_period: 1.0             # s; /diagnostics period
+    executor: events                   # or single_threaded (rclpy's default)
     object:
       material: aluminium              # Table I: E 7.1e10 Pa, G 2.67e10 Pa, nu 0.33
       youngs_modulus: 0.0              # Pa; used only with material: custom

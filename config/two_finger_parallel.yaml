@@ -55,6 +55,7 @@
     max_torque: 200.0                  # N m; larger |m| is bad_input
     marker_rate: 30.0                  # Hz; ~/markers throttle
     diagnostic_period: 1.0             # s; /diagnostics period
+    executor: events                   # or single_threaded (rclpy's default)
     object:
       material: pla                    # library: E 3.5e9 Pa, nu 0.36
       youngs_modulus: 0.0              # Pa; used only with material: custom

@@ -4,7 +4,7 @@ from __future__ import annotations
 import struct
 
 from grasp_stiffness_ros.bag.cdr import (decode_wrench_stamped, decode_wrench_stamped_messages,
-                                         WRENCH_STAMPED)
+                                         WRENCH_STAMPED, wrench_stamped_from_cdr)
 import numpy as np
 import pytest
 
@@ -50,6 +50,9 @@ def test_every_frame_length_and_endianness(length, little):
     raws = [serialize(m, little) for m in msgs]
     assert raws[0][1] == (1 if little else 0)
     check(decode_wrench_stamped_messages(raws), msgs)
+    for raw, msg in zip(raws, msgs):  # the node's scalar decoder reads the same
+        stamp, frame, values = expected(msg)
+        assert wrench_stamped_from_cdr(raw) == (stamp, frame, tuple(values))
 
 
 def test_big_endian_by_hand():
@@ -63,6 +66,7 @@ def test_big_endian_by_hand():
     assert batch.stamp_ns[0] == -3 * 10**9 + 123
     assert batch.frame_ids[batch.frame_index[0]] == 'abc'
     assert batch.wrench[0].tolist() == [1, 2, 3, 4, 5, 6]
+    assert wrench_stamped_from_cdr(raw) == (-3 * 10**9 + 123, 'abc', (1, 2, 3, 4, 5, 6))
     msg = TS.deserialize_cdr(raw, WRENCH_STAMPED)
     assert msg.header.frame_id == 'abc' and msg.wrench.torque.z == 6
 
@@ -113,6 +117,9 @@ def test_rejects_what_rosbags_rejects():
                                             b'\x00\x01'])
     assert batch.ok.tolist() == [True, False, False, False, False, False, True, False]
     assert batch.frame_index[~batch.ok].tolist() == [-1] * 6
+    scalar = [wrench_stamped_from_cdr(r) is not None
+              for r in [good, no_nul, zero_len, xcdr2, short, long, padded, b'\x00\x01']]
+    assert scalar == batch.ok.tolist()
     for raw, accepted in zip([no_nul, zero_len, xcdr2, short, long, padded],
                              [False, False, False, False, False, True]):
         try:
@@ -128,6 +135,8 @@ def test_non_utf8_frame_is_left_to_the_fallback():
     bad = good[:16] + b'\xff' + good[17:]
     batch = decode_wrench_stamped_messages([good, bad])
     assert batch.ok.tolist() == [True, False]
+    assert wrench_stamped_from_cdr(bad) is None
+    assert wrench_stamped_from_cdr(memoryview(good)) == (1_000_000_002, 'abc', (0.0,) * 6)
 
 
 def test_payload_outside_buffer_raises():

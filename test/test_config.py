@@ -167,8 +167,9 @@ def test_spec_has_every_design_name():
 
 
 def test_read_only_parameters_are_the_structural_ones():
+    # the structure of the grasp, and the node's executor (chosen before it spins)
     assert {p.name for p in GLOBAL_PARAMETERS if p.read_only} == {
-        'grasp_frame', 'fingers', 'model'}
+        'grasp_frame', 'fingers', 'model', 'executor'}
     assert {p.name for p in FINGER_PARAMETERS if p.read_only} == {'wrench_topic', 'frame_id'}
 
 

@@ -54,6 +54,19 @@ def test_wrench_from_msg():
     assert cv.wrench_from_msg(msg) == (12_000_000_034, 'f1_ft', (1.0, 2.0, 3.0, 4.0, 5.0, 6.0))
 
 
+@pytest.mark.parametrize('frame', ['', 'a', 'f1_ft', 'sensor_frame_1234567', 'é_frame'])
+def test_wrench_from_cdr_equals_the_deserialised_message(frame):
+    from rclpy.serialization import serialize_message
+    msg = WrenchStamped()
+    msg.header.stamp = Time(sec=-7, nanosec=999_999_999)
+    msg.header.frame_id = frame
+    msg.wrench.force.x, msg.wrench.torque.z = -1.5e-300, 6.25
+    data = serialize_message(msg)
+    assert cv.wrench_from_cdr(data) == cv.wrench_from_msg(msg)
+    # more trailing bytes than the struct path reads: rclpy's deserialiser decides
+    assert cv.wrench_from_cdr(data + b'\0' * 8) == cv.wrench_from_msg(msg)
+
+
 def test_levels_as_bytes():
     for level in Level:
         b = cv.level_to_byte(level)

@@ -23,6 +23,7 @@ and whatever it rejects is left to rosbags (``ok`` is False), which then decodes
 from __future__ import annotations
 
 from dataclasses import dataclass
+import struct
 from typing import Sequence
 
 import numpy as np
@@ -30,7 +31,7 @@ from numpy.lib.stride_tricks import sliding_window_view
 from numpy.typing import NDArray
 
 __all__ = ['WrenchBatch', 'decode_wrench_stamped', 'decode_wrench_stamped_messages',
-           'WRENCH_STAMPED']
+           'wrench_stamped_from_cdr', 'WRENCH_STAMPED']
 
 WRENCH_STAMPED = 'geometry_msgs/msg/WrenchStamped'
 
@@ -193,6 +194,44 @@ def decode_wrench_stamped(buffer: bytes | bytearray | memoryview | NDArray[np.ui
                           stamp_ns, wrench, frame_index, ok, frames)
     frame_ids = tuple(raw.decode('utf-8') for raw in frames)
     return WrenchBatch(stamp_ns, wrench, frame_index, frame_ids, ok)
+
+
+_SCALAR = {1: (struct.Struct('<iII'), struct.Struct('<6d')),   # CDR_LE
+           0: (struct.Struct('>iII'), struct.Struct('>6d'))}   # CDR_BE
+
+
+def wrench_stamped_from_cdr(data: bytes | memoryview
+                            ) -> tuple[int, str, tuple[float, ...]] | None:
+    """
+    Decode one WrenchStamped CDR payload (the layout above) with :mod:`struct`.
+
+    The same validity rules as :func:`decode_wrench_stamped`; this is the node's per-message
+    path (a raw subscription hands over the serialized bytes; decoding them here costs about
+    a tenth of rclpy's deserialisation into a message object).
+
+    Returns
+    -------
+    (stamp_ns, frame_id, wrench) or None
+        ``stamp_ns = sec * 10**9 + nanosec``; ``wrench`` the 6 floats ``[f; m]`` as stored.
+        None when this decoder cannot read the payload (other encapsulation, bad lengths,
+        invalid string): the caller then uses a full deserialiser, which decodes it or raises.
+    """
+    size = len(data)
+    if size < _HEAD + 1 + _WRENCH_BYTES or data[0] != 0:
+        return None
+    formats = _SCALAR.get(data[1])
+    if formats is None:
+        return None
+    head, six = formats
+    sec, nanosec, n = head.unpack_from(data, 4)
+    end = 4 + ((12 + n + 7) & ~7) + _WRENCH_BYTES
+    if n < 1 or not end <= size <= end + 3 or data[_HEAD + n - 1] != 0:
+        return None
+    try:
+        frame_id = bytes(data[_HEAD:_HEAD + n - 1]).decode('utf-8')
+    except UnicodeDecodeError:
+        return None
+    return sec * 1_000_000_000 + nanosec, frame_id, six.unpack_from(data, end - _WRENCH_BYTES)
 
 
 def _distinct(text: NDArray[np.void]) -> tuple[NDArray[np.int32], list[bytes]]:

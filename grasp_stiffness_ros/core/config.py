@@ -294,6 +294,10 @@ GLOBAL_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
        minimum=0.0, maximum=30.0, exclusive_minimum=True),
     _P('diagnostic_period', 'double', 1.0, 'period of /diagnostics (also sent on change)',
        unit='s', minimum=0.0, exclusive_minimum=True),
+    _P('executor', 'string', 'events',
+       "the node's executor: events = rclpy.experimental.EventsExecutor (about half the "
+       'per-message cost; single_threaded where this rclpy lacks it), single_threaded = '
+       "rclpy's default", read_only=True, choices=('events', 'single_threaded')),
     _P('object.material', 'string', 'aluminium',
        "object material: a library name (case-insensitive, 'aluminum' accepted) or custom"),
     _P('object.youngs_modulus', 'double', 0.0,
@@ -451,6 +455,7 @@ class GraspConfig:
     max_torque: float
     marker_rate: float
     diagnostic_period: float
+    executor: str
     object_material: Material
     contacts: tuple[FingerConfig, ...]
     parameters: dict[str, object] = field(default_factory=dict)

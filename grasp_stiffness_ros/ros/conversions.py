@@ -5,7 +5,7 @@ Everything here is a change of representation only: stamps <-> integer nanosecon
 ``WrenchStamped`` -> ``(stamp_ns, frame_id, 6-tuple)``, :class:`~..core.conventions.Level` <->
 the 1-byte ``bytes`` rclpy uses for ``DiagnosticStatus.level``, and a
 :class:`~..core.pipeline.GraspState` -> the node's output messages. The hot path
-(:func:`wrench_from_msg`, :func:`index_message`) uses plain Python, no numpy.
+(:func:`wrench_from_cdr`, :func:`index_message`) uses plain Python, no numpy.
 """
 from __future__ import annotations
 
@@ -15,14 +15,16 @@ from typing import Iterable, Sequence
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Pose, PoseArray
+from geometry_msgs.msg import Pose, PoseArray, WrenchStamped
+from rclpy.serialization import deserialize_message
 from std_msgs.msg import Float64, Float64MultiArray, MultiArrayDimension
 
+from ..bag.cdr import wrench_stamped_from_cdr
 from ..core.conventions import Level, NS_PER_S
 from ..core.pipeline import GraspState
 
 __all__ = [
-    'stamp_to_ns', 'ns_to_stamp', 'wrench_from_msg', 'level_to_byte', 'level_from_byte',
+    'stamp_to_ns', 'ns_to_stamp', 'wrench_from_msg', 'wrench_from_cdr', 'level_to_byte', 'level_from_byte',
     'index_message', 'stiffness_message', 'quaternion_from_matrix', 'contact_points_message',
     'format_value', 'key_values', 'diagnostic_status',
 ]
@@ -89,6 +91,26 @@ def wrench_from_msg(msg) -> tuple[int, str, tuple[float, float, float, float, fl
     stamp = header.stamp
     return (stamp.sec * NS_PER_S + stamp.nanosec, header.frame_id,
             (f.x, f.y, f.z, t.x, t.y, t.z))
+
+
+def wrench_from_cdr(data: bytes) -> tuple[int, str, tuple[float, float, float, float, float,
+                                                          float]]:
+    """
+    Unpack a serialized ``geometry_msgs/WrenchStamped`` (what a raw subscription delivers).
+
+    Plain CDR (both endiannesses, any frame_id length) is read with :mod:`struct`
+    (:func:`bag.cdr.wrench_stamped_from_cdr`); anything else goes through rclpy's own
+    deserialiser. Same result as :func:`wrench_from_msg` of the deserialised message.
+
+    Raises
+    ------
+    Exception
+        Whatever rclpy raises for a payload it cannot deserialise either.
+    """
+    fields = wrench_stamped_from_cdr(data)
+    if fields is None:
+        return wrench_from_msg(deserialize_message(data, WrenchStamped))
+    return fields
 
 
 def level_to_byte(level: Level | int) -> bytes:

@@ -4,8 +4,9 @@ The ``grasp_monitor`` node: a thin rclpy shell around :class:`~..core.monitor.Mo
 Inputs: one ``geometry_msgs/WrenchStamped`` subscription per finger on its ``wrench_topic``,
 sensor-data QoS (best effort, depth 5) with QoS overrides enabled, e.g.
 ``qos_overrides./f1/wrench.subscription.reliability: reliable`` and ``...depth: 1000``.
-A callback converts the message and calls :meth:`MonitorCore.on_wrench`; each sample that
-completes is published (DESIGN.md section 5):
+The subscriptions are raw: a callback reads the serialized message with :mod:`struct`
+(:func:`conversions.wrench_from_cdr`, a tenth of rclpy's deserialisation) and calls
+:meth:`MonitorCore.on_wrench`; each sample that completes is published (DESIGN.md section 5):
 
 ==========================  =======================================  =========================
 topic                       type                                     QoS
@@ -50,7 +51,7 @@ from visualization_msgs.msg import MarkerArray
 
 from .conversions import (
     contact_points_message, diagnostic_status, index_message, stiffness_message,
-    wrench_from_msg)
+    wrench_from_cdr)
 from .diagnostics import diagnostic_array, merge_alerts, RateMeter
 from .markers import markers_message
 from .params import NodeParameters, prepare_ros_args
@@ -171,7 +172,7 @@ class GraspMonitorNode(Node):
         for j, finger in enumerate(config.contacts):
             sub = self.create_subscription(
                 WrenchStamped, finger.wrench_topic, self._wrench_callback(j), input_qos(),
-                qos_overriding_options=QoSOverridingOptions.with_default_policies())
+                qos_overriding_options=QoSOverridingOptions.with_default_policies(), raw=True)
             self._subscriptions_by_finger.append(sub)
         self.topics = tuple(sub.topic_name for sub in self._subscriptions_by_finger)
 
@@ -191,12 +192,12 @@ class GraspMonitorNode(Node):
         return max(config.stale_timeout / 4.0, 0.001)
 
     def _wrench_callback(self, j: int):
-        def callback(msg: WrenchStamped) -> None:
-            self._on_wrench(j, msg)
+        def callback(data: bytes) -> None:
+            self._on_wrench(j, data)
         return callback
 
     # ------------------------------------------------------------------ input
-    def _on_wrench(self, j: int, msg: WrenchStamped) -> None:
+    def _on_wrench(self, j: int, data: bytes) -> None:
         self._rate.counts[j] += 1
         self._flushed = False
         if self._watchdog:
@@ -205,7 +206,13 @@ class GraspMonitorNode(Node):
             self.get_logger().info(f'{self._names[j]}: data resumed')
             self._update_alerts('watchdog')
         try:
-            stamp_ns, frame_id, wrench = wrench_from_msg(msg)
+            stamp_ns, frame_id, wrench = wrench_from_cdr(data)
+        except Exception as err:  # a payload not even rclpy can deserialise
+            self.monitor.reject_undecodable(j)
+            self.get_logger().warning(f'{self._names[j]}: undecodable message dropped: {err!r}',
+                                      throttle_duration_sec=WARN_THROTTLE_S)
+            return
+        try:
             states = self.monitor.on_wrench(j, stamp_ns, frame_id, wrench, time.monotonic_ns())
         except Exception as err:  # the node never dies of its input
             self.internal_errors += 1
@@ -342,6 +349,35 @@ class GraspMonitorNode(Node):
         self.get_logger().info('parameters updated')
 
 
+def spin(node: Node, executor: str = 'events') -> None:
+    """
+    Spin ``node`` until shutdown (SIGINT/SIGTERM raise as with :func:`rclpy.spin`).
+
+    ``events``: :class:`rclpy.experimental.EventsExecutor` (C++ event queue, about half the
+    per-message cost of the default executor), spun with a finite timeout: waiting without
+    one never returns in the manylinux rclpy wheels (the deadline overflows), which would
+    ignore Ctrl-C. Where this rclpy has no EventsExecutor, or for ``single_threaded``:
+    :func:`rclpy.spin` (SingleThreadedExecutor).
+    """
+    events = None
+    if executor == 'events':
+        try:
+            from rclpy.experimental import EventsExecutor
+        except ImportError:
+            node.get_logger().info('no rclpy.experimental.EventsExecutor: single_threaded')
+        else:
+            events = EventsExecutor(context=node.context)
+    if events is None:
+        rclpy.spin(node)
+        return
+    events.add_node(node)
+    try:
+        while rclpy.ok(context=node.context):
+            events.spin_once(timeout_sec=1.0)
+    finally:
+        events.shutdown()
+
+
 def main(args: Sequence[str] | None = None) -> int:
     """
     Run the node (console script ``grasp_monitor``, ``grasp-stiffness monitor``).
@@ -367,7 +403,7 @@ def main(args: Sequence[str] | None = None) -> int:
     status = 0
     try:
         node = GraspMonitorNode()
-        rclpy.spin(node)
+        spin(node, node.config.executor)
     except GraspConfigError as err:
         rclpy.logging.get_logger(NODE_NAME).fatal(f'invalid parameter {err}')
         status = 2
