@@ -396,3 +396,20 @@ def test_watchdog_runs_on_sim_time():
                                         for a in h.alerts[start:]))
         alert = [a for a in h.alerts[start:] if diag_values(a).get('source') == 'watchdog'][0]
         assert alert.message.startswith('stale: f1, f2, f3')
+
+
+def test_undecodable_payloads_are_counted_as_bad_input():
+    """Serialized bytes that are no WrenchStamped (rclpy publishes bytes as they are)."""
+    with Harness(base_parameters()) as h:
+        feed = Feed(h)
+        feed.samples(10)
+        feed.settle()
+        for payload in (b'\x00\x01\x00\x00', b'\x00\x01\x00\x00' + b'\xff' * 20):
+            h.pubs[1].publish(payload)
+        assert h.spin_until(lambda: h.node.monitor.finger_rejected[1]['bad_input'] == 2)
+        n = len(h.index)
+        feed.samples(10)
+        assert h.spin_until(lambda: len(h.index) >= n + 10)
+        assert h.node.internal_errors == 0
+        msg = fresh_diagnostics(h)
+        assert int(diag_values(msg.status[2])['rejected.bad_input']) == 2
