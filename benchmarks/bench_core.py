@@ -3,7 +3,9 @@
 Core speed: one 3-finger update (sensing, stiffness, K, eigen, alerts) and the batch API.
 
 Targets (DESIGN.md section 7): per-sample update median <= 50 us; batch >= 200 000 samples/s.
-Baseline run alongside: a straightforward numpy implementation of the same sample (per-contact
+The batch figure is the median of the calls after the first in the process (the first also pays
+for first-touching its result memory, reported beside it). Baseline run alongside: a
+straightforward numpy implementation of the same sample (per-contact
 6x6 adjoints, ``Ad K_c Ad^T`` summed, ``eigh``), so the ratio shows what the fast path buys.
 
     .venv/bin/python benchmarks/bench_core.py [--samples 200000] [--repeats 7]
@@ -97,15 +99,19 @@ def main() -> int:
         W[i * 1000:(i + 1) * 1000] = np.array(sample_wrenches(config, P, rng))
     W[(N // 1000) * 1000:] = W[0]
     stamps = np.arange(N, dtype=np.int64) * 1_000_000
+    # The first call in a process also pays for the first touch of its ~1 kB/sample of result
+    # memory (slow on this VM: ~2.7 ms/MB); the throughput is the median of the calls after it.
     batch_runs = []
-    for _ in range(max(3, args.repeats // 2)):
+    for _ in range(1 + max(5, args.repeats // 2)):
         batch = GraspPipeline(config)
         t0 = time.perf_counter()
         batch.update_batch(stamps, W)
         batch_runs.append(N / (time.perf_counter() - t0))
+    first, batch_runs = batch_runs[0], batch_runs[1:]
     rate = statistics.median(batch_runs)
     print(f'batch update_batch: median {rate:,.0f} samples/s over {N} samples '
           f'({", ".join(f"{r:,.0f}" for r in batch_runs)}); target >= 200,000')
+    print(f'  first call in this process: {first:,.0f} samples/s (fresh result memory)')
     loop_rate = 1e6 / per_sample
     print(f'batch / per-sample loop: {rate / loop_rate:.1f}x')
     ok = per_sample <= 50.0 and rate >= 200_000

@@ -90,6 +90,7 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
         w[have, j] = rec.corrected[j][samples.index[have, j]]
     rejected = rec.rejected
     result = core.pipeline.update_batch(samples.stamp_ns, w, samples.stale, rejected)
+    result.raw_min_eigenvalue  # a samples.csv column: computed here, not while writing
     core.samples = len(samples)
     for j in range(len(topics)):
         codes = result.status[:, j]

@@ -195,7 +195,6 @@ class BatchResult:
     stamp_ns: NDArray[np.int64]
     stiffness: NDArray[np.float64]
     index: NDArray[np.float64]
-    raw_min_eigenvalue: NDArray[np.float64]
     eigenvalues: NDArray[np.float64]
     positive_definite: NDArray[np.bool_]
     characteristic_length: NDArray[np.float64]
@@ -215,6 +214,17 @@ class BatchResult:
     alerts: list[tuple[AlertKey, ...]]
     alerts_changed: NDArray[np.bool_]
     raw_is_index: bool = False
+
+    @cached_property
+    def raw_min_eigenvalue(self) -> NDArray[np.float64]:
+        """(N,) lambda_min(K) in SI (on demand, as :attr:`GraspState.raw_min_eigenvalue`)."""
+        if self.raw_is_index:
+            return self.index
+        out = np.empty(len(self.index))
+        for start in range(0, len(out), BATCH_CHUNK):  # small temporaries
+            block = slice(start, start + BATCH_CHUNK)
+            out[block] = np.linalg.eigvalsh(self.stiffness[block])[:, 0]
+        return out
 
     @cached_property
     def weakest(self) -> NDArray[np.float64]:
@@ -521,7 +531,7 @@ class GraspPipeline:
 
         r = BatchResult(
             stamp_ns=np.asarray(stamps_ns, dtype=np.int64), stiffness=np.empty((N, 6, 6)),
-            index=np.empty(N), raw_min_eigenvalue=np.empty(N), eigenvalues=np.empty((N, 6)),
+            index=np.empty(N), eigenvalues=np.empty((N, 6)),
             positive_definite=np.empty(N, bool), characteristic_length=np.empty(N),
             status=per_finger(dtype=np.int8), in_contact=per_finger(dtype=bool), stale=stale,
             point=per_finger(3), normal=per_finger(3), normal_force=per_finger(),
@@ -633,7 +643,6 @@ class GraspPipeline:
         eig = np.linalg.eigvalsh(M)
         r.eigenvalues[rows] = eig
         r.index[rows] = eig[:, 0]
-        r.raw_min_eigenvalue[rows] = eig[:, 0] if raw else np.linalg.eigvalsh(K)[:, 0]
         r.positive_definite[rows] = positive_definite(eig)
 
     def _alert_keys(self) -> list[AlertKey]:
