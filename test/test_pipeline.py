@@ -309,3 +309,31 @@ def test_eigenvalues_and_weakest_direction_of_both_paths():
             if s.eigenvalues[1] - s.eigenvalues[0] > 1e-6 * top:  # a simple eigenvalue
                 np.testing.assert_allclose(batch.weakest[i], v, atol=1e-6)
         assert batch.weakest.shape == (60, 6)
+
+
+def test_gathered_wrenches_and_eager_raw_min_equal_the_plain_batch():
+    """GatheredWrenches (per-finger arrays + index) and raw_min_eigenvalue=True change nothing."""
+    from grasp_stiffness_ros.core.pipeline import GatheredWrenches
+    rng = np.random.default_rng(31)
+    n = 500
+    W, stale = random_sample_wrenches(rng, n)
+    cfg = config_from_parameters(paper_grasp_parameters(alert_clear_samples=3))
+    plain = GraspPipeline(cfg).update_batch(np.arange(n), W, stale, chunk_size=64)
+    # per finger: the present rows, shuffled, and the index that finds them again
+    per_finger, index = [], np.full((n, 3), -1)
+    for j in range(3):
+        present = np.flatnonzero(~np.isnan(W[:, j]).all(axis=1))
+        order = rng.permutation(present.size)
+        per_finger.append(W[present[order], j])
+        index[present[order], j] = np.arange(present.size)
+    gathered = GraspPipeline(cfg).update_batch(np.arange(n), GatheredWrenches(per_finger, index),
+                                               stale, chunk_size=64, raw_min_eigenvalue=True)
+    assert gathered.raw_min is not None
+    for name in ('stiffness', 'index', 'eigenvalues', 'status', 'point', 'frame_grasp',
+                 'level', 'raw_min_eigenvalue'):
+        np.testing.assert_array_equal(getattr(gathered, name), getattr(plain, name),
+                                      err_msg=name)
+    assert gathered.alerts == plain.alerts
+    # lambda_min(K) in SI, independently of the package: numpy on the stored K
+    np.testing.assert_allclose(gathered.raw_min_eigenvalue,
+                               np.linalg.eigvalsh(plain.stiffness)[:, 0], rtol=0, atol=0)

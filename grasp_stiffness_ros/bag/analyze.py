@@ -25,7 +25,7 @@ from ..core.config import GraspConfig, load_config
 from ..core.conventions import ALERT_LEVELS, NS_PER_S
 from ..core.errors import GraspConfigError
 from ..core.monitor import MonitorCore
-from ..core.pipeline import BatchResult, FINGER_STATUS_NAMES
+from ..core.pipeline import BatchResult, FINGER_STATUS_NAMES, GatheredWrenches
 from .errors import BagError, BagTruncatedError
 from .reader import read_wrenches
 
@@ -82,15 +82,11 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
                                 [r.wrench for r in per_topic], order_finger[keep],
                                 records.order_index[keep], [r.log_ns for r in per_topic])
     samples = rec.samples
-    F = len(topics)
-    n = len(samples)
-    w = np.full((n, F, 6), np.nan)
-    for j in range(F):
-        have = samples.index[:, j] >= 0
-        w[have, j] = rec.corrected[j][samples.index[have, j]]
-    rejected = rec.rejected
-    result = core.pipeline.update_batch(samples.stamp_ns, w, samples.stale, rejected)
-    result.raw_min_eigenvalue  # a samples.csv column: computed here, not while writing
+    # Gathered block by block (no (N, F, 6) copy); lambda_min(K) is a samples.csv column,
+    # computed here with the rest, not while writing.
+    result = core.pipeline.update_batch(
+        samples.stamp_ns, GatheredWrenches(rec.corrected, samples.index), samples.stale,
+        rec.rejected, raw_min_eigenvalue=True)
     core.samples = len(samples)
     for j in range(len(topics)):
         codes = result.status[:, j]

@@ -18,11 +18,14 @@ in blocks of :data:`BATCH_CHUNK` samples, with the same formulas, so the same nu
 """
 from __future__ import annotations
 
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from functools import cached_property
 import math
 from operator import add
-from typing import Sequence
+import os
+import threading
+from typing import Callable, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -214,16 +217,21 @@ class BatchResult:
     alerts: list[tuple[AlertKey, ...]]
     alerts_changed: NDArray[np.bool_]
     raw_is_index: bool = False
+    #: lambda_min(K) when computed with the batch (``update_batch(raw_min_eigenvalue=True)``)
+    raw_min: NDArray[np.float64] | None = None
 
     @cached_property
     def raw_min_eigenvalue(self) -> NDArray[np.float64]:
         """(N,) lambda_min(K) in SI (on demand, as :attr:`GraspState.raw_min_eigenvalue`)."""
         if self.raw_is_index:
             return self.index
+        if self.raw_min is not None:
+            return self.raw_min
         out = np.empty(len(self.index))
-        for start in range(0, len(out), BATCH_CHUNK):  # small temporaries
-            block = slice(start, start + BATCH_CHUNK)
-            out[block] = np.linalg.eigvalsh(self.stiffness[block])[:, 0]
+
+        def job(rows: slice) -> None:
+            out[rows] = np.linalg.eigvalsh(self.stiffness[rows])[:, 0]
+        _in_blocks(len(out), job)
         return out
 
     @cached_property
@@ -233,6 +241,40 @@ class BatchResult:
         if not self.raw_is_index:
             M = M * _scaling(self.characteristic_length)
         return _canonical_sign(np.linalg.eigh(M)[1][..., 0])
+
+
+_POOL: ThreadPoolExecutor | None = None
+_POOL_LOCK = threading.Lock()
+
+
+def _eigen_worker() -> ThreadPoolExecutor | None:
+    """
+    One background thread for the batch path's eigenvalue blocks, or None on a single core.
+
+    numpy's ``eigvalsh`` releases the GIL while LAPACK runs, so a block of 4096 matrices
+    (a few ms) is decomposed on the second core while this thread assembles the next block.
+    """
+    global _POOL
+    if (os.cpu_count() or 1) < 2:
+        return None
+    with _POOL_LOCK:
+        if _POOL is None:
+            _POOL = ThreadPoolExecutor(max_workers=1, thread_name_prefix='grasp_eigvalsh')
+        return _POOL
+
+
+def _in_blocks(n: int, job: Callable[[slice], None], size: int = BATCH_CHUNK) -> None:
+    """Run ``job(rows)`` over blocks of ``range(n)``, every other block on the eigen worker."""
+    pool = _eigen_worker()
+    futures: list[Future] = []
+    for k, start in enumerate(range(0, n, size)):
+        rows = slice(start, min(n, start + size))
+        if pool is not None and k % 2 == 0:
+            futures.append(pool.submit(job, rows))
+        else:
+            job(rows)
+    for future in futures:
+        future.result()
 
 
 STATUS_STALE = 5
@@ -262,6 +304,47 @@ def _canonical_sign(v: NDArray[np.float64]) -> NDArray[np.float64]:
     s = np.sign(np.take_along_axis(v, idx[..., None], axis=-1))
     s[s == 0] = 1.0
     return v * s
+
+
+def _decompose(r: BatchResult, rows: slice, M: NDArray[np.float64]) -> None:
+    """
+    Eigenvalues (ascending) of the (n, 6, 6) ``M`` into ``r[rows]``: index and PD flag (and
+    lambda_min(K) when ``r.raw_min`` is there to take it).
+    """
+    eig = np.linalg.eigvalsh(M)
+    r.eigenvalues[rows] = eig
+    r.index[rows] = eig[:, 0]
+    r.positive_definite[rows] = positive_definite(eig)
+    if r.raw_min is not None:
+        r.raw_min[rows] = np.linalg.eigvalsh(r.stiffness[rows])[:, 0]
+
+
+class GatheredWrenches:
+    """
+    (N, F, 6) wrenches gathered block by block from per-finger arrays (for
+    :meth:`GraspPipeline.update_batch`), so the whole (N, F, 6) array is never built.
+
+    Parameters
+    ----------
+    per_finger : sequence of F ndarray (n_j, 6)
+        Each finger's wrenches.
+    index : ndarray int (N, F)
+        Row of each sample's wrench in its finger's array, -1 when the finger is absent
+        (the gathered row is NaN, as update_batch expects).
+    """
+
+    def __init__(self, per_finger: Sequence[NDArray[np.float64]], index: NDArray[np.int64]):
+        self.per_finger = [np.asarray(w, dtype=float).reshape(-1, 6) for w in per_finger]
+        self.index = np.asarray(index, dtype=np.int64)
+        self.shape = self.index.shape + (6,)
+
+    def __getitem__(self, rows: slice) -> NDArray[np.float64]:
+        idx = self.index[rows]
+        out = np.full(idx.shape + (6,), np.nan)
+        for j, w in enumerate(self.per_finger):
+            have = idx[:, j] >= 0
+            out[have, j] = w[idx[have, j]]
+        return out
 
 
 _UNSTABLE: AlertKey = ('unstable', '')
@@ -501,10 +584,12 @@ class GraspPipeline:
         return raised, released
 
     # ------------------------------------------------------------------ batch path
-    def update_batch(self, stamps_ns: Sequence[int], wrenches: NDArray[np.float64],
+    def update_batch(self, stamps_ns: Sequence[int],
+                     wrenches: NDArray[np.float64] | GatheredWrenches,
                      stale: NDArray[np.bool_] | None = None,
                      rejected: NDArray[np.bool_] | None = None, *,
-                     chunk_size: int = BATCH_CHUNK) -> BatchResult:
+                     chunk_size: int = BATCH_CHUNK,
+                     raw_min_eigenvalue: bool = False) -> BatchResult:
         """
         Evaluate N samples at once; same numbers as N calls of :meth:`update`.
 
@@ -514,15 +599,18 @@ class GraspPipeline:
         Parameters
         ----------
         stamps_ns : array-like of int, shape (N,)
-        wrenches : ndarray, shape (N, F, 6)
+        wrenches : ndarray, shape (N, F, 6), or GatheredWrenches
             Corrected wrenches; a row of NaN marks an absent finger (stale or missing).
         stale : ndarray of bool, shape (N, F), optional
         rejected : ndarray of bool, shape (N, F), optional
         chunk_size : int, optional
             Samples evaluated together (a speed setting; the results do not depend on it).
+        raw_min_eigenvalue : bool, optional
+            Compute :attr:`BatchResult.raw_min_eigenvalue` with the batch (else on demand).
         """
         cfg = self.config
-        wrenches = np.asarray(wrenches, dtype=float)
+        if not isinstance(wrenches, GatheredWrenches):
+            wrenches = np.asarray(wrenches, dtype=float)
         N, F = wrenches.shape[:2]
         stale = np.zeros((N, F), bool) if stale is None else np.asarray(stale, bool)
 
@@ -539,20 +627,36 @@ class GraspPipeline:
             hertz_ratio=per_finger(), point_grasp=per_finger(3), frame_grasp=per_finger(3, 3),
             level=np.zeros(N, np.int8), alerts=[], alerts_changed=np.zeros(N, bool),
             raw_is_index=cfg.index == 'raw')
+        if raw_min_eigenvalue and not r.raw_is_index:
+            r.raw_min = np.empty(N)
         # Contact-frame memory: the batch carries contact_frames' own last direction from
         # block to block; self._previous_x keeps what the per-sample path would hold.
         carry = list(self._previous_x)
         rejected = None if rejected is None else np.asarray(rejected, dtype=bool)
         step = max(1, int(chunk_size))
-        for start in range(0, N, step):
-            rows = slice(start, min(N, start + step))
-            self._batch_block(r, rows, wrenches[rows], carry)
+        blocks = [slice(start, min(N, start + step)) for start in range(0, N, step)]
+        pool = _eigen_worker() if N > step else None
+        futures: list[Future] = []
+        for rows in blocks:
+            M = self._batch_block(r, rows, wrenches[rows], carry)
+            if pool is None:
+                _decompose(r, rows, M)
+            else:
+                futures.append(pool.submit(_decompose, r, rows, M))
+        for future in futures:
+            future.result()
+        # The alerts need the index: block after block, carrying their state.
+        for rows in blocks:
             self._batch_alerts(r, rows, None if rejected is None else rejected[rows])
         return r
 
     def _batch_block(self, r: BatchResult, rows: slice, w: NDArray[np.float64],
-                     carry: list) -> None:
-        """Fill ``r[rows]`` (all but the alerts) from the wrenches ``w`` of those samples."""
+                     carry: list) -> NDArray[np.float64]:
+        """
+        Fill ``r[rows]`` but the eigenvalues and the alerts from the wrenches ``w`` of those
+        samples; return the (n, 6, 6) matrices whose eigenvalues are the index (:func:`_decompose`,
+        which may run on another thread).
+        """
         cfg = self.config
         n = w.shape[0]
         paper = cfg.model == 'paper'
@@ -603,12 +707,12 @@ class GraspPipeline:
             c = _rotate(rot, point.T)
             pos = fm.position
             pg = (pos[0] + c[0], pos[1] + c[1], pos[2] + c[2])
-            r.point[rows, j] = point
-            r.normal[rows, j] = normal
             r.tangential_force[rows, j] = Q
             r.torsion[rows, j] = tau
             r.hertz_ratio[rows, j] = np.where(ok, hertz, np.nan)
             r.friction_use[rows, j] = np.where(ok, use, np.nan)
+            r.point[rows, j] = point
+            r.normal[rows, j] = normal
             r.point_grasp[rows, j] = np.array(pg).T
             r.frame_grasp[rows, j] = np.array((xg, yg, zg)).T  # [sample, component, column]
             # Fingers out of contact add exact zeros (the per-sample path skips them).
@@ -627,10 +731,6 @@ class GraspPipeline:
                 geometric[ok] += geometric_stiffness(
                     P[ok], np.stack(zg, axis=-1)[ok], np.stack(pg, axis=-1)[ok],
                     R1 if np.ndim(R1) == 0 else R1[ok], fm.object_radius)
-        K = r.stiffness[rows]
-        K.reshape(n, 36)[:] = np.array(full_entries(terms)).T
-        if geometric is not None:
-            K += geometric
         if L_fixed > 0.0:
             L = np.full(n, L_fixed)
             outer = self._scale_outer(L_fixed)
@@ -638,12 +738,11 @@ class GraspPipeline:
             L = np.where(count > 0, np.sqrt(d2 / np.maximum(count, 1)), 1.0)
             outer = _scaling(L)
         r.characteristic_length[rows] = L
-        raw = cfg.index == 'raw'
-        M = K if raw else K * outer
-        eig = np.linalg.eigvalsh(M)
-        r.eigenvalues[rows] = eig
-        r.index[rows] = eig[:, 0]
-        r.positive_definite[rows] = positive_definite(eig)
+        K = r.stiffness[rows]
+        K.reshape(n, 36)[:] = np.array(full_entries(terms)).T
+        if geometric is not None:
+            K += geometric
+        return K if cfg.index == 'raw' else K * outer
 
     def _alert_keys(self) -> list[AlertKey]:
         """Every alert key in canonical order (kind order of DESIGN.md, then fingers)."""
