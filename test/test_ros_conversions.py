@@ -136,6 +136,33 @@ def test_contact_points_message(states):
                                partial.fingers[0].point_grasp)
 
 
+@pytest.mark.parametrize('frame', ['object', '', 'a_longer_grasp_frame'])
+def test_serialized_outputs_are_rclpy_serializations(states, frame):
+    """
+    The node publishes struct-built bytes: rclpy deserializes them to the message it would have
+    built, and they equal its serialization but for the alignment padding (which Fast CDR
+    leaves uninitialised).
+    """
+    from geometry_msgs.msg import PoseArray
+    from rclpy.serialization import deserialize_message, serialize_message
+    _, _, (full, partial) = states
+
+    def fields(msg):
+        return [msg.header.stamp.sec, msg.header.stamp.nanosec, msg.header.frame_id] + [
+            repr(v) for pose in msg.poses for v in (
+                pose.position.x, pose.position.y, pose.position.z, pose.orientation.x,
+                pose.orientation.y, pose.orientation.z, pose.orientation.w)]
+
+    for state in (full, partial):
+        ours = cv.contact_points_cdr(state, frame)
+        expected = cv.contact_points_message(state, frame)
+        assert fields(deserialize_message(ours, PoseArray)) == fields(expected)
+        theirs = serialize_message(expected)
+        assert len(ours) == len(theirs)
+        assert ours[-56 * len(state.fingers):] == theirs[-56 * len(state.fingers):]
+        assert cv.index_cdr(state) == serialize_message(cv.index_message(state))
+
+
 def test_markers(states):
     _, _, (full, partial) = states
     msg = markers_message(full, 'object')

@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike
 from .errors import BagError
 
 __all__ = ['ResultsWriter', 'RESULT_TOPICS', 'float64_cdr', 'float64_multiarray_cdr',
-           'stiffness_cdr', 'pose_array_cdr']
+           'stiffness_cdr', 'pose_array_cdr', 'pose_array_cdr_values']
 
 #: The analyzer's output topics and their types (DESIGN.md §5).
 RESULT_TOPICS: dict[str, str] = {
@@ -141,6 +141,23 @@ def pose_array_cdr(stamp_ns: int, frame_id: str, positions: ArrayLike,
     pos = np.asarray(positions, dtype=np.float64).reshape(-1, 3)
     quat = np.asarray(quaternions, dtype=np.float64).reshape(-1, 4)
     count = pos.shape[0]
+    poses = np.empty((count, 7), dtype='<f8')
+    poses[:, :3] = pos
+    poses[:, 3:] = quat
+    return _pose_array_head(stamp_ns, frame_id, count) + poses.tobytes()
+
+
+def pose_array_cdr_values(stamp_ns: int, frame_id: str, values: Sequence[float]) -> bytes:
+    """
+    :func:`pose_array_cdr` from a flat sequence ``x, y, z, qx, qy, qz, qw`` per pose (plain
+    Python floats: the node's per-sample path, where numpy calls cost more than the packing).
+    """
+    count = len(values) // 7
+    return _pose_array_head(stamp_ns, frame_id, count) + struct.pack(f'<{7 * count}d', *values)
+
+
+def _pose_array_head(stamp_ns: int, frame_id: str, count: int) -> bytes:
+    """Encapsulation, header and pose count of a PoseArray, padded to its first double."""
     key = (frame_id, count)
     tail = _POSE_TAIL_CACHE.get(key)
     if tail is None:
@@ -155,10 +172,7 @@ def pose_array_cdr(stamp_ns: int, frame_id: str, positions: ArrayLike,
             _POSE_TAIL_CACHE.clear()
         _POSE_TAIL_CACHE[key] = tail
     sec, nsec = divmod(int(stamp_ns), 1_000_000_000)
-    poses = np.empty((count, 7), dtype='<f8')
-    poses[:, :3] = pos
-    poses[:, 3:] = quat
-    return _CDR_LE + _STAMP.pack(sec, nsec) + tail + poses.tobytes()
+    return _CDR_LE + _STAMP.pack(sec, nsec) + tail
 
 
 _POSE_TAIL_CACHE: dict[tuple[str, int], bytes] = {}

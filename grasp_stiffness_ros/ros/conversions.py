@@ -20,12 +20,14 @@ from rclpy.serialization import deserialize_message
 from std_msgs.msg import Float64, Float64MultiArray, MultiArrayDimension
 
 from ..bag.cdr import wrench_stamped_from_cdr
+from ..bag.results import float64_cdr, pose_array_cdr_values
 from ..core.conventions import Level, NS_PER_S
 from ..core.pipeline import GraspState
 
 __all__ = [
     'stamp_to_ns', 'ns_to_stamp', 'wrench_from_msg', 'wrench_from_cdr', 'level_to_byte', 'level_from_byte',
-    'index_message', 'stiffness_message', 'quaternion_from_matrix', 'contact_points_message',
+    'index_message', 'index_cdr', 'stiffness_message', 'quaternion_from_matrix',
+    'contact_points_message', 'contact_points_cdr',
     'format_value', 'key_values', 'diagnostic_status',
 ]
 
@@ -233,6 +235,29 @@ def contact_points_message(state: GraspState, grasp_frame: str) -> PoseArray:
         poses.append(pose)
     msg.poses = poses
     return msg
+
+
+def contact_points_cdr(state: GraspState, grasp_frame: str) -> bytes:
+    """
+    :func:`contact_points_message` serialized (CDR, what ``publish`` sends), built with
+    :mod:`struct` instead of message objects: the same bytes as rclpy's ``serialize_message``.
+    """
+    values: list[float] = []
+    for finger in state.fingers:
+        if finger.in_contact and finger.frame_grasp is not None:
+            values += finger.point_grasp
+            values += quaternion_from_matrix(finger.frame_grasp)
+        else:
+            values += _NAN_POSE
+    return pose_array_cdr_values(state.stamp_ns, grasp_frame, values)
+
+
+_NAN_POSE = (_NAN, _NAN, _NAN, 0.0, 0.0, 0.0, 1.0)
+
+
+def index_cdr(state: GraspState) -> bytes:
+    """:func:`index_message` serialized (CDR)."""
+    return float64_cdr(state.index)
 
 
 def format_value(value: object) -> str:

@@ -50,8 +50,7 @@ from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
 from .conversions import (
-    contact_points_message, diagnostic_status, index_message, stiffness_message,
-    wrench_from_cdr)
+    contact_points_cdr, diagnostic_status, index_cdr, stiffness_message, wrench_from_cdr)
 from .diagnostics import diagnostic_array, merge_alerts, RateMeter
 from .markers import markers_message
 from .params import NodeParameters, prepare_ros_args
@@ -251,12 +250,13 @@ class GraspMonitorNode(Node):
 
     # ------------------------------------------------------------------ output
     def _publish_state(self, state: GraspState) -> None:
-        self._index_pub.publish(index_message(state))
-        # The larger messages are only built for someone listening (1 kHz budget).
+        # The per-sample outputs go out serialized by struct (rclpy publishes bytes as they
+        # are), and the larger ones only for someone listening (1 kHz budget).
+        self._index_pub.publish(index_cdr(state))
         if self._stiffness_pub.get_subscription_count():
             self._stiffness_pub.publish(stiffness_message(state))
         if self._points_pub.get_subscription_count():
-            self._points_pub.publish(contact_points_message(state, self._frame))
+            self._points_pub.publish(contact_points_cdr(state, self._frame))
         stamp = state.stamp_ns
         if self._next_marker_ns is None or stamp >= self._next_marker_ns:
             self._next_marker_ns = stamp + self._marker_period_ns
