@@ -346,9 +346,10 @@ def test_reliable_and_best_effort_publishers_reach_the_default_subscription():
         assert sub.qos_profile.depth == 5
 
 
+@pytest.mark.parametrize('executor', ['events', 'single_threaded'])
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
-def test_signal_stops_the_process_cleanly(sig):
-    proc = start_node(DOMAIN, '--params-file', str(CONFIG))
+def test_signal_stops_the_process_cleanly(sig, executor):
+    proc = start_node(DOMAIN, '--params-file', str(CONFIG), '-p', f'executor:={executor}')
     lines = []
     end = time.monotonic() + 30
     while time.monotonic() < end:
@@ -358,7 +359,7 @@ def test_signal_stops_the_process_cleanly(sig):
         lines.append(line)
         if 'monitoring 3 fingers' in line:
             break
-    time.sleep(0.3)  # inside rclpy.spin
+    time.sleep(0.3)  # spinning
     code, out = stop_node(proc, sig)
     text = ''.join(lines) + out
     assert 'monitoring 3 fingers' in text, text
