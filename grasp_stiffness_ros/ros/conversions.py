@@ -25,10 +25,10 @@ from ..core.conventions import Level, NS_PER_S
 from ..core.pipeline import GraspState
 
 __all__ = [
-    'stamp_to_ns', 'ns_to_stamp', 'wrench_from_msg', 'wrench_from_cdr', 'level_to_byte', 'level_from_byte',
-    'index_message', 'index_cdr', 'stiffness_message', 'quaternion_from_matrix',
-    'contact_points_message', 'contact_points_cdr',
-    'format_value', 'key_values', 'diagnostic_status',
+    'stamp_to_ns', 'ns_to_stamp', 'wrench_from_msg', 'wrench_from_cdr', 'level_to_byte',
+    'level_from_byte', 'index_message', 'index_cdr', 'stiffness_message', 'quaternion_from_matrix',
+    'contact_points_message', 'contact_points_cdr', 'format_value', 'key_values',
+    'diagnostic_status',
 ]
 
 _NAN = float('nan')
