@@ -39,7 +39,8 @@ about 5 s is pushed back onto the publisher by reliable flow control (its tick l
 
 Verdict (DESIGN.md section 7): zero lost samples for the node at reliable QoS (every sent tick
 arrives, on both ``~/contact_points`` and ``~/stability_index``, with the sent stamps) and node
-p99 <= 1.5 x relay p99 (same run, same QoS). Exit 0 when met, 1 otherwise, 2 on a set-up error.
+p99 (the larger of its ``~/stability_index`` and ``~/contact_points`` p99) <= 1.5 x relay p99
+(same run, same QoS). Exit 0 when met, 1 otherwise, 2 on a set-up error.
 
     .venv/bin/python benchmarks/bench_node.py [--seconds 20] [--rate 1000] [--depth 20000]
         [--domain 91] [--json out.json]
@@ -714,11 +715,16 @@ def verdict(results: list[dict]) -> bool:
           f'{node["received"]}, stability_index {node["received_index"]}, lost {node["lost"]}'
           f' -> {"OK" if zero else "FAIL"}')
     ok &= zero
-    np99 = node['latency_ms']['p99'] if node.get('latency_ms') else float('inf')
+    # The node's p99: the larger of ~/stability_index (the target's topic, matched to the sent
+    # ticks by order) and ~/contact_points (matched by its stamp).
+    points = node['latency_ms']['p99'] if node.get('latency_ms') else float('inf')
+    index = node['index_latency_ms']['p99'] if node.get('index_latency_ms') else float('inf')
+    np99 = max(points, index)
     rp99 = relay['latency_ms']['p99'] if relay.get('latency_ms') else float('nan')
     ratio = np99 / rp99 if rp99 and rp99 == rp99 else float('inf')
     fast = ratio <= TARGET_RATIO
-    print(f'p99 latency: node {np99:.3f} ms, relay {rp99:.3f} ms, ratio {ratio:.2f} '
+    print(f'p99 latency: node {np99:.3f} ms (stability_index {index:.3f}, contact_points '
+          f'{points:.3f}), relay {rp99:.3f} ms, ratio {ratio:.2f} '
           f'(target <= {TARGET_RATIO}) -> {"OK" if fast else "FAIL"}')
     ok &= fast
     for kind in ('node', 'relay'):
