@@ -337,3 +337,22 @@ def test_gathered_wrenches_and_eager_raw_min_equal_the_plain_batch():
     # lambda_min(K) in SI, independently of the package: numpy on the stored K
     np.testing.assert_allclose(gathered.raw_min_eigenvalue,
                                np.linalg.eigvalsh(plain.stiffness)[:, 0], rtol=0, atol=0)
+
+
+def test_batch_in_a_forked_child_after_the_parent_used_it():
+    """The eigenvalue thread does not survive fork(): a child makes its own (no deadlock)."""
+    import multiprocessing
+    if 'fork' not in multiprocessing.get_all_start_methods():
+        pytest.skip('no fork on this platform')
+    rng = np.random.default_rng(5)
+    W, stale = random_sample_wrenches(rng, 300)
+    cfg = config_from_parameters(paper_grasp_parameters())
+    parent = GraspPipeline(cfg).update_batch(np.arange(300), W, stale, chunk_size=32)
+    ctx = multiprocessing.get_context('fork')
+    with ctx.Pool(1) as pool:
+        child = pool.apply_async(_batch_index, (cfg, W, stale)).get(timeout=60)
+    np.testing.assert_array_equal(child, parent.index)
+
+
+def _batch_index(cfg, W, stale):
+    return GraspPipeline(cfg).update_batch(np.arange(len(W)), W, stale, chunk_size=32).index

@@ -244,6 +244,7 @@ class BatchResult:
 
 
 _POOL: ThreadPoolExecutor | None = None
+_POOL_PID = 0
 _POOL_LOCK = threading.Lock()
 
 
@@ -254,12 +255,14 @@ def _eigen_worker() -> ThreadPoolExecutor | None:
     numpy's ``eigvalsh`` releases the GIL while LAPACK runs, so a block of 4096 matrices
     (a few ms) is decomposed on the second core while this thread assembles the next block.
     """
-    global _POOL
+    global _POOL, _POOL_PID
     if (os.cpu_count() or 1) < 2:
         return None
     with _POOL_LOCK:
-        if _POOL is None:
+        # A forked child inherits the pool but not its thread: it gets its own.
+        if _POOL is None or _POOL_PID != os.getpid():
             _POOL = ThreadPoolExecutor(max_workers=1, thread_name_prefix='grasp_eigvalsh')
+            _POOL_PID = os.getpid()
         return _POOL
 
 
