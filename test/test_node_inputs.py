@@ -414,3 +414,82 @@ def test_undecodable_payloads_are_counted_as_bad_input():
         assert h.node.internal_errors == 0
         msg = fresh_diagnostics(h)
         assert int(diag_values(msg.status[2])['rejected.bad_input']) == 2
+
+
+@pytest.mark.parametrize('executor', ['events', 'single_threaded'])
+def test_node_process_serves_topics_services_and_parameters(executor):
+    """
+    The node as a process under each executor: it computes from published wrenches, answers
+    ~/tare and the parameter services, and its timers publish /diagnostics.
+    """
+    import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+    from rcl_interfaces.srv import GetParameters, SetParameters
+    from rclpy.executors import SingleThreadedExecutor
+    from std_msgs.msg import Float64
+    from grasp_stiffness_ros.core.config import config_from_parameters
+    from node_support import base_parameters, forward_wrench, reliable_input_overrides
+
+    config_fingers = config_from_parameters(base_parameters()).contacts
+    topics = ['/' + f.wrench_topic.lstrip('/') for f in config_fingers]
+    overrides = reliable_input_overrides(topics)
+    args = ['--params-file', str(CONFIG), '-p', f'executor:={executor}']
+    for name, value in overrides.items():
+        args += ['-p', f'{name}:={value}']
+    proc = start_node(DOMAIN, *args)
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node('process_probe', context=context)
+    executor_ = SingleThreadedExecutor(context=context)
+    executor_.add_node(node)
+    try:
+        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        pubs = [node.create_publisher(WrenchStamped, t, qos) for t in topics]
+        index, diagnostics = [], []
+        node.create_subscription(Float64, '/grasp_monitor/stability_index',
+                                 lambda m: index.append(m.data), 100)
+        node.create_subscription(DiagnosticArray, '/diagnostics',
+                                 lambda m: diagnostics.append(m), 10)
+        tare = node.create_client(Trigger, '/grasp_monitor/tare')
+        set_params = node.create_client(SetParameters, '/grasp_monitor/set_parameters')
+        get_params = node.create_client(GetParameters, '/grasp_monitor/get_parameters')
+
+        def spin_until(predicate, timeout=30.0):
+            end = time.monotonic() + timeout
+            while time.monotonic() < end and not predicate():
+                executor_.spin_once(timeout_sec=0.05)
+            return predicate()
+
+        assert spin_until(lambda: all(p.get_subscription_count() for p in pubs)
+                          and tare.service_is_ready() and set_params.service_is_ready())
+        stamp = 1_700_000_000_000_000_000
+        for k in range(50):
+            for j, (pub, finger) in enumerate(zip(pubs, config_fingers)):
+                msg = WrenchStamped()
+                msg.header.stamp = ns_to_stamp(stamp + k * 1_000_000)
+                msg.header.frame_id = finger.frame_id
+                f, t = msg.wrench.force, msg.wrench.torque
+                f.x, f.y, f.z, t.x, t.y, t.z = forward_wrench(finger, 3.0)
+                pub.publish(msg)
+        assert spin_until(lambda: len(index) >= 49), len(index)
+        assert all(math.isfinite(v) for v in index)
+        assert spin_until(lambda: len(diagnostics) >= 1)  # the diagnostics timer
+        future = tare.call_async(Trigger.Request())
+        assert spin_until(future.done) and future.result().success
+        request = SetParameters.Request(parameters=[Parameter(
+            name='stability_threshold', value=ParameterValue(
+                type=ParameterType.PARAMETER_DOUBLE, double_value=1234.5))])
+        future = set_params.call_async(request)
+        assert spin_until(future.done) and future.result().results[0].successful
+        future = get_params.call_async(GetParameters.Request(names=['stability_threshold',
+                                                                    'executor']))
+        assert spin_until(future.done)
+        values = future.result().values
+        assert values[0].double_value == 1234.5 and values[1].string_value == executor
+    finally:
+        code, out = stop_node(proc)
+        node.destroy_node()
+        executor_.shutdown()
+        rclpy.try_shutdown(context=context)
+    assert code == 0, out
