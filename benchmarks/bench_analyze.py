@@ -13,7 +13,8 @@ Timed, median of ``--runs`` runs each:
 * baseline: a plain rosbags ``AnyReader`` deserialize-and-loop over the same messages (no
   computation at all).
 
-Targets: >= 250 000 messages/s and >= 5x the baseline.
+Targets: >= 250 000 messages/s and >= 5x the baseline, on the median run; every run is printed,
+the first one (fresh process memory: slow to first-touch on some VMs) too.
 
     .venv/bin/python benchmarks/bench_analyze.py [--minutes 10] [--runs 3]
 """
@@ -98,7 +99,11 @@ def main() -> int:
         print(f'bag: {total:,} messages, {size / 1e6:.0f} MB (generated in '
               f'{time.perf_counter() - t0:.0f} s)')
         runs, reads, computes = [], [], []
+        records = result = core = None
         for _ in range(args.runs):
+            # The previous run's arrays are released first: held, they would double the
+            # memory and make every run pay for fresh pages (see the first run's figure).
+            records = result = core = None
             t0 = time.perf_counter()
             records, result, core, t_read = analyse(bag, config)
             t1 = time.perf_counter()
@@ -112,6 +117,9 @@ def main() -> int:
               f'(read {statistics.median(reads):.2f} s, compute '
               f'{statistics.median(computes):.2f} s) -> {rate:,.0f} messages/s, '
               f'{samples:,} samples')
+        print('  runs: ' + ', '.join(f'{t:.2f} s (read {r:.2f})' for t, r in zip(runs, reads))
+              + f'; the first, in a fresh process, first-touches ~0.8 GB of new memory: '
+              f'{total / runs[0]:,.0f} messages/s')
         out = tmp / 'out'
         out.mkdir()
         analysis = an.Analysis(config, result, core, an.alert_events(result, config.fingers),
