@@ -439,7 +439,7 @@ def test_node_process_serves_topics_services_and_parameters(executor):
         args += ['-p', f'{name}:={value}']
     proc = start_node(DOMAIN, *args)
     context = rclpy.Context()
-    rclpy.init(context=context)
+    rclpy.init(context=context, domain_id=DOMAIN)  # the child's domain, whatever the env says
     node = rclpy.create_node('process_probe', context=context)
     executor_ = SingleThreadedExecutor(context=context)
     executor_.add_node(node)
