@@ -2,7 +2,8 @@
 Shared helpers of the node tests (test_node*.py): a forward model and an in-process harness.
 
 Import it only after setting ``ROS_DOMAIN_ID`` and ``ROS_AUTOMATIC_DISCOVERY_RANGE`` (each test
-module picks its own domain so that modules never see each other's traffic).
+module takes its own domain from :func:`domains.module_domain`, the run's domain plus an offset,
+so that modules, and runs, never see each other's traffic).
 """
 from __future__ import annotations
 

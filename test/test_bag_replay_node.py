@@ -7,8 +7,9 @@ ground-truth times.
 import json
 import os
 
-os.environ['ROS_DOMAIN_ID'] = '66'
-os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+from domains import module_domain  # noqa: E402
+
+DOMAIN = module_domain(6)  # this run's domain + 6, localhost discovery
 
 from pathlib import Path  # noqa: E402
 import subprocess  # noqa: E402

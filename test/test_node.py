@@ -12,8 +12,9 @@ import math
 import os
 import sys
 
-os.environ['ROS_DOMAIN_ID'] = '61'
-os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+from domains import module_domain  # noqa: E402
+
+DOMAIN = module_domain(1)  # this run's domain + 1, localhost discovery
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from grasp_stiffness_ros.core.spatial import quaternion_from_rotation  # noqa: E402

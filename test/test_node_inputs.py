@@ -16,8 +16,9 @@ import signal
 import sys
 import time
 
-os.environ['ROS_DOMAIN_ID'] = '63'
-os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+from domains import module_domain  # noqa: E402
+
+DOMAIN = module_domain(3)  # this run's domain + 3, localhost discovery
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from geometry_msgs.msg import WrenchStamped  # noqa: E402
@@ -32,7 +33,6 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
-DOMAIN = 63
 NAN = float('nan')
 INF = float('inf')
 F1_FRAME = 'f1_ft_link'

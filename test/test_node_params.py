@@ -10,8 +10,9 @@ import os
 import sys
 import time
 
-os.environ['ROS_DOMAIN_ID'] = '62'
-os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+from domains import module_domain  # noqa: E402
+
+DOMAIN = module_domain(2)  # this run's domain + 2, localhost discovery
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from grasp_stiffness_ros.core.config import FINGER_PARAMETERS, GLOBAL_PARAMETERS  # noqa: E402
@@ -28,7 +29,6 @@ from rclpy.context import Context  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.parameter_client import AsyncParameterClient  # noqa: E402
 
-DOMAIN = 62
 
 INT_LITERALS_YAML = """\
 /**:

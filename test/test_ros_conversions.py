@@ -6,11 +6,11 @@ Conversions, markers, diagnostics builders, parameter plumbing and the launch fi
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 
-os.environ['ROS_DOMAIN_ID'] = '64'
-os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+from domains import module_domain  # noqa: E402
+
+DOMAIN = module_domain(4)  # this run's domain + 4, localhost discovery
 
 from builtin_interfaces.msg import Time  # noqa: E402
 from geometry_msgs.msg import WrenchStamped  # noqa: E402

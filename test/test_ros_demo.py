@@ -12,8 +12,9 @@ import re
 import subprocess
 import sys
 
-os.environ['ROS_DOMAIN_ID'] = '65'
-os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+from domains import module_domain  # noqa: E402
+
+DOMAIN = module_domain(5)  # this run's domain + 5, localhost discovery
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from grasp_stiffness_ros.core.config import load_config  # noqa: E402
@@ -56,7 +57,7 @@ def test_demo_replays_through_the_node_and_summarises(tmp_path):
     write_bag(bag)
     proc = subprocess.run(
         [sys.executable, '-m', 'grasp_stiffness_ros', 'demo', str(bag), '--params',
-         str(CONFIG), '--rate', '1.0'], env=node_env(65), capture_output=True, text=True,
+         str(CONFIG), '--rate', '1.0'], env=node_env(DOMAIN), capture_output=True, text=True,
         timeout=120, cwd=ROOT)
     out = proc.stdout + proc.stderr
     assert proc.returncode == 0, out
@@ -70,6 +71,6 @@ def test_demo_replays_through_the_node_and_summarises(tmp_path):
 def test_demo_bad_arguments_exit_2(tmp_path):
     proc = subprocess.run(
         [sys.executable, '-m', 'grasp_stiffness_ros', 'demo', str(tmp_path / 'missing')],
-        env=node_env(65), capture_output=True, text=True, timeout=60, cwd=ROOT)
+        env=node_env(DOMAIN), capture_output=True, text=True, timeout=60, cwd=ROOT)
     assert proc.returncode == 2
     assert 'not found' in proc.stderr
