@@ -137,24 +137,33 @@ class FingerGate:
         self.accepted += len(rows)
         if len(rows):
             self.last_stamp_ns = int(stamps[rows[-1]])
-        bias = np.tile(np.asarray(self.bias, dtype=float), (len(rows), 1))
+        accepted_w = w if len(rows) == n else w[rows]
+        bias = np.asarray(self.bias, dtype=float)
+        switch = None  # first row that uses a bias completed in this batch
         if self._tare_left and len(rows):
             take = min(self._tare_left, len(rows))
-            raw = w[rows[:take]]
+            raw = accepted_w[:take]
             total = np.asarray(self._tare_sum) + raw.sum(axis=0)
             self._tare_count += take
             self._tare_left -= take
             self._tare_sum = total.tolist()
             if self._tare_left == 0:
                 self.bias = tuple((total / self._tare_count).tolist())  # type: ignore[assignment]
-                bias[take - 1:] = self.bias  # the completing message already uses it
-        corrected = np.full((n, 6), np.nan)
-        out = self.wrench_sign * (w[rows] - bias)
+                switch = take - 1  # the completing message already uses it
+        if switch is None:
+            out = accepted_w - bias
+        else:
+            out = accepted_w - np.asarray(self.bias, dtype=float)
+            out[:switch] = accepted_w[:switch] - bias
+        out = self.wrench_sign * out
         if self.filter_cutoff_hz > 0.0:
             acc_stamps = stamps[rows].tolist()
             out = np.array([self._low_pass(t, list(v)) for t, v in zip(acc_stamps,
                                                                        out.tolist())]
                            ).reshape(-1, 6)
+        if len(rows) == n:
+            return accepted, out
+        corrected = np.full((n, 6), np.nan)
         corrected[rows] = out
         return accepted, corrected
 
