@@ -326,6 +326,20 @@ def start_node(domain: int, *ros_args: str) -> subprocess.Popen:
                             start_new_session=True)
 
 
+def read_until(proc: subprocess.Popen, text: str, timeout: float = 30.0) -> list[str]:
+    """Read the node's output lines until one contains ``text`` (or EOF, or ``timeout`` s)."""
+    lines: list[str] = []
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        line = proc.stdout.readline()
+        if not line:
+            break
+        lines.append(line)
+        if text in line:
+            break
+    return lines
+
+
 def stop_node(proc: subprocess.Popen, sig: int = signal.SIGINT, timeout: float = 15.0
               ) -> tuple[int, str]:
     """Send ``sig`` to the node, wait, return (returncode, output); kill on timeout."""

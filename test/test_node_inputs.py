@@ -25,8 +25,8 @@ from geometry_msgs.msg import WrenchStamped  # noqa: E402
 from grasp_stiffness_ros.core.conventions import Level  # noqa: E402
 from grasp_stiffness_ros.ros.conversions import ns_to_stamp  # noqa: E402
 from node_support import (  # noqa: E402
-    base_parameters, CONFIG, diag_values, DT_NS, forward_wrench, Harness, level_of,
-    reference_states, start_node, stop_node, T0_NS)
+    base_parameters, CONFIG, diag_values, DT_NS, forward_wrench, Harness, level_of, read_until,
+    reference_states, reliable_input_overrides, start_node, stop_node, T0_NS)
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
@@ -350,15 +350,7 @@ def test_reliable_and_best_effort_publishers_reach_the_default_subscription():
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_signal_stops_the_process_cleanly(sig, executor):
     proc = start_node(DOMAIN, '--params-file', str(CONFIG), '-p', f'executor:={executor}')
-    lines = []
-    end = time.monotonic() + 30
-    while time.monotonic() < end:
-        line = proc.stdout.readline()
-        if not line:
-            break
-        lines.append(line)
-        if 'monitoring 3 fingers' in line:
-            break
+    lines = read_until(proc, 'monitoring 3 fingers')
     time.sleep(0.3)  # spinning
     code, out = stop_node(proc, sig)
     text = ''.join(lines) + out
@@ -429,7 +421,6 @@ def test_node_process_serves_topics_services_and_parameters(executor):
     from rclpy.executors import SingleThreadedExecutor
     from std_msgs.msg import Float64
     from grasp_stiffness_ros.core.config import config_from_parameters
-    from node_support import base_parameters, forward_wrench, reliable_input_overrides
 
     config_fingers = config_from_parameters(base_parameters()).contacts
     topics = ['/' + f.wrench_topic.lstrip('/') for f in config_fingers]

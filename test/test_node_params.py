@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import os
 import sys
-import time
 
 from domains import module_domain  # noqa: E402
 
@@ -20,8 +19,8 @@ from grasp_stiffness_ros.core.errors import GraspConfigError  # noqa: E402
 from grasp_stiffness_ros.ros.node import GraspMonitorNode  # noqa: E402
 from grasp_stiffness_ros.ros.params import prepare_ros_args  # noqa: E402
 from node_support import (  # noqa: E402
-    base_parameters, CONFIG, DT_NS, forward_wrench, Harness, reference_states, start_node,
-    stop_node, T0_NS)
+    base_parameters, CONFIG, DT_NS, forward_wrench, Harness, read_until, reference_states,
+    start_node, stop_node, T0_NS)
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 import rclpy  # noqa: E402
@@ -128,15 +127,7 @@ def test_integer_literals_params_file_subprocess(tmp_path):
     path.write_text(INT_LITERALS_YAML)
     proc = start_node(DOMAIN, '--params-file', str(path), '-p', 'alert_hysteresis:=0',
                       '-p', 'contacts.f2.fingertip_center:=[0, 0, 0.0]')
-    lines = []
-    end = time.monotonic() + 30
-    while time.monotonic() < end:
-        line = proc.stdout.readline()
-        if not line:
-            break
-        lines.append(line)
-        if 'monitoring 2 fingers' in line:
-            break
+    lines = read_until(proc, 'monitoring 2 fingers')
     code, out = stop_node(proc)
     text = ''.join(lines) + out
     assert 'monitoring 2 fingers' in text, text

@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""
+Where ``analyze``'s time goes: its phases on the bench_analyze bag (not a benchmark verdict).
+
+Runs read + :func:`bag.analyze.run_pipeline` ``--runs`` times in one process (each run's arrays
+released before the next) and prints, per run, the wall time of: reading and decoding,
+:meth:`MonitorCore.ingest_recording` (gate + grouping), :meth:`GraspPipeline.update_batch` and,
+inside it, the main thread's blocks (``_batch_block``) and the alerts (``_batch_alerts``).
+The first run also pays for first-touching fresh memory.
+
+    .venv/bin/python benchmarks/profile_analyze.py [--minutes 10] [--runs 3]
+"""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+import shutil
+import sys
+import tempfile
+import time
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / 'benchmarks'))
+
+import bench_analyze  # noqa: E402
+from grasp_stiffness_ros.bag import analyze as an  # noqa: E402
+from grasp_stiffness_ros.bag.reader import read_wrenches  # noqa: E402
+from grasp_stiffness_ros.core import monitor, pipeline  # noqa: E402
+from grasp_stiffness_ros.core.config import load_config  # noqa: E402
+
+PHASES = ((monitor.MonitorCore, 'ingest_recording'), (pipeline.GraspPipeline, 'update_batch'),
+          (pipeline.GraspPipeline, '_batch_block'), (pipeline.GraspPipeline, '_batch_alerts'))
+
+
+def timed(totals: dict[str, float], cls, name: str) -> None:
+    """Wrap ``cls.name`` so that its wall time adds up in ``totals[name]``."""
+    original = getattr(cls, name)
+
+    def wrapper(*args, **kwargs):
+        t0 = time.perf_counter()
+        try:
+            return original(*args, **kwargs)
+        finally:
+            totals[name] = totals.get(name, 0.0) + time.perf_counter() - t0
+    setattr(cls, name, wrapper)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
+    parser.add_argument('--minutes', type=float, default=10.0)
+    parser.add_argument('--runs', type=int, default=3)
+    args = parser.parse_args()
+    config = load_config(bench_analyze.SOURCE / 'grasp_monitor.yaml')
+    totals: dict[str, float] = {}
+    for cls, name in PHASES:
+        timed(totals, cls, name)
+    tmp = Path(tempfile.mkdtemp(prefix='profile_analyze_'))
+    try:
+        bag = tmp / 'bag'
+        total = bench_analyze.generate(bag, args.minutes)
+        print(f'bag: {total:,} messages')
+        for k in range(args.runs):
+            totals.clear()
+            t0 = time.perf_counter()
+            records = read_wrenches(bag, list(bench_analyze.TOPICS))
+            t1 = time.perf_counter()
+            result, core = an.run_pipeline(config, records, bench_analyze.TOPICS)
+            t2 = time.perf_counter()
+            print(f'run {k + 1}: read {t1 - t0:.2f} s, run_pipeline {t2 - t1:.2f} s ('
+                  + ', '.join(f'{name} {totals.get(name, 0.0):.2f} s' for _, name in PHASES)
+                  + f') -> {total / (t2 - t0):,.0f} messages/s')
+            del records, result, core
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
