@@ -356,3 +356,45 @@ def test_batch_in_a_forked_child_after_the_parent_used_it():
 
 def _batch_index(cfg, W, stale):
     return GraspPipeline(cfg).update_batch(np.arange(len(W)), W, stale, chunk_size=32).index
+
+
+def test_finish_runs_the_jobs_the_worker_has_not_started_on_the_caller_thread():
+    """Jobs still queued behind a busy worker are taken back (last first); none runs twice."""
+    from concurrent.futures import ThreadPoolExecutor
+    from functools import partial
+    import threading
+
+    from grasp_stiffness_ros.core.pipeline import _finish
+    started, release = threading.Event(), threading.Event()
+    ran: list[tuple[int, str]] = []
+
+    def job(k):
+        if k == 0:
+            started.set()
+            release.wait(10)  # the worker is busy with job 0 until the caller has taken back
+        ran.append((k, threading.current_thread().name))
+
+    def taken_back(k):
+        job(k)
+        if k == 1:  # the last one the caller can take: let the worker finish job 0
+            release.set()
+
+    with ThreadPoolExecutor(1, thread_name_prefix='worker') as pool:
+        jobs = [(pool.submit(job, k), partial(taken_back, k)) for k in range(5)]
+        assert started.wait(10)
+        _finish(jobs)
+    caller = threading.current_thread().name
+    assert sorted(k for k, _ in ran) == [0, 1, 2, 3, 4]
+    assert ran[:4] == [(4, caller), (3, caller), (2, caller), (1, caller)]
+    assert ran[4][0] == 0 and ran[4][1].startswith('worker')
+
+
+def test_put_writes_columns_in_row_major_order_and_refuses_a_copy():
+    from grasp_stiffness_ros.core.pipeline import _put
+    out = np.zeros((4, 2, 3, 3))
+    columns = [np.arange(4) * 10 + k for k in range(9)]
+    _put(out[:, 1], columns)        # a strided view, as r.frame_grasp[rows, j]
+    np.testing.assert_array_equal(out[:, 1], np.stack(columns, axis=-1).reshape(4, 3, 3))
+    assert not out[:, 0].any()
+    with pytest.raises(ValueError):
+        _put(out[:, 1].transpose(0, 2, 1), columns)  # would flatten to a copy

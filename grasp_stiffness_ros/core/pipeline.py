@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, partial
 import math
 from operator import add
 import os
@@ -280,6 +280,19 @@ def _in_blocks(n: int, job: Callable[[slice], None], size: int = BATCH_CHUNK) ->
         future.result()
 
 
+def _put(dest: NDArray[np.float64], columns: Sequence) -> None:
+    """
+    Write the (n,) ``columns`` into the trailing axes of ``dest`` (n, ...), row-major order.
+
+    Column by column: stacking them and writing the transpose into place is ~4x slower.
+    """
+    flat = dest.reshape(dest.shape[0], -1)
+    if not np.may_share_memory(flat, dest):  # a copy: the writes would be lost
+        raise ValueError('_put needs trailing axes that flatten without a copy')
+    for k, column in enumerate(columns):
+        flat[:, k] = column
+
+
 STATUS_STALE = 5
 STATUS_MISSING = 6
 FINGER_STATUS_NAMES = STATUS_NAMES + (STALE, MISSING)
@@ -310,16 +323,29 @@ def _canonical_sign(v: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def _decompose(r: BatchResult, rows: slice, M: NDArray[np.float64]) -> None:
-    """
-    Eigenvalues (ascending) of the (n, 6, 6) ``M`` into ``r[rows]``: index and PD flag (and
-    lambda_min(K) when ``r.raw_min`` is there to take it).
-    """
+    """Eigenvalues (ascending) of the (n, 6, 6) ``M`` into ``r[rows]``: index and PD flag."""
     eig = np.linalg.eigvalsh(M)
     r.eigenvalues[rows] = eig
     r.index[rows] = eig[:, 0]
     r.positive_definite[rows] = positive_definite(eig)
-    if r.raw_min is not None:
-        r.raw_min[rows] = np.linalg.eigvalsh(r.stiffness[rows])[:, 0]
+
+
+def _decompose_raw(r: BatchResult, rows: slice) -> None:
+    """lambda_min(K) of the stored ``r.stiffness[rows]`` into ``r.raw_min[rows]``."""
+    r.raw_min[rows] = np.linalg.eigvalsh(r.stiffness[rows])[:, 0]
+
+
+def _finish(jobs: list[tuple[Future, Callable[[], None]]]) -> None:
+    """
+    Wait for the worker's jobs, running those it has not started yet on this thread, last
+    first: the worker takes them from the front, so both cores finish at about the same time.
+    """
+    for future, job in reversed(jobs):
+        if future.cancel():
+            job()
+    for future, _ in jobs:
+        if not future.cancelled():
+            future.result()
 
 
 class GatheredWrenches:
@@ -639,15 +665,18 @@ class GraspPipeline:
         step = max(1, int(chunk_size))
         blocks = [slice(start, min(N, start + step)) for start in range(0, N, step)]
         pool = _eigen_worker() if N > step else None
-        futures: list[Future] = []
+        jobs: list[tuple[Future, Callable[[], None]]] = []
         for rows in blocks:
             M = self._batch_block(r, rows, wrenches[rows], carry)
-            if pool is None:
-                _decompose(r, rows, M)
-            else:
-                futures.append(pool.submit(_decompose, r, rows, M))
-        for future in futures:
-            future.result()
+            block_jobs = [partial(_decompose, r, rows, M)]
+            if r.raw_min is not None:
+                block_jobs.append(partial(_decompose_raw, r, rows))
+            for job in block_jobs:
+                if pool is None:
+                    job()
+                else:
+                    jobs.append((pool.submit(job), job))
+        _finish(jobs)
         # The alerts need the index: block after block, carrying their state.
         for rows in blocks:
             self._batch_alerts(r, rows, None if rejected is None else rejected[rows])
@@ -716,8 +745,9 @@ class GraspPipeline:
             r.friction_use[rows, j] = np.where(ok, use, np.nan)
             r.point[rows, j] = point
             r.normal[rows, j] = normal
-            r.point_grasp[rows, j] = np.array(pg).T
-            r.frame_grasp[rows, j] = np.array((xg, yg, zg)).T  # [sample, component, column]
+            _put(r.point_grasp[rows, j], pg)
+            # [sample, component, column]
+            _put(r.frame_grasp[rows, j], [v[i] for i in range(3) for v in (xg, yg, zg)])
             # Fingers out of contact add exact zeros (the per-sample path skips them).
             kn, kt, ktau = (np.where(ok, v, 0.0) for v in (kn, kt, ktau))
             p = tuple(np.where(ok, v, 0.0) for v in pg)
@@ -742,7 +772,7 @@ class GraspPipeline:
             outer = _scaling(L)
         r.characteristic_length[rows] = L
         K = r.stiffness[rows]
-        K.reshape(n, 36)[:] = np.array(full_entries(terms)).T
+        _put(K, full_entries(terms))
         if geometric is not None:
             K += geometric
         return K if cfg.index == 'raw' else K * outer
