@@ -7,6 +7,7 @@ array for array with the rosbags path.
 from __future__ import annotations
 
 import struct
+import threading
 
 from grasp_stiffness_ros.bag import reader as reader_module
 from grasp_stiffness_ros.bag.errors import BagError, BagTopicError, BagTruncatedError
@@ -372,6 +373,8 @@ def test_corrupt_chunk_with_crc_is_located(tmp_path):
     assert offset < mid and data[offset] == 0x06          # it names the chunk record
     assert 'CRC' in str(err) or 'decompression' in str(err)
     _check_partial(err, full)
+    # Later chunks were being decompressed ahead: that thread is gone before the file closes.
+    assert not [t for t in threading.enumerate() if t.name.startswith('mcap_decompress')]
 
 
 def test_corrupt_zstd_chunk_from_rosbags(tmp_path):

@@ -325,7 +325,29 @@ class McapFile:
         ChunkError
             If the chunk cannot be decompressed, fails its CRC, or its records are malformed.
         """
-        raw = _decompress(chunk, self._mm[chunk.data_start:chunk.data_start + chunk.data_length])
+        return self.locate(chunk, self.decompress(chunk))
+
+    def decompress(self, chunk: McapChunk) -> bytes:
+        """
+        One chunk's records, decompressed, size and CRC checked (safe on another thread: zstd
+        and crc32 release the GIL, so :func:`reader.read_wrenches` decompresses ahead).
+
+        Raises
+        ------
+        ChunkError
+            If the chunk cannot be decompressed or fails its size or CRC check.
+        """
+        return _decompress(chunk, self._mm[chunk.data_start:chunk.data_start + chunk.data_length])
+
+    def locate(self, chunk: McapChunk, raw: bytes) -> ChunkMessages:
+        """
+        The messages of a chunk decompressed by :meth:`decompress`.
+
+        Raises
+        ------
+        ChunkError
+            If its records are malformed.
+        """
         located = self._from_index(chunk, raw) if chunk.indexes else None
         if located is None:
             located = self._walk(chunk.offset, raw)

@@ -14,8 +14,12 @@ Examples
 """
 from __future__ import annotations
 
-from contextlib import suppress
+from collections import deque
+from concurrent.futures import ThreadPoolExecutor
+from contextlib import closing, suppress
+from functools import partial
 import heapq
+import os
 from pathlib import Path, PurePath
 from typing import Any, Callable, Iterable, Iterator, Sequence
 
@@ -508,8 +512,12 @@ def _read_fast(bag: BagSource, out: WrenchCollector, lo: int, hi: int,
     mcaps = bag.mcap_files()
     jobs = []
     for mcap in mcaps:
+        wanted = {cid for cid, ch in mcap.channels.items() if ch.topic in out.topic_index}
         for chunk in mcap.chunks:
             if chunk.end_time < lo or chunk.start_time > hi:
+                continue
+            held = mcap.chunk_channels(chunk)
+            if held is not None and wanted and not (held & wanted):
                 continue
             jobs.append((mcap, chunk))
     total = sum(chunk.data_length for _, chunk in jobs)
@@ -521,43 +529,75 @@ def _read_fast(bag: BagSource, out: WrenchCollector, lo: int, hi: int,
             raise BagTruncatedError(mcap.path, f'cannot decode ({err})', topic=topic,
                                     where=f'message {index} of {topic} (outside chunks)',
                                     partial=out.finish()) from err
-    for mcap, chunk in jobs:
-        wanted = {cid for cid, ch in mcap.channels.items() if ch.topic in out.topic_index}
-        held = mcap.chunk_channels(chunk)
-        if held is not None and wanted and not (held & wanted):
-            continue
-        mark = out.mark()
-        verified = chunk.crc != 0
-        try:
-            part = mcap.read_chunk(chunk)
-        except ChunkError as err:
-            problem = err.problem
-            if err.partial is not None and verified:
-                if _decode_part(bag, out, mcap, err.partial, lo, hi) is not None:
-                    out.rollback(mark)
-            elif err.partial is not None:
-                problem += '; the chunk has no CRC, so none of its messages are kept'
-            raise BagTruncatedError(mcap.path, problem, partial=out.finish(),
-                                    where=f'chunk at byte offset {err.offset}') from err
-        failure = _decode_part(bag, out, mcap, part, lo, hi)
-        if failure is not None:
-            topic, index, err = failure
-            problem = f'cannot decode ({err})'
-            if not verified:
-                out.rollback(mark)
-                problem += '; the chunk has no CRC, so none of its messages are kept'
-            raise BagTruncatedError(
-                mcap.path, problem, topic=topic, partial=out.finish(),
-                where=f'message {index} of {topic} (chunk at byte offset {chunk.offset})'
-            ) from err
-        done += chunk.data_length
-        if progress is not None:
-            progress(done, total)
+    with closing(_decompressed(jobs)) as chunks:
+        for mcap, chunk, raw in chunks:
+            _read_chunk(bag, out, mcap, chunk, raw, lo, hi)
+            done += chunk.data_length
+            if progress is not None:
+                progress(done, total)
     for mcap in mcaps:
         if mcap.broken is not None:
             pos, problem = mcap.broken
             raise BagTruncatedError(mcap.path, problem, partial=out.finish(),
                                     where=f'record at byte offset {pos}')
+
+
+def _decompressed(jobs: Sequence[tuple[McapFile, Any]], ahead: int = 2
+                  ) -> Iterator[tuple[McapFile, Any, Callable[[], bytes]]]:
+    """
+    Yield ``(mcap, chunk, raw)`` for each job in order; ``raw()`` returns the chunk's records
+    or raises its :class:`ChunkError`.
+
+    Up to ``ahead`` chunks are decompressed on a second thread while this one decodes (zstd
+    and crc32 release the GIL); on a single core, each when asked for.
+    """
+    if (os.cpu_count() or 1) < 2:
+        for mcap, chunk in jobs:
+            yield mcap, chunk, partial(mcap.decompress, chunk)
+        return
+    pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix='mcap_decompress')
+    try:
+        pending: deque = deque()
+        for k, (mcap, chunk) in enumerate(jobs):
+            pending.append((mcap, chunk, pool.submit(mcap.decompress, chunk)))
+            if k >= ahead:
+                first, its_chunk, future = pending.popleft()
+                yield first, its_chunk, future.result
+        while pending:
+            first, its_chunk, future = pending.popleft()
+            yield first, its_chunk, future.result
+    finally:
+        # Nothing may still read the file when the caller closes it.
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _read_chunk(bag: BagSource, out: WrenchCollector, mcap: McapFile, chunk: Any,
+                raw: Callable[[], bytes], lo: int, hi: int) -> None:
+    """Decode one chunk into ``out``; on a break, raise BagTruncatedError (what is kept: above)."""
+    mark = out.mark()
+    verified = chunk.crc != 0
+    try:
+        part = mcap.locate(chunk, raw())
+    except ChunkError as err:
+        problem = err.problem
+        if err.partial is not None and verified:
+            if _decode_part(bag, out, mcap, err.partial, lo, hi) is not None:
+                out.rollback(mark)
+        elif err.partial is not None:
+            problem += '; the chunk has no CRC, so none of its messages are kept'
+        raise BagTruncatedError(mcap.path, problem, partial=out.finish(),
+                                where=f'chunk at byte offset {err.offset}') from err
+    failure = _decode_part(bag, out, mcap, part, lo, hi)
+    if failure is not None:
+        topic, index, err = failure
+        problem = f'cannot decode ({err})'
+        if not verified:
+            out.rollback(mark)
+            problem += '; the chunk has no CRC, so none of its messages are kept'
+        raise BagTruncatedError(
+            mcap.path, problem, topic=topic, partial=out.finish(),
+            where=f'message {index} of {topic} (chunk at byte offset {chunk.offset})'
+        ) from err
 
 
 def _decode_part(bag: BagSource, out: WrenchCollector, mcap: McapFile, part: ChunkMessages,
