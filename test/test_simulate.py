@@ -76,6 +76,19 @@ def _same_values(a: tuple, b: tuple) -> bool:
     return True
 
 
+def _leaves(doc) -> tuple:
+    """A YAML document's keys and scalar values, depth first in file order."""
+    if isinstance(doc, dict):
+        return sum(((k,) + _leaves(v) for k, v in doc.items()), ())
+    if isinstance(doc, list):
+        return (len(doc),) + sum((_leaves(v) for v in doc), ())
+    return (doc,)
+
+
+def _comments(text: str) -> list[str]:
+    return [line for line in text.splitlines() if line.lstrip().startswith('#')]
+
+
 def _wrench_key(rec: sim.Recording) -> list[tuple]:
     return [(w.finger, w.tick, w.stamp_ns, w.log_ns, w.frame_id, repr(w.wrench), w.regular)
             for w in rec.wrenches]
@@ -136,7 +149,9 @@ def test_bundled_bag_is_up_to_date(name, tmp_path):
             a = _flatten(ts.deserialize_cdr(raw_old, m_old))
             b = _flatten(ts.deserialize_cdr(raw_new, m_new))
             assert _same_values(a, b), f'{name} {t_old} @ {log_old}: {a} != {b}'
-    assert (bundled / sim.PARAMS_FILE).read_text() == (fresh / sim.PARAMS_FILE).read_text()
+    old_params, new_params = ((d / sim.PARAMS_FILE).read_text() for d in (bundled, fresh))
+    assert _comments(old_params) == _comments(new_params)
+    assert _same_values(_leaves(yaml.safe_load(old_params)), _leaves(yaml.safe_load(new_params)))
 
 
 @pytest.mark.parametrize('name', NAMES)
@@ -210,8 +225,9 @@ def test_params_file(name):
         block = params['contacts'][f.name]
         assert set(block) == fields
         assert block['wrench_topic'] == sim.wrench_topic(f.name)
-        assert tuple(block['sensor_position']) == f.sensor_position
-        assert tuple(block['sensor_orientation']) == f.sensor_orientation
+        # The poses come from trigonometry: equal up to the last bits a CPU may change.
+        assert _same_values(tuple(block['sensor_position']), f.sensor_position)
+        assert _same_values(tuple(block['sensor_orientation']), f.sensor_orientation)
         assert math.isclose(np.linalg.norm(block['sensor_orientation']), 1.0, rel_tol=1e-12)
         assert block['wrench_sign'] == f.wrench_sign
 
