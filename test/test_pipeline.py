@@ -398,3 +398,13 @@ def test_put_writes_columns_in_row_major_order_and_refuses_a_copy():
     assert not out[:, 0].any()
     with pytest.raises(ValueError):
         _put(out[:, 1].transpose(0, 2, 1), columns)  # would flatten to a copy
+
+
+def test_in_blocks_covers_every_row_once():
+    from grasp_stiffness_ros.core.pipeline import _in_blocks
+    hits = np.zeros(10, int)
+
+    def job(rows):
+        hits[rows] += 1
+    _in_blocks(10, job, size=3)
+    np.testing.assert_array_equal(hits, 1)

@@ -558,14 +558,12 @@ def _decompressed(jobs: Sequence[tuple[McapFile, Any]], ahead: int = 2
     pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix='mcap_decompress')
     try:
         pending: deque = deque()
-        for k, (mcap, chunk) in enumerate(jobs):
-            pending.append((mcap, chunk, pool.submit(mcap.decompress, chunk)))
-            if k >= ahead:
-                first, its_chunk, future = pending.popleft()
-                yield first, its_chunk, future.result
+        for mcap, chunk in jobs:
+            pending.append((mcap, chunk, pool.submit(mcap.decompress, chunk).result))
+            if len(pending) > ahead:
+                yield pending.popleft()
         while pending:
-            first, its_chunk, future = pending.popleft()
-            yield first, its_chunk, future.result
+            yield pending.popleft()
     finally:
         # Nothing may still read the file when the caller closes it.
         pool.shutdown(wait=True, cancel_futures=True)

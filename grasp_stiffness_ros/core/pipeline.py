@@ -217,7 +217,8 @@ class BatchResult:
     alerts: list[tuple[AlertKey, ...]]
     alerts_changed: NDArray[np.bool_]
     raw_is_index: bool = False
-    #: lambda_min(K) when computed with the batch (``update_batch(raw_min_eigenvalue=True)``)
+    #: lambda_min(K), filled with the batch (``update_batch(raw_min_eigenvalue=True)``) or
+    #: on the first read of :attr:`raw_min_eigenvalue`
     raw_min: NDArray[np.float64] | None = None
 
     @cached_property
@@ -225,14 +226,10 @@ class BatchResult:
         """(N,) lambda_min(K) in SI (on demand, as :attr:`GraspState.raw_min_eigenvalue`)."""
         if self.raw_is_index:
             return self.index
-        if self.raw_min is not None:
-            return self.raw_min
-        out = np.empty(len(self.index))
-
-        def job(rows: slice) -> None:
-            out[rows] = np.linalg.eigvalsh(self.stiffness[rows])[:, 0]
-        _in_blocks(len(out), job)
-        return out
+        if self.raw_min is None:
+            self.raw_min = np.empty(len(self.index))
+            _in_blocks(len(self.index), partial(_decompose_raw, self))
+        return self.raw_min
 
     @cached_property
     def weakest(self) -> NDArray[np.float64]:
@@ -267,24 +264,23 @@ def _eigen_worker() -> ThreadPoolExecutor | None:
 
 
 def _in_blocks(n: int, job: Callable[[slice], None], size: int = BATCH_CHUNK) -> None:
-    """Run ``job(rows)`` over blocks of ``range(n)``, every other block on the eigen worker."""
-    pool = _eigen_worker()
-    futures: list[Future] = []
-    for k, start in enumerate(range(0, n, size)):
-        rows = slice(start, min(n, start + size))
-        if pool is not None and k % 2 == 0:
-            futures.append(pool.submit(job, rows))
-        else:
+    """Run ``job(rows)`` over blocks of ``range(n)``: the eigen worker from the first block,
+    this thread from the last (:func:`_finish`)."""
+    blocks = [slice(start, min(n, start + size)) for start in range(0, n, size)]
+    pool = _eigen_worker() if len(blocks) > 1 else None
+    if pool is None:
+        for rows in blocks:
             job(rows)
-    for future in futures:
-        future.result()
+        return
+    _finish([(pool.submit(job, rows), partial(job, rows)) for rows in blocks])
 
 
 def _put(dest: NDArray[np.float64], columns: Sequence) -> None:
     """
     Write the (n,) ``columns`` into the trailing axes of ``dest`` (n, ...), row-major order.
 
-    Column by column: stacking them and writing the transpose into place is ~4x slower.
+    Column by column: stacking them and writing the transpose into place was ~4x slower
+    (ad-hoc micro-benchmark, 4096 samples).
     """
     flat = dest.reshape(dest.shape[0], -1)
     if not np.may_share_memory(flat, dest):  # a copy: the writes would be lost
