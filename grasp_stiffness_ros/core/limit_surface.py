@@ -41,8 +41,9 @@ placed on the curve by secant iterations on the COR parameter; between nodes ``r
 nodes, and against a 2-D quadrature of the traction in ``test/test_limit_surface.py``) is below
 :data:`INTERPOLATION_ERROR` = 2e-7 relative (measured maximum 5.4e-8 over 2e5 points).
 
-Cost (ad-hoc timeit, this machine): :func:`friction_use` ~0.4 us per call (pure Python floats);
-:func:`friction_use_many` ~0.03 us per element for 10^5 elements.
+Cost (ad-hoc timeit, on a heavily loaded shared 2-core machine where a bare ``math.hypot`` call
+took 0.75 us): :func:`friction_use` 4 us per call (pure Python floats, about 5 ``math.hypot``
+calls); :func:`friction_use_many` 0.3 us per element for 10^5 elements.
 """
 from __future__ import annotations
 
@@ -205,7 +206,7 @@ def friction_use(u_f: float, u_m: float) -> float:
     The radial measure on the Hertzian limit surface (module docstring; Goyal, Ruina &
     Papadopoulos 1991 for the limit-surface construction, Johnson 1985 eq. 4.22 for the
     pressure): ``s`` such that ``(u_f/s, u_m/s)`` lies on the surface. Pure-Python float path
-    (~0.4 us), the per-finger 1 kHz form. Signs are ignored; ``(0, 0)`` gives 0; NaN gives NaN;
+    (a few us), the per-finger 1 kHz form. Signs are ignored; ``(0, 0)`` gives 0; NaN gives NaN;
     an infinite load gives ``inf``.
 
     Parameters
