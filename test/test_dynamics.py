@@ -48,10 +48,10 @@ def test_symmetric_three_finger_grasp_solid_sphere():
     K, kn, kt, ktau = _paper_grasp(d=d)
     r = 0.04
     m = 2700.0 * 4.0 / 3.0 * math.pi * r ** 3  # aluminium sphere, kg
-    I = 0.4 * m * r * r
-    M = dy.spatial_inertia(m, [I, I, I, 0.0, 0.0, 0.0])
-    expected = sorted([1.5 * (kn + kt) / m] * 2 + [3.0 * kt / m, 3.0 * kt * d * d / I]
-                      + [1.5 * (kt * d * d + ktau) / I] * 2)
+    Isph = 0.4 * m * r * r
+    M = dy.spatial_inertia(m, [Isph, Isph, Isph, 0.0, 0.0, 0.0])
+    expected = sorted([1.5 * (kn + kt) / m] * 2 + [3.0 * kt / m, 3.0 * kt * d * d / Isph]
+                      + [1.5 * (kt * d * d + ktau) / Isph] * 2)
     modes = dy.natural_frequencies(K, M)
     np.testing.assert_allclose(modes.omega_squared, expected, rtol=1e-10)
     f, mode = dy.lowest_natural_frequency(K, M)
