@@ -204,3 +204,67 @@ def test_float_and_array_paths_and_edge_values():
     edge = eh.elliptic_contact(np.array([0.0, 1.0, math.nan]), np.array([10.0, -1.0, 10.0]),
                                20.0, ESTAR)
     assert edge.kn[0] == 0.0 and math.isnan(edge.kn[1]) and math.isnan(edge.kn[2])
+
+
+def _cerruti_linear_coefficients(x0, y0, a, b, nu):
+    """
+    At (x0, y0): u_x / y0 and u_y / x0 per unit traction constant (G = 1), by nested quad.
+
+    Traction constants: q_x = -A' y / w and q_y = B' x / w, w = sqrt(1 - x^2/a^2 - y^2/b^2).
+    Cerruti (Johnson 1985 eq. 3.86a/b on the surface), with rho the distance and phi the angle
+    of the source seen from the field point: u_x = [q_x (1 - nu + nu cos^2) + q_y nu cos sin]
+    / (2 pi rho), u_y = [q_y (1 - nu + nu sin^2) + q_x nu cos sin] / (2 pi rho). The radial
+    integrals carry the (r1 - r)^(-1/2) end singularity as quad's algebraic weight.
+    """
+    def radial(phi, density):
+        c, s = math.cos(phi), math.sin(phi)
+        q2 = c * c / a ** 2 + s * s / b ** 2
+        q1 = 2.0 * (x0 * c / a ** 2 + y0 * s / b ** 2)
+        q0 = x0 ** 2 / a ** 2 + y0 ** 2 / b ** 2 - 1.0
+        root = math.sqrt(q1 * q1 - 4.0 * q2 * q0)
+        r1, r2 = (-q1 + root) / (2.0 * q2), (-q1 - root) / (2.0 * q2)
+        # w = sqrt(q2 (r1 - r)(r - r2)); weight (r1 - r)^(-1/2) taken by quad.
+        f = (lambda r: density(x0 + r * c, y0 + r * s) / math.sqrt(q2 * (r - r2)))
+        return quad(f, 0.0, r1, weight='alg', wvar=(0.0, -0.5), epsabs=1e-13,
+                    epsrel=1e-12)[0]
+
+    def ang(fun):
+        return quad(fun, 0.0, 2.0 * math.pi, epsabs=0.0, epsrel=1e-11, limit=400)[0] / (
+            2.0 * math.pi)
+
+    ys = (lambda x, y: y)  # density of q_x per unit -A'
+    xs = (lambda x, y: x)  # density of q_y per unit B'
+    ux_A = -ang(lambda p: (1.0 - nu + nu * math.cos(p) ** 2) * radial(p, ys))
+    ux_B = ang(lambda p: nu * math.cos(p) * math.sin(p) * radial(p, xs))
+    uy_A = -ang(lambda p: nu * math.cos(p) * math.sin(p) * radial(p, ys))
+    uy_B = ang(lambda p: (1.0 - nu + nu * math.sin(p) ** 2) * radial(p, xs))
+    return np.array([[ux_A / y0, ux_B / y0], [uy_A / x0, uy_B / x0]])
+
+
+@pytest.mark.parametrize('ratio, nu', [(0.5, 0.3), (0.25, 0.5), (0.8, 0.0)])
+def test_elliptic_torsion_against_independent_cerruti_solution(ratio, nu):
+    a, b, G = 1.0, ratio, 1.0
+    # Rigid rotation beta = 1: u_x / y = -1 and u_y / x = +1, imposed at a field point other
+    # than the module's; the same constants must hold at a second point (displacements linear).
+    C = _cerruti_linear_coefficients(0.2 * a, 0.3 * b, a, b, nu)
+    A_, B_ = np.linalg.solve(C, [-1.0, 1.0])
+    C2 = _cerruti_linear_coefficients(-0.5 * a, 0.4 * b, a, b, nu)
+    np.testing.assert_allclose(C2 @ [A_, B_], [-1.0, 1.0], rtol=1e-7)
+    # Moment: int (x q_y - y q_x) dA = B' int x^2/w + A' int y^2/w
+    #                                = (2 pi / 3) a b (B' a^2 + A' b^2).
+    moment = 2.0 * math.pi / 3.0 * a * b * (B_ * a * a + A_ * b * b)
+    k = eh.torsional_stiffness_elliptic(a, b, G, nu, math.inf, 0.0)
+    assert k == pytest.approx(moment, rel=1e-7)
+    assert k > eh.torsional_stiffness_equivalent(a, b, G)  # the equal-area circle is softer
+
+
+def test_elliptic_torsion_circle_is_lubkin_for_any_poisson_ratio():
+    a = 1.3e-3
+    for nu1, nu2 in ((0.0, 0.0), (0.5, 0.3), (0.45, 0.0)):
+        G1, G2 = 6e5, 2.6e10
+        k = eh.torsional_stiffness_elliptic(a, a, G1, nu1, G2, nu2)
+        assert k == pytest.approx(16.0 / 3.0 * cs.torsional_modulus(G1, G2) * a ** 3, rel=1e-12)
+    arr = eh.torsional_stiffness_elliptic(np.array([a, a]), np.array([a, 0.5 * a]), 6e5, 0.5,
+                                          math.inf, 0.0)
+    assert arr.shape == (2,) and arr[0] > arr[1] > eh.torsional_stiffness_equivalent(
+        a, 0.5 * a, 6e5)

@@ -41,10 +41,22 @@ constant-direction force the Cattaneo-Mindlin stick zone is a similar ellipse sc
 ``(1 - Q/(mu P))^(1/3)`` (Johnson 1985 §7.2), so the circular reduction factor applies unchanged
 (not applied here: these are no-slip values).
 
-**Torsion.** No exact no-slip solution for an elliptical Hertz contact is implemented: the
-torsional stiffness uses the circle of the same area, radius ``sqrt(a b)``:
-``ktau0 = (16/3) G* (a b)^(3/2)`` (Lubkin 1951). Its error is not known from the literature
-consulted here; it is exact for ``a = b``.
+**Torsion (no slip).** The traction ``(q_x, q_y) = (-A' y, B' x) / w``,
+``w = sqrt(1 - x^2/a^2 - y^2/b^2)``, gives displacements linear in x and y inside the ellipse
+(Galin's theorem for polynomial-over-w densities, Galin 1953; the property behind Mindlin's
+uniform tangential displacement), so two constants ``A'``, ``B'`` make the contact rotate
+rigidly, ``u = beta (-y, x)``. For a circle this is Lubkin's ``q = (4 G* beta / pi) r /
+sqrt(a^2 - r^2)`` and ``ktau0 = (16/3) G* a^3`` (docs/contact_mechanics.md §1.5).
+:func:`torsional_stiffness_elliptic`
+evaluates Cerruti's integrals (Johnson 1985 eq. 3.86) for ``A'``, ``B'`` by one periodic
+quadrature over the ray angle (radial integrals in closed form), to ~1e-12, and
+``ktau = M / beta`` with ``M = (2 pi / 3) a b (B' a^2 + A' b^2)`` (derived here, not
+transcribed; checked against the circle, where the result must not depend on Poisson's ratio,
+and against an independent nested quadrature at other points). It is a slow path (~3 ms on the
+loaded test machine). The circle of the same area, :func:`torsional_stiffness_equivalent`
+(``(16/3) G* (a b)^(3/2)``), underestimates it: by 0.4-0.6 % at ``b/a = 0.9``, 19-29 % at 0.5,
+91-138 % at 0.25 and a factor 4.7-6.8 at 0.1 (range over nu = 0..0.5; one compliant body) --
+roughly the ratio ``(a^2 + b^2) / (2 a b)`` of the polar moments of area.
 
 **Evaluation.** The functions of ``B/A`` are tabulated once at import on
 :data:`TABLE_NODES` equal steps of ``t = ln(B/A)`` in ``[0, ln(MAX_RATIO)]`` (each node solved to
@@ -80,6 +92,7 @@ __all__ = [
     'elliptic_contact_float',
     'mindlin_tangential_stiffness',
     'relative_curvatures',
+    'torsional_stiffness_elliptic',
     'torsional_stiffness_equivalent',
 ]
 
@@ -356,8 +369,8 @@ def torsional_stiffness_equivalent(a, b, Gstar):
     Return the no-slip torsional stiffness of the circle with the ellipse's area.
 
     ``ktau0 = (16/3) G* (a b)^(3/2)`` (Lubkin 1951, paper eq. 59 corrected, with the radius
-    ``sqrt(a b)``). Exact for ``a = b``; for an ellipse an approximation of unknown error (no
-    exact elliptical no-slip torsion solution is implemented).
+    ``sqrt(a b)``). Exact for ``a = b``; for an ellipse it underestimates the exact
+    :func:`torsional_stiffness_elliptic` (by 19-29 % at ``b/a = 0.5``, module docstring).
 
     Parameters
     ----------
@@ -400,3 +413,90 @@ def circular_approximation_ratio(R1_major, R1_minor, R2):
     Rc = 1.0 / (1.0 / math.sqrt(R1_major * R1_minor) + 1.0 / R2)
     Re = 0.5 / math.sqrt(A * B)
     return (Rc / Re) ** (1.0 / 3.0) * _lookup_f(B / A)[2]
+
+
+def _ray_integrals(a: float, b: float, x0: float, y0: float, phi: NDArray[np.float64]):
+    """
+    Return ``cos, sin, int_0^r1 dr / w, int_0^r1 r dr / w`` along rays from (x0, y0) at phi.
+
+    On the ray ``(x0, y0) + r (cos phi, sin phi)``, ``w^2 = q2 (r1 - r)(r - r2)`` with the two
+    boundary crossings ``r2 < 0 < r1``; with ``r = m0 + r0 sin(theta)`` both integrals are
+    elementary.
+    """
+    c, s = np.cos(phi), np.sin(phi)
+    q2 = c * c / a ** 2 + s * s / b ** 2
+    q1 = 2.0 * (x0 * c / a ** 2 + y0 * s / b ** 2)
+    q0 = x0 ** 2 / a ** 2 + y0 ** 2 / b ** 2 - 1.0
+    root = np.sqrt(q1 * q1 - 4.0 * q2 * q0)
+    m0 = -q1 / (2.0 * q2)
+    r0 = root / (2.0 * q2)
+    th0 = np.arcsin(-m0 / r0)
+    span = 0.5 * math.pi - th0
+    sq = np.sqrt(q2)
+    return c, s, span / sq, (m0 * span + r0 * np.cos(th0)) / sq
+
+
+def _torsion_matrices(y: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """
+    Return ``(M0, M1)``: the torsion equations' matrix is ``(M0 + nu M1) / G`` for ``a = 1``.
+
+    Rows: ``u_x / y`` at ``(0, b/2)`` and ``u_y / x`` at ``(a/2, 0)``; columns: the traction
+    constants ``A'`` (``q_x = -A' y / w``) and ``B'`` (``q_y = B' x / w``). Cerruti's kernel
+    (Johnson 1985 eq. 3.86, surface): ``u_x = [q_x ((1 - nu) + nu cos^2) + q_y nu cos sin] /
+    (2 pi G rho)`` with the ray angle measured at the field point. Trapezoidal rule in phi with
+    ``max(64, 52 a/b)`` nodes (converged to ~1e-13 for b/a >= 0.005).
+    """
+    n = max(64, int(math.ceil(52.0 / y)))
+    phi = (np.arange(n) + 0.5) * (2.0 * math.pi / n)
+    k = 1.0 / n  # d phi / (2 pi)
+    y0 = 0.5 * y
+    c, s, i0, i1 = _ray_integrals(1.0, y, 0.0, y0, phi)
+    ry, rx = y0 * i0 + s * i1, c * i1  # int (y / w) dr and int (x / w) dr along each ray
+    xx0, xx1 = k * np.sum(ry) / y0, k * np.sum((c * c - 1.0) * ry) / y0
+    xy1 = k * np.sum(c * s * rx) / y0
+    x0 = 0.5
+    c, s, i0, i1 = _ray_integrals(1.0, y, x0, 0.0, phi)
+    rx, ry = x0 * i0 + c * i1, s * i1
+    yy0, yy1 = k * np.sum(rx) / x0, k * np.sum((s * s - 1.0) * rx) / x0
+    yx1 = k * np.sum(c * s * ry) / x0
+    return (np.array([[-xx0, 0.0], [0.0, yy0]]),
+            np.array([[-xx1, xy1], [-yx1, yy1]]))
+
+
+def torsional_stiffness_elliptic(a, b, G1, nu1, G2, nu2):
+    """
+    Return the exact no-slip torsional stiffness of an elliptical contact (slow path).
+
+    Rigid rotation of the contact under the traction ``(-A' y, B' x) / w`` (module docstring;
+    Cerruti's solution, Johnson 1985 eq. 3.86; reduces to Lubkin 1951 for ``a = b``): the two
+    bodies' displacements add, ``sum_i (M0 + nu_i M1) / G_i`` times ``a``, and
+    ``ktau = (2 pi / 3) a b (B' a^2 + A' b^2)`` per unit twist.
+
+    Parameters
+    ----------
+    a, b : float or array_like, shapes broadcastable
+        Semi-axes, m (either order; > 0).
+    G1, G2 : float or array_like
+        Shear moduli, Pa (``inf`` rigid).
+    nu1, nu2 : float or array_like
+        Poisson's ratios.
+
+    Returns
+    -------
+    float or numpy.ndarray, broadcast shape
+        ``ktau0``, N m/rad.
+    """
+    args = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a, b, G1, nu1, G2, nu2)))
+    out = np.empty(args[0].shape)
+    for idx in np.ndindex(out.shape):
+        aa, bb, g1, n1, g2, n2 = (float(v[idx]) for v in args)
+        aa, bb = max(aa, bb), min(aa, bb)
+        if not (bb > 0.0 and aa < math.inf):
+            out[idx] = 0.0 if bb == 0.0 else math.nan
+            continue
+        y = bb / aa
+        m0, m1 = _torsion_matrices(y)
+        mat = m0 * (1.0 / g1 + 1.0 / g2) + m1 * (n1 / g1 + n2 / g2)
+        A_, B_ = np.linalg.solve(mat, [-1.0, 1.0])  # a = 1, beta = 1
+        out[idx] = (2.0 * math.pi / 3.0) * y * (B_ + A_ * y * y) * aa ** 3
+    return float(out) if out.ndim == 0 else out
