@@ -36,6 +36,11 @@ Validity (when the first-order sigma predicts the spread of the index):
 
 ``test/test_uncertainty.py`` checks the prediction against 10 000-draw Monte Carlo runs on the
 three bundled grasps (within 10 %; measured +1.5 %, -0.03 % and +1.3 %).
+
+Cost (ad-hoc timeit, three fingers, on a heavily loaded shared 2-core machine where a bare
+``math.hypot`` took 0.6 us): 36 ms per sample with the test's numpy chain called once per finger
+(``vectorized=True``), 400 ms with one call per probe; nearly all of it is the chain itself. A
+diagnostic for offline analysis or a low rate, not the 1 kHz path.
 """
 from __future__ import annotations
 
