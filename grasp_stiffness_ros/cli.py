@@ -12,6 +12,9 @@ import importlib
 import sys
 from typing import Sequence
 
+from . import __version__
+from .ros.usage import answer_info_flags
+
 # subcommand -> (module, help). Modules expose add_<name>_arguments(parser), run_<name>(args).
 SUBCOMMANDS = {
     'analyze': ('grasp_stiffness_ros.bag.analyze', 'run the node pipeline on a bag (no DDS)'),
@@ -29,6 +32,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog='grasp-stiffness',
         description='Grasp stability from fingertip F/T sensors: offline tools and the node.')
+    parser.add_argument('--version', action='version', version=f'grasp-stiffness {__version__}')
     sub = parser.add_subparsers(dest='command', metavar='COMMAND')
     for name, (module, help_text) in SUBCOMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
@@ -42,12 +46,29 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def monitor_main(argv: Sequence[str] | None = None) -> int:
+    """
+    Entry point of the ``grasp_monitor`` console script (and ``grasp-stiffness monitor``).
+
+    ``--help`` and ``--version`` are answered here, before rclpy is imported; everything else
+    goes to :func:`grasp_stiffness_ros.ros.node.main`.
+    """
+    argv = list(sys.argv[1:] if argv is None else argv)
+    early = answer_info_flags(argv)
+    if early is not None:
+        return early
+    from .ros.node import main as node_main
+    return node_main(['grasp_monitor'] + argv) or 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``grasp-stiffness`` and ``python -m grasp_stiffness_ros``."""
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] == 'monitor':
-        from .ros.node import main as node_main
-        return node_main(['grasp_monitor'] + argv[1:]) or 0
+        return monitor_main(argv[1:])
+    if argv[:1] == ['--version']:  # before the parser: no subcommand module is imported
+        print(f'grasp-stiffness {__version__}')
+        return 0
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, 'command', None):

@@ -31,12 +31,23 @@ import time
 from ..core.config import load_config
 from ..core.conventions import Level, NS_PER_S
 from ..core.errors import GraspConfigError
+from ..share import bundled_bag
 
 __all__ = ['add_demo_arguments', 'run_demo', 'DEFAULT_BAG', 'NODE_NAME']
 
 NODE_NAME = 'grasp_monitor'
-_ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_BAG = _ROOT / 'bags' / 'three_finger_hold'
+DEFAULT_BAG_NAME = 'three_finger_hold'
+
+
+def _default_bag() -> Path:
+    """Return the bundled bag (source tree, pip or colcon install), whatever the cwd."""
+    try:
+        return bundled_bag(DEFAULT_BAG_NAME)
+    except FileNotFoundError:
+        return Path('bags') / DEFAULT_BAG_NAME  # run_demo then reports it missing
+
+
+DEFAULT_BAG = _default_bag()
 #: Seconds between two live lines.
 LIVE_PERIOD = 0.25
 #: Input queue depth of the node's subscriptions during the demo.
@@ -49,7 +60,8 @@ DRAIN_S = 30.0
 def add_demo_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``grasp-stiffness demo``."""
     parser.add_argument('bag', nargs='?', default=str(DEFAULT_BAG),
-                        help=f'rosbag2 directory (default: {DEFAULT_BAG.relative_to(_ROOT)})')
+                        help=f'rosbag2 directory (default: the bundled {DEFAULT_BAG_NAME}, '
+                             f'{DEFAULT_BAG})')
     parser.add_argument('--params', metavar='FILE',
                         help="node parameters (default: the bag's grasp_monitor.yaml)")
     parser.add_argument('--rate', type=float, default=1.0,

@@ -54,6 +54,7 @@ from .conversions import (
 from .diagnostics import diagnostic_array, merge_alerts, RateMeter
 from .markers import markers_message
 from .params import NodeParameters, prepare_ros_args
+from .usage import answer_info_flags
 from ..core.alerts import alert_level, alert_message, AlertKey
 from ..core.config import GraspConfig
 from ..core.conventions import Level, NS_PER_S
@@ -385,6 +386,9 @@ def main(args: Sequence[str] | None = None) -> int:
     Returns 0 after a clean shutdown (SIGINT or SIGTERM), 2 for invalid parameters or
     arguments (one line on stderr naming the parameter and the problem).
     """
+    early = answer_info_flags((sys.argv if args is None else list(args))[1:])
+    if early is not None:  # --help / --version (console scripts answer them before rclpy)
+        return early
     prepared = prepare_ros_args(args)
     if prepared.errors:
         prepared.cleanup()
