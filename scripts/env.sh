@@ -1,10 +1,12 @@
+# Copyright 2026 grasp_stiffness_ros developers
+# SPDX-License-Identifier: Apache-2.0
 # Sourced by scripts/demo.sh and scripts/test.sh: creates the project-local virtual environment
 # on first use (everything from PyPI, pinned in requirements.txt) and isolates ROS discovery.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 VENV="$ROOT/.venv"
 PY="${PYTHON:-python3}"
-stamp_src="$(cat "$ROOT/requirements.txt" "$ROOT/setup.py" | sha1sum | cut -d' ' -f1)"
+stamp_src="$(cat "$ROOT/requirements.txt" "$ROOT/setup.py" "$ROOT/package.xml" | sha1sum | cut -d' ' -f1)"
 if [ ! -x "$VENV/bin/python" ] || [ "$(cat "$VENV/.setup-stamp" 2>/dev/null)" != "$stamp_src" ]; then
   echo "setting up $VENV (first run or requirements changed)..." >&2
   [ -x "$VENV/bin/python" ] || "$PY" -m venv "$VENV"
