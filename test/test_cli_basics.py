@@ -70,7 +70,7 @@ def test_package_version_is_package_xml_version():
     import grasp_stiffness_ros
     assert grasp_stiffness_ros.__version__ == package_xml_version()
     text = (ROOT / 'setup.py').read_text()
-    assert "version=package_xml_version()" in text  # no second copy of the number
+    assert 'version=package_xml_version()' in text  # no second copy of the number
 
 
 @pytest.mark.parametrize('flag', ['--help', '-h', '--version'])
@@ -148,7 +148,8 @@ def test_lookup_in_a_pip_install_layout(tmp_path):
             'from grasp_stiffness_ros.ros.demo import DEFAULT_BAG;'
             'print(grasp_stiffness_ros.__file__); print(s.source_root());'
             'print(s.share_directory()); print(DEFAULT_BAG);'
-            'print(s.bundled_config("three_finger_paper")); print(grasp_stiffness_ros.__version__)')
+            'print(s.bundled_config("three_finger_paper"));'
+            'print(grasp_stiffness_ros.__version__)')
     proc = run_python(code, cwd=cwd, pythonpath=purelib, importtime=False)
     assert proc.returncode == 0, proc.stderr
     module, root, found, default, config, version = proc.stdout.split()

@@ -147,10 +147,10 @@ def test_installed_package_is_imported_and_versioned(ws, tmp_path):
     module, version = proc.stdout.split()
     assert Path(module).is_relative_to(ws.prefix), module
     assert version == package_xml_version()
-    for script, prog in (('grasp_monitor', 'grasp_monitor'), ('grasp-stiffness', 'grasp-stiffness')):
+    for script in ('grasp_monitor', 'grasp-stiffness'):
         proc = ws.run(f'python -X importtime "{ws.lib / script}" --version', cwd=tmp_path)
         assert proc.returncode == 0, proc.stderr
-        assert proc.stdout.strip() == f'{prog} {package_xml_version()}'
+        assert proc.stdout.strip() == f'{script} {package_xml_version()}'
         assert not re.search(r'\|\s*rclpy\b', proc.stderr), f'{script} --version imported rclpy'
     proc = ws.run(f'"{ws.lib / "grasp_monitor"}" --help', cwd=tmp_path)
     assert proc.returncode == 0 and proc.stdout.startswith('usage: grasp_monitor'), proc.stderr

@@ -1,0 +1,37 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+"""ament_flake8 over the package, as ``ros2 pkg create --build-type ament_python`` generates it."""
+import os
+from pathlib import Path
+
+from ament_flake8.main import main_with_errors
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.mark.flake8
+@pytest.mark.linter
+def test_flake8():
+    # ament_flake8 checks the current directory (ament's default configuration, its ignore list
+    # untouched): run it from the package root whatever directory pytest was started in.
+    cwd = os.getcwd()
+    os.chdir(ROOT)
+    try:
+        rc, errors = main_with_errors(argv=[])
+    finally:
+        os.chdir(cwd)
+    assert rc == 0, \
+        'Found %d code style errors / warnings:\n' % len(errors) + \
+        '\n'.join(errors)
