@@ -15,6 +15,7 @@ from typing import Sequence
 # subcommand -> (module, help). Modules expose add_<name>_arguments(parser), run_<name>(args).
 SUBCOMMANDS = {
     'analyze': ('grasp_stiffness_ros.bag.analyze', 'run the node pipeline on a bag (no DDS)'),
+    'analyze-many': ('grasp_stiffness_ros.bag.fleet', 'analyze a set of bags (local or Dask)'),
     'replay': ('grasp_stiffness_ros.bag.replay', 'publish a bag on its topics with its timing'),
     'simulate': ('grasp_stiffness_ros.bag.simulate', 'write a simulated grasp bag'),
     'reproduce': ('grasp_stiffness_ros.reproduce.cli', "reproduce the paper's experiments"),
@@ -38,7 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
                            help='--ros-args --params-file FILE ...')
             continue
         mod = importlib.import_module(module)
-        getattr(mod, f'add_{name}_arguments')(p)
+        getattr(mod, f"add_{name.replace('-', '_')}_arguments")(p)
     return parser
 
 
@@ -55,7 +56,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     mod = importlib.import_module(args._module)
     try:
-        return int(getattr(mod, f'run_{args._name}')(args) or 0)
+        return int(getattr(mod, f"run_{args._name.replace('-', '_')}")(args) or 0)
     except KeyboardInterrupt:
         return 130
 
