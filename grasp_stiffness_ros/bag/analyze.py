@@ -257,49 +257,16 @@ def write_results_mcap(path: Path, analysis: Analysis) -> None:
 
 
 def write_index_png(path: Path, analysis: Analysis) -> None:
-    """index.png: the index and per-finger normal force over time, alerts marked."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
+    """index.png: the index and per-finger normal force over time, alerts marked (bag/plot.py)."""
+    from .plot import plot_index_samples
 
     r = analysis.result
     cfg = analysis.config
-    n = len(r.stamp_ns)
-    fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(9, 5.5), dpi=90)
-    if n:
-        t = (r.stamp_ns - r.stamp_ns[0]) / NS_PER_S
-        step = max(1, n // 20000)
-        unit = 'N/m' if cfg.index == 'scaled' else 'SI'
-        ax1.plot(t[::step], r.index[::step], lw=1.0, label=f'index ({cfg.index}, {unit})')
-        ax1.axhline(cfg.stability_threshold, color='tab:red', ls='--', lw=0.8,
-                    label='stability_threshold')
-        for j, name in enumerate(cfg.fingers):
-            ax2.plot(t[::step], r.normal_force[::step, j], lw=0.8, label=f'{name} P')
-        ax2.axhline(cfg.min_contact_force, color='grey', ls=':', lw=0.8,
-                    label='min_contact_force')
-        colours = {1: 'gold', 2: 'tab:red', 3: 'tab:purple'}
-        level = r.level
-        edges = np.flatnonzero(np.diff(np.r_[0, level, 0]) != 0)
-        for a, b in zip(edges[:-1], edges[1:]):
-            lv = int(level[a]) if a < n else 0
-            if lv:
-                ax1.axvspan(t[a], t[min(b, n - 1)], color=colours[lv], alpha=0.25, lw=0)
-        for ev in analysis.events:
-            if ev['event'] == 'raised':
-                x = (ev['stamp_ns'] - r.stamp_ns[0]) / NS_PER_S
-                ax1.annotate(f"{ev['kind']} {ev['finger']}".strip(), (x, 1.0),
-                             xycoords=('data', 'axes fraction'), rotation=90, fontsize=6,
-                             va='top', ha='right')
-    ax1.set_ylabel('stability index')
-    ax1.legend(loc='lower right', fontsize=7)
-    ax2.set_ylabel('normal force P [N]')
-    ax2.set_xlabel('time from first sample [s]')
-    ax2.legend(loc='upper right', fontsize=7, ncol=2)
-    ax1.set_title('grasp-stiffness analyze (shaded: WARN yellow, ERROR red, STALE purple)',
-                  fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    unit = 'N/m' if cfg.index == 'scaled' else 'SI'
+    plot_index_samples(path, r.stamp_ns, r.index, r.normal_force, analysis.events,
+                       fingers=cfg.fingers, threshold=cfg.stability_threshold,
+                       min_contact_force=cfg.min_contact_force,
+                       index_label=f'index ({cfg.index}, {unit})')
 
 
 class _Progress:
