@@ -31,7 +31,8 @@ Where the bags run:
       # one single-threaded worker process per core suits analyze (it is numpy-bound)
       dask worker tcp://SCHEDULER_HOST:8786 --nworkers auto --nthreads 1
       # then, from any machine that sees the same files
-      grasp-stiffness analyze-many /lab/bags --out /lab/results --scheduler tcp://SCHEDULER_HOST:8786
+      grasp-stiffness analyze-many /lab/bags --out /lab/results \
+          --scheduler tcp://SCHEDULER_HOST:8786
 
   The workers read the bags and write the outputs themselves, so the bags, the params files and
   ``--out`` must be on a filesystem shared by every worker and the submitting machine, under the
@@ -220,7 +221,7 @@ def analyze_one(bag: str | Path, params: str | Path | None, out_dir: str | Path,
 
 
 def _message(err: BaseException, params: Any) -> str:
-    """The error text of a failed row, as ``analyze`` prints it at the command line."""
+    """Return the error text of a failed row, as ``analyze`` prints it."""
     from ..core.errors import GraspConfigError
     from .errors import BagError
     if isinstance(err, GraspConfigError):
@@ -366,7 +367,7 @@ def analyze_many(inputs: Sequence[str | Path], out: str | Path, *,
 
 
 def add_analyze_many_arguments(parser: argparse.ArgumentParser) -> None:
-    """Arguments of ``grasp-stiffness analyze-many``."""
+    """Add the arguments of ``grasp-stiffness analyze-many`` to ``parser``."""
     parser.add_argument('bags', nargs='*', metavar='BAG',
                         help='bag (rosbag2 directory or .mcap file) or a directory of bags')
     parser.add_argument('--out', required=True,

@@ -58,8 +58,9 @@ class Interval(NamedTuple):
     end_ns: int
 
 
-def _reduce_sorted(bins: np.ndarray, y: np.ndarray, n_bins: int) -> tuple[np.ndarray, np.ndarray]:
-    """Per-bin NaN-ignoring min and max of ``y`` (N, ...) for non-decreasing ``bins`` (N,)."""
+def _reduce_sorted(bins: np.ndarray, y: np.ndarray,
+                   n_bins: int) -> tuple[np.ndarray, np.ndarray]:
+    """Return the per-bin NaN-ignoring min and max of ``y`` (N, ...), ``bins`` (N,) sorted."""
     lo = np.full((n_bins,) + y.shape[1:], np.nan)
     hi = lo.copy()
     if not len(y):
@@ -74,7 +75,7 @@ def _reduce_sorted(bins: np.ndarray, y: np.ndarray, n_bins: int) -> tuple[np.nda
 
 
 def _reduce_any(bins: np.ndarray, y: np.ndarray, n_bins: int) -> tuple[np.ndarray, np.ndarray]:
-    """The same as :func:`_reduce_sorted` for bins in any order."""
+    """Return what :func:`_reduce_sorted` does, for bins in any order."""
     if len(bins) < 2 or bool(np.all(bins[1:] >= bins[:-1])):
         return _reduce_sorted(bins, y, n_bins)
     order = np.argsort(bins, kind='stable')
@@ -123,8 +124,8 @@ class Envelope:
     """
     Incremental min/max envelope in bounded memory (for a streaming ``analyze``).
 
-    ``bins`` (even) bins of equal width from the first stamp seen; when a chunk reaches past the last
-    bin the width doubles (bins ``2i`` and ``2i + 1`` merge into ``i``) as often as needed, so
+    ``bins`` (even) bins of equal width from the first stamp seen; when a chunk reaches past the
+    last bin the width doubles (bins ``2i`` and ``2i + 1`` merge into ``i``) as often as needed, so
     memory stays ``O(bins * k)`` and :meth:`result` equals :func:`envelope` with
     ``t0_ns = first stamp`` and ``width_ns = final width`` over every sample added. With
     ``span_ns`` known in advance the width is fixed from the start (no re-binning). Stamps
@@ -216,7 +217,7 @@ def time_unit(duration_s: float) -> tuple[str, float]:
 
 
 def _merged_spans(spans: Sequence[tuple[float, float]], min_width: float) -> np.ndarray:
-    """Spans widened to ``min_width`` (visible at one pixel) and merged where they overlap."""
+    """Return the spans widened to ``min_width`` (one pixel) and merged where they overlap."""
     a = np.array(sorted(spans), float).reshape(-1, 2)
     short = a[:, 1] - a[:, 0] < min_width
     a[short, 1] = a[short, 0] + min_width
@@ -231,7 +232,7 @@ def _merged_spans(spans: Sequence[tuple[float, float]], min_width: float) -> np.
 
 def _band(ax: Any, x: np.ndarray, lo: np.ndarray, hi: np.ndarray, colour: Any,
           label: str | None, lw: float) -> None:
-    """One envelope: the min..max band filled, its edges drawn (a line where lo == hi)."""
+    """Draw one envelope: the min..max band filled, its edges drawn (a line where lo == hi)."""
     ax.fill_between(x, lo, hi, color=colour, alpha=0.35, lw=0)
     ax.plot(x, hi, color=colour, lw=lw, label=label)
     ax.plot(x, lo, color=colour, lw=lw)
