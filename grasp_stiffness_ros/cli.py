@@ -16,7 +16,7 @@ from typing import Sequence
 SUBCOMMANDS = {
     'analyze': ('grasp_stiffness_ros.bag.analyze', 'run the node pipeline on a bag (no DDS)'),
     'replay': ('grasp_stiffness_ros.bag.replay', 'publish a bag on its topics with its timing'),
-    'simulate': ('grasp_stiffness_ros.bag.simulate', 'write a simulated grasp bag'),
+    'simulate': ('grasp_stiffness_ros.sim.cli', 'write a simulated grasp bag'),
     'reproduce': ('grasp_stiffness_ros.reproduce.cli', "reproduce the paper's experiments"),
     'demo': ('grasp_stiffness_ros.ros.demo', 'replay a bag through the live node and show it'),
     'params': ('grasp_stiffness_ros.params_cli', 'validate a params file or print the table'),

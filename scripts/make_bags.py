@@ -3,7 +3,7 @@
 Regenerate every bundled bag in ``bags/`` (fixed seeds) and ``bags/README.md``.
 
 Usage: ``.venv/bin/python scripts/make_bags.py [--out DIR] [NAME ...]``. Each bag directory is
-deleted first, then written by :func:`grasp_stiffness_ros.bag.simulate.simulate` with the seed
+deleted first, then written by :func:`grasp_stiffness_ros.sim.simulate` with the seed
 in :data:`SEEDS`; the README's tables are generated from the scenario data and the expected
 events, so they cannot drift from the bags.
 """
@@ -19,8 +19,8 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from grasp_stiffness_ros.bag import simulate as sim  # noqa: E402
-from grasp_stiffness_ros.bag.scenarios import get_scenario, SCENARIO_NAMES  # noqa: E402
+from grasp_stiffness_ros import sim  # noqa: E402
+from grasp_stiffness_ros.sim.scenarios import get_scenario, SCENARIO_NAMES  # noqa: E402
 
 #: The seed of each bundled bag.
 SEEDS: dict[str, int] = {name: i + 1 for i, name in enumerate(SCENARIO_NAMES)}
@@ -28,7 +28,7 @@ SEEDS: dict[str, int] = {name: i + 1 for i, name in enumerate(SCENARIO_NAMES)}
 _HEAD_TEMPLATE = """\
 # Bundled bags
 
-Simulated grasps with ground truth, written by `grasp_stiffness_ros/bag/simulate.py` (an
+Simulated grasps with ground truth, written by `grasp_stiffness_ros/sim/` (an
 independent forward model: it does not use the package's contact-sensing solver). **Generated
 file**: regenerate the bags and this page with
 
@@ -96,7 +96,7 @@ right 110 us) + jitter uniform in [0, 0.1 ms); log time = stamp + a per-finger t
 is the state at its tick (all fingers of a tick see the same instant).
 
 Physics: quasi-static equilibrium of the sphere under the external wrench, nominal squeeze plus
-the weighted minimum-norm correction of the loads (see the module docstring of `simulate.py`).
+the weighted minimum-norm correction of the loads (docstring of `sim/ground_truth.py`).
 In every bag, with `--no-noise`, the contact wrenches balance the external load to 1e-9, every
 true contact point lies on its fingertip ellipsoid, f . n < 0 and the moment about the contact
 point is a pure torsion about n (checked by `test/test_simulate.py`).

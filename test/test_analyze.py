@@ -18,7 +18,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
 
 from grasp_stiffness_ros.bag.analyze import analyze
-from grasp_stiffness_ros.bag.simulate import simulate
+from grasp_stiffness_ros.sim import simulate
 from grasp_stiffness_ros.core.config import load_config
 from grasp_support import squeeze_wrench
 

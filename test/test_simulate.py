@@ -18,8 +18,8 @@ import numpy as np
 import pytest
 import yaml
 
-from grasp_stiffness_ros.bag import scenarios as scn
-from grasp_stiffness_ros.bag import simulate as sim
+from grasp_stiffness_ros import sim
+from grasp_stiffness_ros.sim import scenarios as scn
 from grasp_stiffness_ros.core.conventions import ALERT_KINDS
 
 rosbags_hl = pytest.importorskip('rosbags.highlevel')
@@ -308,7 +308,7 @@ def _vec6(w) -> list[float]:
     return [w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z]
 
 
-def _read_exact_bag(bag: Path, sc: scn.Scenario):
+def _read_exact_bag(bag: Path, sc: sim.Scenario):
     ts = _typestore()
     params = yaml.safe_load((bag / sim.PARAMS_FILE).read_text())['/**']['ros__parameters']
     by_topic: dict[str, list] = {}
@@ -353,7 +353,7 @@ def exact_bags(tmp_path_factory):
 
 
 def _pose(block):
-    rot = scn.rotation_from_quaternion(block['sensor_orientation'])
+    rot = sim.rotation_from_quaternion(block['sensor_orientation'])
     return rot, np.asarray(block['sensor_position'], dtype=float)
 
 
@@ -477,10 +477,10 @@ def test_material_values_match_library():
     materials = pytest.importorskip('grasp_stiffness_ros.core.materials')
     for name in ('rubber', 'polyethylene', 'aluminium'):
         lib = materials.get_material(name)
-        own = scn.material_properties(name)
+        own = sim.material_properties(name)
         assert (lib.youngs_modulus, lib.poisson_ratio, lib.shear_modulus) == \
             (own.youngs_modulus, own.poisson_ratio, own.shear_modulus)
-    rubber, own, lib = (scn.material_properties('rubber'), scn.material_properties('pla'),
+    rubber, own, lib = (sim.material_properties('rubber'), sim.material_properties('pla'),
                         materials.get_material('pla'))
 
     def e_star(obj_e, obj_nu):
