@@ -112,7 +112,7 @@ def run_simulate(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Stand-alone entry point (``python -m grasp_stiffness_ros.sim``)."""
+    """Run the stand-alone entry point (``python -m grasp_stiffness_ros.sim``)."""
     parser = add_simulate_arguments(argparse.ArgumentParser(
         prog='grasp-stiffness simulate', description=__doc__.split('\n')[1]))
     return run_simulate(parser.parse_args(argv))

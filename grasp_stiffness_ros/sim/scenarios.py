@@ -38,6 +38,7 @@ def _paper_grasp(name: str, summary: str, duration_s: float, squeezes: tuple[Pro
                  load_share: Profile, disturbance: Profile = ZERO_WRENCH,
                  shares: tuple[float, ...] = (1.0, 1.0, 1.0), faults: tuple[Fault, ...] = (),
                  timeline: tuple[tuple[float, float, str], ...] = ()) -> Scenario:
+    """Build a variation of the paper's section V three-finger grasp (rubber tips, Al sphere)."""
     fingers = []
     for i, (angle, (center, tilt, roll, phase)) in enumerate(zip(PAPER_ANGLES, _PAPER_MOUNTS)):
         direction = (math.sin(angle), 0.0, -math.cos(angle))
@@ -55,6 +56,7 @@ def _paper_grasp(name: str, summary: str, duration_s: float, squeezes: tuple[Pro
 
 
 def _ramp(t0: float, t1: float, force: float, *later: tuple[float, float]) -> Profile:
+    """Return a squeeze of 0 until ``t0``, ramping to ``force`` [N] at ``t1``, then ``later``."""
     return scalar_profile((0.0, 0.0), (t0, 0.0), (t1, force), *later)
 
 
@@ -126,7 +128,7 @@ SLIP_PEAK_MOMENT: Final[float] = 0.085
 
 def contact_loss() -> Scenario:
     """
-    f3 releases (normal force to 0) while f1 and f2 keep holding.
+    Build a grasp where f3 releases (normal force to 0) while f1 and f2 keep holding.
 
     Returns
     -------
@@ -151,7 +153,7 @@ def contact_loss() -> Scenario:
 
 def sensor_dropout() -> Scenario:
     """
-    f2's topic is silent for 300 ms during a steady hold.
+    Build a steady hold during which f2's topic is silent for 300 ms.
 
     Returns
     -------
@@ -176,7 +178,7 @@ def sensor_dropout() -> Scenario:
 
 def corrupt_input() -> Scenario:
     """
-    NaN, Inf, spikes, reordered and duplicated stamps and a wrong frame_id on a steady hold.
+    Build a steady hold with NaN, Inf, spikes, reordered/duplicated stamps, a wrong frame_id.
 
     Returns
     -------
