@@ -1,16 +1,28 @@
-"""Tests of the vectorised WrenchStamped CDR decoder against rosbags' (de)serializer."""
+"""
+Tests of grasp_stiffness_ros.cdr against rosbags' (de)serializer, both directions.
+
+The WrenchStamped decoders (vectorised and scalar) and the template serializers of the
+monitor's outputs; and that the node's import chain does not reach the bag package.
+"""
 from __future__ import annotations
 
+import json
+import os
 import struct
+import subprocess
+import sys
 
-from grasp_stiffness_ros.bag.cdr import (decode_wrench_stamped, decode_wrench_stamped_messages,
-                                         WRENCH_STAMPED, wrench_stamped_from_cdr)
+from grasp_stiffness_ros.cdr import (decode_wrench_stamped, decode_wrench_stamped_messages,
+                                     float64_cdr, float64_multiarray_cdr, pose_array_cdr,
+                                     pose_array_cdr_values, stiffness_cdr, WRENCH_STAMPED,
+                                     wrench_stamped_from_cdr)
 import numpy as np
 import pytest
 
 rosbags_typesys = pytest.importorskip('rosbags.typesys')
 TS = rosbags_typesys.get_typestore(rosbags_typesys.Stores.ROS2_JAZZY)
 T = TS.types
+T0 = 1_700_000_000_000_000_000
 
 
 def make(sec, nsec, frame, values):
@@ -147,3 +159,61 @@ def test_payload_outside_buffer_raises():
 def test_empty_input():
     batch = decode_wrench_stamped(b'', np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
     assert batch.stamp_ns.shape == (0,) and batch.wrench.shape == (0, 6)
+
+
+# -- encoding -------------------------------------------------------------------------------------
+def ser(msg):
+    return bytes(TS.serialize_cdr(msg, msg.__msgtype__))
+
+
+def pose_array(stamp_ns, frame, pos, quat):
+    sec, nsec = divmod(stamp_ns, 1_000_000_000)
+    point, quaternion = T['geometry_msgs/msg/Point'], T['geometry_msgs/msg/Quaternion']
+    return T['geometry_msgs/msg/PoseArray'](
+        header=T['std_msgs/msg/Header'](T['builtin_interfaces/msg/Time'](sec, nsec), frame),
+        poses=[T['geometry_msgs/msg/Pose'](point(*p), quaternion(*q)) for p, q in zip(pos, quat)])
+
+
+def multiarray(data, dims, offset=0):
+    dim = T['std_msgs/msg/MultiArrayDimension']
+    return T['std_msgs/msg/Float64MultiArray'](
+        layout=T['std_msgs/msg/MultiArrayLayout'](dim=[dim(*d) for d in dims],
+                                                  data_offset=offset),
+        data=np.asarray(data, dtype=np.float64))
+
+
+def test_template_serializers_are_byte_identical_to_rosbags():
+    rng = np.random.default_rng(2)
+    for value in (0.0, -1.5, 1e300, float('inf')):
+        assert float64_cdr(value) == ser(T['std_msgs/msg/Float64'](data=value))
+    stiffness = rng.normal(size=(6, 6))
+    assert stiffness_cdr(stiffness) == ser(
+        multiarray(stiffness.reshape(-1), [('row', 6, 36), ('col', 6, 6)]))
+    for label in ('', 'a', 'abc', 'abcdefgh'):
+        for n in (0, 1, 5):
+            assert float64_multiarray_cdr(np.arange(n, dtype=float), [(label, n, n)], 2) == \
+                ser(multiarray(np.arange(n, dtype=float), [(label, n, n)], 2))
+    for frame in ('', 'o', 'object', 'grasp_frame'):
+        for count in (0, 1, 3):
+            pos, quat = rng.normal(size=(count, 3)), rng.normal(size=(count, 4))
+            stamp = T0 + int(rng.integers(0, 10**9))
+            assert pose_array_cdr(stamp, frame, pos, quat) == ser(
+                pose_array(stamp, frame, pos, quat))
+            values = np.hstack([pos, quat]).reshape(-1).tolist()
+            assert pose_array_cdr_values(stamp, frame, values) == ser(
+                pose_array(stamp, frame, pos, quat))
+
+
+def test_node_import_chain_does_not_import_the_bag_package():
+    """The live node needs the CDR module only: its start-up must not import bag/ (rosbags)."""
+    pytest.importorskip('rclpy')
+    code = ('import json, sys\n'
+            'import grasp_stiffness_ros.ros.node\n'
+            'print(json.dumps(sorted(m for m in sys.modules '
+            "if m.startswith('grasp_stiffness_ros'))))\n")
+    result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                            env=dict(os.environ), timeout=120, check=True)
+    loaded = json.loads(result.stdout.strip().splitlines()[-1])
+    assert 'grasp_stiffness_ros.ros.node' in loaded and 'grasp_stiffness_ros.cdr' in loaded
+    assert [m for m in loaded if m == 'grasp_stiffness_ros.bag' or
+            m.startswith('grasp_stiffness_ros.bag.')] == []

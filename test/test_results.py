@@ -3,8 +3,8 @@ from __future__ import annotations
 
 from grasp_stiffness_ros.bag.errors import BagError
 from grasp_stiffness_ros.bag.reader import BagSource
-from grasp_stiffness_ros.bag.results import (float64_cdr, float64_multiarray_cdr, pose_array_cdr,
-                                             RESULT_TOPICS, ResultsWriter, stiffness_cdr)
+from grasp_stiffness_ros.bag.results import RESULT_TOPICS, ResultsWriter
+from grasp_stiffness_ros.cdr import float64_cdr, pose_array_cdr, stiffness_cdr
 import numpy as np
 import pytest
 
@@ -13,45 +13,6 @@ pytest.importorskip('mcap_ros2')
 TS = rosbags_typesys.get_typestore(rosbags_typesys.Stores.ROS2_JAZZY)
 T = TS.types
 T0 = 1_700_000_000_000_000_000
-
-
-def ser(msg):
-    return bytes(TS.serialize_cdr(msg, msg.__msgtype__))
-
-
-def pose_array(stamp_ns, frame, pos, quat):
-    sec, nsec = divmod(stamp_ns, 1_000_000_000)
-    point, quaternion = T['geometry_msgs/msg/Point'], T['geometry_msgs/msg/Quaternion']
-    return T['geometry_msgs/msg/PoseArray'](
-        header=T['std_msgs/msg/Header'](T['builtin_interfaces/msg/Time'](sec, nsec), frame),
-        poses=[T['geometry_msgs/msg/Pose'](point(*p), quaternion(*q)) for p, q in zip(pos, quat)])
-
-
-def multiarray(data, dims, offset=0):
-    dim = T['std_msgs/msg/MultiArrayDimension']
-    return T['std_msgs/msg/Float64MultiArray'](
-        layout=T['std_msgs/msg/MultiArrayLayout'](dim=[dim(*d) for d in dims],
-                                                  data_offset=offset),
-        data=np.asarray(data, dtype=np.float64))
-
-
-def test_template_serializers_are_byte_identical_to_rosbags():
-    rng = np.random.default_rng(2)
-    for value in (0.0, -1.5, 1e300, float('inf')):
-        assert float64_cdr(value) == ser(T['std_msgs/msg/Float64'](data=value))
-    stiffness = rng.normal(size=(6, 6))
-    assert stiffness_cdr(stiffness) == ser(
-        multiarray(stiffness.reshape(-1), [('row', 6, 36), ('col', 6, 6)]))
-    for label in ('', 'a', 'abc', 'abcdefgh'):
-        for n in (0, 1, 5):
-            assert float64_multiarray_cdr(np.arange(n, dtype=float), [(label, n, n)], 2) == \
-                ser(multiarray(np.arange(n, dtype=float), [(label, n, n)], 2))
-    for frame in ('', 'o', 'object', 'grasp_frame'):
-        for count in (0, 1, 3):
-            pos, quat = rng.normal(size=(count, 3)), rng.normal(size=(count, 4))
-            stamp = T0 + int(rng.integers(0, 10**9))
-            assert pose_array_cdr(stamp, frame, pos, quat) == ser(
-                pose_array(stamp, frame, pos, quat))
 
 
 def write_sample_file(path, samples=300):

@@ -4,7 +4,7 @@ Bag tools: read rosbag2 bags fast, replay them over DDS, write the analyzer's re
 * :mod:`.reader` -- :class:`BagSource` (any rosbag2 bag: directory with metadata.yaml, bare
   ``.mcap`` or ``.db3``), :func:`read_wrenches` (WrenchStamped topics into numpy arrays; a direct
   MCAP + vectorised CDR fast path, rosbags elsewhere).
-* :mod:`.cdr` -- the vectorised WrenchStamped CDR decoder; :mod:`.mcapfile` -- MCAP framing.
+* :mod:`.mcapfile` -- MCAP framing (the CDR codecs are :mod:`grasp_stiffness_ros.cdr`).
 * :mod:`.replay` -- ``grasp-stiffness replay``: publish a bag's serialized messages, timed.
 * :mod:`.results` -- :class:`ResultsWriter` for ``results.mcap``.
 * :mod:`.errors` -- :class:`BagError`, :class:`BagTruncatedError`, :class:`BagTopicError`.

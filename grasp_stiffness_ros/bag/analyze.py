@@ -226,7 +226,8 @@ def write_results_mcap(path: Path, analysis: Analysis) -> None:
     from scipy.spatial.transform import Rotation
 
     from ..core.alerts import alert_message
-    from .results import pose_array_cdr, ResultsWriter, stiffness_cdr
+    from .results import ResultsWriter
+    from ..cdr import pose_array_cdr, stiffness_cdr
 
     r = analysis.result
     cfg = analysis.config

@@ -3,8 +3,9 @@ Open any rosbag2 bag, iterate its raw messages, read WrenchStamped topics into a
 
 A bag is a rosbag2 directory (``metadata.yaml`` + ``.mcap`` or ``.db3`` files) or a bare
 ``.mcap``/``.db3`` storage file. Metadata and the general path go through rosbags'
-``AnyReader``; MCAP storage is also read directly (:mod:`.mcapfile`, :mod:`.cdr`), which makes
-:func:`read_wrenches` fast and lets a truncated or corrupt MCAP give up what precedes the break.
+``AnyReader``; MCAP storage is also read directly (:mod:`.mcapfile`,
+:mod:`grasp_stiffness_ros.cdr`), which makes :func:`read_wrenches` fast and lets a truncated or
+corrupt MCAP give up what precedes the break.
 
 Examples
 --------
@@ -26,10 +27,10 @@ from typing import Any, Callable, Iterable, Iterator, Sequence
 import numpy as np
 import yaml
 
-from .cdr import decode_wrench_stamped, WRENCH_STAMPED
 from .errors import BagError, BagTopicError, BagTruncatedError
 from .mcapfile import ChunkError, ChunkMessages, McapFile
 from .records import TopicWrenches, WrenchCollector, WrenchRecords
+from ..cdr import decode_wrench_stamped, WRENCH_STAMPED
 
 __all__ = ['BagSource', 'Progress', 'TopicWrenches', 'WrenchRecords', 'normalize_msgtype',
            'read_wrenches']

@@ -8,22 +8,19 @@ type holding the full concatenated definition (what Foxglove needs to decode it)
 ``AnyReader`` and ``mcap_ros2``'s decoder both read it.
 
 Messages are rosbags typestore objects (``writer.types['std_msgs/msg/Float64'](data=1.0)``) or
-already-serialized CDR bytes. The hot topics have template serializers (:func:`float64_cdr`,
-:func:`stiffness_cdr`, :func:`pose_array_cdr`) that are byte-identical to rosbags' and ~20x faster.
+already-serialized CDR bytes. The hot topics have template serializers in
+:mod:`grasp_stiffness_ros.cdr` (:func:`~grasp_stiffness_ros.cdr.float64_cdr`, ``stiffness_cdr``,
+``pose_array_cdr``) that are byte-identical to rosbags' and ~20x faster.
 """
 from __future__ import annotations
 
 from pathlib import Path
-import struct
-from typing import Any, Sequence
-
-import numpy as np
-from numpy.typing import ArrayLike
+from typing import Any
 
 from .errors import BagError
+from ..cdr import float64_cdr
 
-__all__ = ['ResultsWriter', 'RESULT_TOPICS', 'float64_cdr', 'float64_multiarray_cdr',
-           'stiffness_cdr', 'pose_array_cdr', 'pose_array_cdr_values']
+__all__ = ['ResultsWriter', 'RESULT_TOPICS']
 
 #: The analyzer's output topics and their types (DESIGN.md §5).
 RESULT_TOPICS: dict[str, str] = {
@@ -32,151 +29,6 @@ RESULT_TOPICS: dict[str, str] = {
     '/grasp_monitor/contact_points': 'geometry_msgs/msg/PoseArray',
     '/grasp_monitor/alert': 'diagnostic_msgs/msg/DiagnosticStatus',
 }
-
-_CDR_LE = b'\x00\x01\x00\x00'
-_F64 = struct.Struct('<d')
-
-
-class _Cdr:
-    """Minimal little-endian CDR builder (alignment relative to the body after the header)."""
-
-    def __init__(self) -> None:
-        self.body = bytearray()
-
-    def align(self, size: int) -> None:
-        self.body.extend(b'\x00' * ((-len(self.body)) % size))
-
-    def u32(self, value: int) -> None:
-        self.align(4)
-        self.body.extend(struct.pack('<I', value))
-
-    def i32(self, value: int) -> None:
-        self.align(4)
-        self.body.extend(struct.pack('<i', value))
-
-    def string(self, text: str) -> None:
-        raw = text.encode('utf-8') + b'\x00'
-        self.u32(len(raw))
-        self.body.extend(raw)
-
-    def f64s(self, values: np.ndarray) -> None:
-        self.align(8)
-        self.body.extend(np.ascontiguousarray(values, dtype='<f8').tobytes())
-
-    def tobytes(self) -> bytes:
-        return _CDR_LE + bytes(self.body)
-
-
-def float64_cdr(value: float) -> bytes:
-    """CDR of ``std_msgs/msg/Float64(data=value)``."""
-    return _CDR_LE + _F64.pack(value)
-
-
-def _multiarray_prefix(dims: Sequence[tuple[str, int, int]], data_offset: int,
-                       count: int) -> bytes:
-    cdr = _Cdr()
-    cdr.u32(len(dims))
-    for label, size, stride in dims:
-        cdr.string(label)
-        cdr.u32(size)
-        cdr.u32(stride)
-    cdr.u32(data_offset)
-    cdr.u32(count)
-    if count:
-        cdr.align(8)
-    return cdr.tobytes()
-
-
-_PREFIX_CACHE: dict[tuple[tuple[tuple[str, int, int], ...], int, int], bytes] = {}
-
-
-def float64_multiarray_cdr(data: ArrayLike, dims: Sequence[tuple[str, int, int]] = (),
-                           data_offset: int = 0) -> bytes:
-    """
-    CDR of a ``std_msgs/msg/Float64MultiArray``.
-
-    Parameters
-    ----------
-    data : array_like of float
-        Flattened in C order.
-    dims : sequence of (label, size, stride)
-        The layout's ``MultiArrayDimension`` entries.
-    data_offset : int
-        ``layout.data_offset``.
-    """
-    flat = np.ascontiguousarray(data, dtype='<f8').reshape(-1)
-    key = (tuple((str(a), int(b), int(c)) for a, b, c in dims), int(data_offset), flat.size)
-    prefix = _PREFIX_CACHE.get(key)
-    if prefix is None:
-        if len(_PREFIX_CACHE) > 64:
-            _PREFIX_CACHE.clear()
-        prefix = _PREFIX_CACHE[key] = _multiarray_prefix(*key)
-    return prefix + flat.tobytes()
-
-
-_STIFFNESS_DIMS = (('row', 6, 36), ('col', 6, 6))
-
-
-def stiffness_cdr(stiffness: ArrayLike) -> bytes:
-    """CDR of the 6x6 grasp stiffness as ``Float64MultiArray`` (row-major, dims row, col)."""
-    return float64_multiarray_cdr(stiffness, _STIFFNESS_DIMS)
-
-
-def pose_array_cdr(stamp_ns: int, frame_id: str, positions: ArrayLike,
-                   quaternions: ArrayLike) -> bytes:
-    """
-    CDR of a ``geometry_msgs/msg/PoseArray``.
-
-    Parameters
-    ----------
-    stamp_ns : int
-        ``header.stamp`` in nanoseconds.
-    frame_id : str
-        ``header.frame_id``.
-    positions : array_like, shape (F, 3)
-        Pose positions.
-    quaternions : array_like, shape (F, 4)
-        Pose orientations ``(x, y, z, w)``.
-    """
-    pos = np.asarray(positions, dtype=np.float64).reshape(-1, 3)
-    quat = np.asarray(quaternions, dtype=np.float64).reshape(-1, 4)
-    count = pos.shape[0]
-    poses = np.empty((count, 7), dtype='<f8')
-    poses[:, :3] = pos
-    poses[:, 3:] = quat
-    return _pose_array_head(stamp_ns, frame_id, count) + poses.tobytes()
-
-
-def pose_array_cdr_values(stamp_ns: int, frame_id: str, values: Sequence[float]) -> bytes:
-    """
-    :func:`pose_array_cdr` from a flat sequence ``x, y, z, qx, qy, qz, qw`` per pose (plain
-    Python floats: the node's per-sample path, where numpy calls cost more than the packing).
-    """
-    count = len(values) // 7
-    return _pose_array_head(stamp_ns, frame_id, count) + struct.pack(f'<{7 * count}d', *values)
-
-
-def _pose_array_head(stamp_ns: int, frame_id: str, count: int) -> bytes:
-    """Encapsulation, header and pose count of a PoseArray, padded to its first double."""
-    key = (frame_id, count)
-    tail = _POSE_TAIL_CACHE.get(key)
-    if tail is None:
-        cdr = _Cdr()
-        cdr.body.extend(bytes(8))   # the stamp, filled in per message
-        cdr.string(frame_id)
-        cdr.u32(count)
-        if count:
-            cdr.align(8)
-        tail = bytes(cdr.body[8:])
-        if len(_POSE_TAIL_CACHE) > 64:
-            _POSE_TAIL_CACHE.clear()
-        _POSE_TAIL_CACHE[key] = tail
-    sec, nsec = divmod(int(stamp_ns), 1_000_000_000)
-    return _CDR_LE + _STAMP.pack(sec, nsec) + tail
-
-
-_POSE_TAIL_CACHE: dict[tuple[str, int], bytes] = {}
-_STAMP = struct.Struct('<iI')
 
 
 def _qos_metadata(latched: bool) -> str:
@@ -206,7 +58,7 @@ class ResultsWriter:
     --------
     >>> with ResultsWriter(tmp / 'results.mcap') as out:               # doctest: +SKIP
     ...     out.add_topic('/grasp_monitor/stability_index', 'std_msgs/msg/Float64')
-    ...     out.write('/grasp_monitor/stability_index', stamp_ns, float64_cdr(1234.5))
+    ...     out.write_float64('/grasp_monitor/stability_index', stamp_ns, 1234.5)
     """
 
     def __init__(self, path: str | Path, *, chunk_size: int = 1 << 20) -> None:
@@ -300,7 +152,7 @@ class ResultsWriter:
 
     def write_float64(self, topic: str, log_time_ns: int, value: float) -> None:
         """Write a ``std_msgs/msg/Float64`` from a float (template serializer)."""
-        self.write(topic, log_time_ns, _CDR_LE + _F64.pack(value))
+        self.write(topic, log_time_ns, float64_cdr(value))
 
     def close(self) -> None:
         """Write the summary and footer, close the file."""

@@ -19,8 +19,7 @@ from geometry_msgs.msg import Pose, PoseArray, WrenchStamped
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import Float64, Float64MultiArray, MultiArrayDimension
 
-from ..bag.cdr import wrench_stamped_from_cdr
-from ..bag.results import float64_cdr, pose_array_cdr_values
+from ..cdr import float64_cdr, pose_array_cdr_values, wrench_stamped_from_cdr
 from ..core.conventions import Level, NS_PER_S
 from ..core.pipeline import GraspState
 
@@ -101,8 +100,8 @@ def wrench_from_cdr(data: bytes) -> tuple[int, str, tuple[float, float, float, f
     Unpack a serialized ``geometry_msgs/WrenchStamped`` (what a raw subscription delivers).
 
     Plain CDR (both endiannesses, any frame_id length) is read with :mod:`struct`
-    (:func:`bag.cdr.wrench_stamped_from_cdr`); anything else goes through rclpy's own
-    deserialiser. Same result as :func:`wrench_from_msg` of the deserialised message.
+    (:func:`grasp_stiffness_ros.cdr.wrench_stamped_from_cdr`); anything else goes through
+    rclpy's own deserialiser. Same result as :func:`wrench_from_msg` of the deserialised message.
 
     Raises
     ------

@@ -1,7 +1,15 @@
 """
-Vectorised decoder of ``geometry_msgs/msg/WrenchStamped`` CDR payloads.
+CDR (XCDR1, plain) of the few ROS 2 messages this package reads and writes, both directions.
 
-A serialized WrenchStamped (plain CDR, XCDR1) is::
+Pure Python, :mod:`struct` and numpy: no rclpy, no rosbags, so that the node, the bag reader
+and the analyzer's results writer all use it without pulling in each other's dependencies.
+
+Decoding ``geometry_msgs/msg/WrenchStamped``
+--------------------------------------------
+:func:`decode_wrench_stamped` (many payloads in one buffer, vectorised: the bag reader's fast
+path), :func:`decode_wrench_stamped_messages` (a list of payloads) and
+:func:`wrench_stamped_from_cdr` (one payload with :mod:`struct`: the node's per-message path).
+A serialized WrenchStamped is::
 
     offset  size  field
     0       4     encapsulation: 0x00, kind (0x00 CDR_BE, 0x01 CDR_LE), 2 option bytes
@@ -19,6 +27,13 @@ structured view, so a chunk of thousands of messages costs a few numpy calls.
 Validity rules are those of rosbags' deserializer (``n >= 1``, NUL terminator, UTF-8 frame id,
 at most 3 trailing bytes), so that whatever this decoder accepts decodes to the same values there,
 and whatever it rejects is left to rosbags (``ok`` is False), which then decodes it or raises.
+
+Encoding the monitor's outputs
+------------------------------
+Little-endian template serializers, byte-identical to rosbags' and rclpy's and ~20x faster than
+building message objects: :func:`float64_cdr` (``std_msgs/msg/Float64``),
+:func:`float64_multiarray_cdr` and :func:`stiffness_cdr` (``std_msgs/msg/Float64MultiArray``),
+:func:`pose_array_cdr` and :func:`pose_array_cdr_values` (``geometry_msgs/msg/PoseArray``).
 """
 from __future__ import annotations
 
@@ -28,13 +43,15 @@ from typing import Sequence
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = ['WrenchBatch', 'decode_wrench_stamped', 'decode_wrench_stamped_messages',
-           'wrench_stamped_from_cdr', 'WRENCH_STAMPED']
+           'wrench_stamped_from_cdr', 'WRENCH_STAMPED', 'float64_cdr', 'float64_multiarray_cdr',
+           'stiffness_cdr', 'pose_array_cdr', 'pose_array_cdr_values']
 
 WRENCH_STAMPED = 'geometry_msgs/msg/WrenchStamped'
 
+# -- decoding --------------------------------------------------------------------------------
 _HEAD = 16          # encapsulation (4) + sec (4) + nanosec (4) + string length (4)
 _WRENCH_BYTES = 48  # 6 float64
 _NS = np.int64(1_000_000_000)
@@ -307,3 +324,153 @@ def decode_wrench_stamped_messages(payloads: Sequence[bytes | memoryview]) -> Wr
     if len(payloads) > 1:
         np.cumsum(lengths[:-1], out=offsets[1:])
     return decode_wrench_stamped(b''.join(bytes(p) for p in payloads), offsets, lengths)
+
+
+# -- encoding --------------------------------------------------------------------------------
+_CDR_LE = b'\x00\x01\x00\x00'
+_F64 = struct.Struct('<d')
+
+
+class _Cdr:
+    """Minimal little-endian CDR builder (alignment relative to the body after the header)."""
+
+    def __init__(self) -> None:
+        self.body = bytearray()
+
+    def align(self, size: int) -> None:
+        self.body.extend(b'\x00' * ((-len(self.body)) % size))
+
+    def u32(self, value: int) -> None:
+        self.align(4)
+        self.body.extend(struct.pack('<I', value))
+
+    def i32(self, value: int) -> None:
+        self.align(4)
+        self.body.extend(struct.pack('<i', value))
+
+    def string(self, text: str) -> None:
+        raw = text.encode('utf-8') + b'\x00'
+        self.u32(len(raw))
+        self.body.extend(raw)
+
+    def f64s(self, values: np.ndarray) -> None:
+        self.align(8)
+        self.body.extend(np.ascontiguousarray(values, dtype='<f8').tobytes())
+
+    def tobytes(self) -> bytes:
+        return _CDR_LE + bytes(self.body)
+
+
+def float64_cdr(value: float) -> bytes:
+    """Return the CDR of ``std_msgs/msg/Float64(data=value)``."""
+    return _CDR_LE + _F64.pack(value)
+
+
+def _multiarray_prefix(dims: Sequence[tuple[str, int, int]], data_offset: int,
+                       count: int) -> bytes:
+    """Return a Float64MultiArray's CDR up to its first double (the layout and data count)."""
+    cdr = _Cdr()
+    cdr.u32(len(dims))
+    for label, size, stride in dims:
+        cdr.string(label)
+        cdr.u32(size)
+        cdr.u32(stride)
+    cdr.u32(data_offset)
+    cdr.u32(count)
+    if count:
+        cdr.align(8)
+    return cdr.tobytes()
+
+
+_PREFIX_CACHE: dict[tuple[tuple[tuple[str, int, int], ...], int, int], bytes] = {}
+
+
+def float64_multiarray_cdr(data: ArrayLike, dims: Sequence[tuple[str, int, int]] = (),
+                           data_offset: int = 0) -> bytes:
+    """
+    Return the CDR of a ``std_msgs/msg/Float64MultiArray``.
+
+    Parameters
+    ----------
+    data : array_like of float
+        Flattened in C order.
+    dims : sequence of (label, size, stride)
+        The layout's ``MultiArrayDimension`` entries.
+    data_offset : int
+        ``layout.data_offset``.
+    """
+    flat = np.ascontiguousarray(data, dtype='<f8').reshape(-1)
+    key = (tuple((str(a), int(b), int(c)) for a, b, c in dims), int(data_offset), flat.size)
+    prefix = _PREFIX_CACHE.get(key)
+    if prefix is None:
+        if len(_PREFIX_CACHE) > 64:
+            _PREFIX_CACHE.clear()
+        prefix = _PREFIX_CACHE[key] = _multiarray_prefix(*key)
+    return prefix + flat.tobytes()
+
+
+_STIFFNESS_DIMS = (('row', 6, 36), ('col', 6, 6))
+
+
+def stiffness_cdr(stiffness: ArrayLike) -> bytes:
+    """Return the CDR of a 6x6 stiffness as ``Float64MultiArray`` (row-major, dims row, col)."""
+    return float64_multiarray_cdr(stiffness, _STIFFNESS_DIMS)
+
+
+def pose_array_cdr(stamp_ns: int, frame_id: str, positions: ArrayLike,
+                   quaternions: ArrayLike) -> bytes:
+    """
+    Return the CDR of a ``geometry_msgs/msg/PoseArray``.
+
+    Parameters
+    ----------
+    stamp_ns : int
+        ``header.stamp`` in nanoseconds.
+    frame_id : str
+        ``header.frame_id``.
+    positions : array_like, shape (F, 3)
+        Pose positions.
+    quaternions : array_like, shape (F, 4)
+        Pose orientations ``(x, y, z, w)``.
+    """
+    pos = np.asarray(positions, dtype=np.float64).reshape(-1, 3)
+    quat = np.asarray(quaternions, dtype=np.float64).reshape(-1, 4)
+    count = pos.shape[0]
+    poses = np.empty((count, 7), dtype='<f8')
+    poses[:, :3] = pos
+    poses[:, 3:] = quat
+    return _pose_array_head(stamp_ns, frame_id, count) + poses.tobytes()
+
+
+def pose_array_cdr_values(stamp_ns: int, frame_id: str, values: Sequence[float]) -> bytes:
+    """
+    Return :func:`pose_array_cdr` of a flat sequence ``x, y, z, qx, qy, qz, qw`` per pose.
+
+    Plain Python floats: the node's per-sample path, where numpy calls cost more than the
+    packing.
+    """
+    count = len(values) // 7
+    return _pose_array_head(stamp_ns, frame_id, count) + struct.pack(f'<{7 * count}d', *values)
+
+
+def _pose_array_head(stamp_ns: int, frame_id: str, count: int) -> bytes:
+    """Encapsulation, header and pose count of a PoseArray, padded to its first double."""
+    key = (frame_id, count)
+    tail = _POSE_TAIL_CACHE.get(key)
+    if tail is None:
+        cdr = _Cdr()
+        cdr.body.extend(bytes(8))   # the stamp, filled in per message
+        cdr.string(frame_id)
+        cdr.u32(count)
+        if count:
+            cdr.align(8)
+        tail = bytes(cdr.body[8:])
+        if len(_POSE_TAIL_CACHE) > 64:
+            _POSE_TAIL_CACHE.clear()
+        _POSE_TAIL_CACHE[key] = tail
+    sec, nsec = divmod(int(stamp_ns), 1_000_000_000)
+    return _CDR_LE + _STAMP.pack(sec, nsec) + tail
+
+
+_POSE_TAIL_CACHE: dict[tuple[str, int], bytes] = {}
+_STAMP = struct.Struct('<iI')
