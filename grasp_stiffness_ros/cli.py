@@ -15,7 +15,7 @@ from typing import Sequence
 # subcommand -> (module, help). Modules expose add_<name>_arguments(parser), run_<name>(args).
 SUBCOMMANDS = {
     'analyze': ('grasp_stiffness_ros.bag.analyze', 'run the node pipeline on a bag (no DDS)'),
-    'replay': ('grasp_stiffness_ros.bag.replay', 'publish a bag on its topics with its timing'),
+    'replay': ('grasp_stiffness_ros.ros.replay', 'publish a bag on its topics with its timing'),
     'simulate': ('grasp_stiffness_ros.bag.simulate', 'write a simulated grasp bag'),
     'reproduce': ('grasp_stiffness_ros.reproduce.cli', "reproduce the paper's experiments"),
     'demo': ('grasp_stiffness_ros.ros.demo', 'replay a bag through the live node and show it'),

@@ -15,7 +15,7 @@ import sys
 import threading
 import time
 
-from grasp_stiffness_ros.bag.replay import main, message_class, replay
+from grasp_stiffness_ros.ros.replay import main, message_class, replay
 import pytest
 
 rclpy = pytest.importorskip('rclpy')
@@ -196,7 +196,7 @@ def test_bad_arguments_exit_2(tmp_path, capsys):
 def _subprocess(args):
     env = dict(os.environ, PYTHONPATH=str(ROOT), ROS_DOMAIN_ID=str(DOMAIN),
                ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    return subprocess.Popen([sys.executable, '-m', 'grasp_stiffness_ros.bag.replay', *args],
+    return subprocess.Popen([sys.executable, '-m', 'grasp_stiffness_ros.ros.replay', *args],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
                             cwd=str(ROOT))
 

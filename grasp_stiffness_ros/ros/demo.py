@@ -7,7 +7,7 @@
    ``~/alert`` publishers so that the demo sees every output (the bag time shown comes from
    the stamps of ``~/markers``).
 2. Waits until the node's subscriptions and its outputs are matched.
-3. Replays the bag's wrench topics with :func:`grasp_stiffness_ros.bag.replay.replay` (its
+3. Replays the bag's wrench topics with :func:`grasp_stiffness_ros.ros.replay.replay` (its
    timing scaled by ``--rate``), while printing a live line every 0.25 s (bag time, index,
    level, alert message) and every change of the alert set.
 4. Stops the node with SIGINT and prints a summary: samples, index min / median / max, alerts.
@@ -163,7 +163,7 @@ def run_demo(args: argparse.Namespace) -> int:
         print(f'error: {err}', file=sys.stderr)
         return 2
     try:
-        from ..bag.replay import replay
+        from .replay import replay
     except ImportError as err:
         print(f'error: bag replay unavailable: {err}', file=sys.stderr)
         return 2

@@ -24,8 +24,8 @@ import threading
 import time
 from typing import Any, Sequence
 
-from .errors import BagError, BagTopicError, BagTruncatedError
-from .reader import BagSource, normalize_msgtype
+from ..bag.errors import BagError, BagTopicError, BagTruncatedError
+from ..bag.reader import BagSource, normalize_msgtype
 
 __all__ = ['replay', 'main', 'add_replay_arguments', 'run_replay', 'message_class']
 
