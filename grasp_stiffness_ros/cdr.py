@@ -454,7 +454,7 @@ def pose_array_cdr_values(stamp_ns: int, frame_id: str, values: Sequence[float])
 
 
 def _pose_array_head(stamp_ns: int, frame_id: str, count: int) -> bytes:
-    """Encapsulation, header and pose count of a PoseArray, padded to its first double."""
+    """Return the encapsulation, header and pose count of a PoseArray, up to its first double."""
     key = (frame_id, count)
     tail = _POSE_TAIL_CACHE.get(key)
     if tail is None:

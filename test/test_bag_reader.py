@@ -1,5 +1,5 @@
 """
-Tests of grasp_stiffness_ros.bag.reader on real bags written by rosbags, mcap and mcap_ros2.
+Tests of grasp_stiffness_ros.bag.reader and .mcapread on bags written by rosbags, mcap, mcap_ros2.
 
 Every expected value comes from the messages the test wrote, and the fast path is also compared
 array for array with the rosbags path.
@@ -9,7 +9,7 @@ from __future__ import annotations
 import struct
 import threading
 
-from grasp_stiffness_ros.bag import reader as reader_module
+from grasp_stiffness_ros.bag import mcapread
 from grasp_stiffness_ros.bag.errors import BagError, BagTopicError, BagTruncatedError
 from grasp_stiffness_ros.bag.reader import BagSource, read_wrenches
 import numpy as np
@@ -251,7 +251,7 @@ def test_fallback_to_rosbags_for_rows_the_decoder_refuses(tmp_path, monkeypatch)
     """Rows the vectorised decoder marks undecodable are decoded by rosbags, same result."""
     messages = make_messages(count=300)
     bag = write_rosbags(tmp_path / 'bag', messages)
-    real = reader_module.decode_wrench_stamped
+    real = mcapread.decode_wrench_stamped
 
     def refuse_every_third(buffer, offsets, lengths):
         batch = real(buffer, offsets, lengths)
@@ -260,7 +260,7 @@ def test_fallback_to_rosbags_for_rows_the_decoder_refuses(tmp_path, monkeypatch)
         batch.wrench[::3] = 0.0
         return batch
 
-    monkeypatch.setattr(reader_module, 'decode_wrench_stamped', refuse_every_third)
+    monkeypatch.setattr(mcapread, 'decode_wrench_stamped', refuse_every_third)
     records = read_wrenches(bag, TOPICS)
     assert records.fallback_decoded > len(messages) // 4
     assert_matches(records, messages)

@@ -8,6 +8,11 @@ this is cheap), which needs neither the summary nor the footer, so a truncated f
 every chunk before the cut. Messages inside a chunk are located through the chunk's
 MessageIndex records (vectorised, then checked against the chunk bytes); without a usable index
 the chunk's records are walked one by one.
+
+The module is over 500 lines because it is one job: :class:`McapFile` (most of it) scans a
+file, reads its summary, and locates messages in chunks, each step reusing the scanner's state
+and record parsers; cutting it would split one class across modules. Reading messages out of
+the scanned files is :mod:`.mcapread`.
 """
 from __future__ import annotations
 
@@ -329,8 +334,10 @@ class McapFile:
 
     def decompress(self, chunk: McapChunk) -> bytes:
         """
-        One chunk's records, decompressed, size and CRC checked (safe on another thread: zstd
-        and crc32 release the GIL, so :func:`reader.read_wrenches` decompresses ahead).
+        Return one chunk's records, decompressed, size and CRC checked.
+
+        Safe on another thread: zstd and crc32 release the GIL, so :func:`.mcapread.read_fast`
+        decompresses ahead.
 
         Raises
         ------
@@ -341,7 +348,7 @@ class McapFile:
 
     def locate(self, chunk: McapChunk, raw: bytes) -> ChunkMessages:
         """
-        The messages of a chunk decompressed by :meth:`decompress`.
+        Return the messages of a chunk decompressed by :meth:`decompress`.
 
         Raises
         ------

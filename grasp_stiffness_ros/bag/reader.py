@@ -15,22 +15,17 @@ Examples
 """
 from __future__ import annotations
 
-from collections import deque
-from concurrent.futures import ThreadPoolExecutor
-from contextlib import closing, suppress
-from functools import partial
-import heapq
-import os
+from contextlib import suppress
 from pathlib import Path, PurePath
 from typing import Any, Callable, Iterable, Iterator, Sequence
 
-import numpy as np
 import yaml
 
 from .errors import BagError, BagTopicError, BagTruncatedError
-from .mcapfile import ChunkError, ChunkMessages, McapFile
+from .mcapfile import McapFile
+from .mcapread import break_of, iter_mcap, MAX_NS, read_fast, wrench_fields
 from .records import TopicWrenches, WrenchCollector, WrenchRecords
-from ..cdr import decode_wrench_stamped, WRENCH_STAMPED
+from ..cdr import WRENCH_STAMPED
 
 __all__ = ['BagSource', 'Progress', 'TopicWrenches', 'WrenchRecords', 'normalize_msgtype',
            'read_wrenches']
@@ -38,8 +33,6 @@ __all__ = ['BagSource', 'Progress', 'TopicWrenches', 'WrenchRecords', 'normalize
 #: ``progress(done, total)``: called while reading, in bytes of chunk data for the MCAP fast path
 #: and in messages for the rosbags path.
 Progress = Callable[[int, int], None]
-
-_MAX_NS = 2**63 - 1
 
 
 def normalize_msgtype(msgtype: str) -> str:
@@ -169,7 +162,7 @@ class BagSource:
             if start is not None:
                 self._start = start if self._start is None else min(self._start, start)
                 self._end = end if self._end is None else max(self._end or 0, end or 0)
-            where, problem = _break_of(mcap, error)
+            where, problem = break_of(mcap, error)
             if where is not None:
                 self.damaged = BagTruncatedError(mcap.path, problem, where=where)
                 break
@@ -288,9 +281,9 @@ class BagSource:
         wanted = set(self._topics if topics is None else topics)
         self.check_topics(wanted)
         lo = 0 if start_ns is None else int(start_ns)
-        hi = _MAX_NS if end_ns is None else int(end_ns)
+        hi = MAX_NS if end_ns is None else int(end_ns)
         if self.fast_capable:
-            yield from self._iter_mcap(wanted, lo, hi)
+            yield from iter_mcap(self.mcap_files(), wanted, lo, hi)
         else:
             yield from self._iter_rosbags(wanted, lo, hi)
 
@@ -301,7 +294,7 @@ class BagSource:
         count = 0
         try:
             for conn, stamp, raw in reader.messages(connections=conns, start=lo,
-                                                    stop=min(hi, _MAX_NS - 1) + 1):
+                                                    stop=min(hi, MAX_NS - 1) + 1):
                 yield conn.topic, int(stamp), bytes(raw)
                 count += 1
         except (GeneratorExit, KeyboardInterrupt):
@@ -309,77 +302,6 @@ class BagSource:
         except Exception as err:  # noqa: BLE001 - storage errors of any kind
             raise BagTruncatedError(self.path, f'read failed ({err})',
                                     where=f'after message {count}') from err
-
-    def _iter_mcap(self, wanted: set[str], lo: int, hi: int
-                   ) -> Iterator[tuple[str, int, bytes]]:
-        sources = []
-        failures: list[BagTruncatedError] = []
-        for index, mcap in enumerate(self.mcap_files()):
-            sources.append(_loose_source(mcap, index, wanted, lo, hi))
-            for chunk in mcap.chunks:
-                if chunk.end_time < lo or chunk.start_time > hi:
-                    continue
-                sources.append(_chunk_source(mcap, index, chunk, wanted, lo, hi, failures))
-            if mcap.broken is not None:
-                break
-        for item in heapq.merge(*sources):
-            if item[3] >= 0:
-                yield item[4], item[0], item[5]
-            if failures:
-                raise failures[0]
-        if failures:
-            raise failures[0]
-        for mcap in self.mcap_files():
-            if mcap.broken is not None:
-                pos, problem = mcap.broken
-                raise BagTruncatedError(mcap.path, problem, where=f'record at byte offset {pos}')
-
-
-def _break_of(mcap: McapFile, error: ChunkError | None) -> tuple[str | None, str]:
-    if error is not None:
-        return f'chunk at byte offset {error.offset}', error.problem
-    if mcap.broken is not None:
-        return f'record at byte offset {mcap.broken[0]}', mcap.broken[1]
-    return None, ''
-
-
-def _channel_topics(mcap: McapFile, wanted: Iterable[str]) -> dict[int, str]:
-    names = set(wanted)
-    return {cid: ch.topic for cid, ch in mcap.channels.items() if ch.topic in names}
-
-
-def _sorted_items(mcap: McapFile, index: int, base: int, part: ChunkMessages,
-                  wanted: set[str], lo: int, hi: int) -> list[tuple[Any, ...]]:
-    topics = _channel_topics(mcap, wanted)
-    buf = part.buffer
-    items = []
-    for cid, stamp, roff, poff, plen in zip(part.channel.tolist(), part.log_time.tolist(),
-                                            part.record_offset.tolist(),
-                                            part.payload_offset.tolist(),
-                                            part.payload_length.tolist()):
-        topic = topics.get(cid)
-        if topic is not None and lo <= stamp <= hi:
-            items.append((stamp, index, base, roff, topic, bytes(buf[poff:poff + plen])))
-    items.sort(key=lambda x: (x[0], x[3]))
-    return items
-
-
-def _loose_source(mcap: McapFile, index: int, wanted: set[str], lo: int, hi: int
-                  ) -> Iterator[tuple[Any, ...]]:
-    yield from _sorted_items(mcap, index, 0, mcap.read_loose(), wanted, lo, hi)
-
-
-def _chunk_source(mcap: McapFile, index: int, chunk: Any, wanted: set[str], lo: int, hi: int,
-                  failures: list[BagTruncatedError]) -> Iterator[tuple[Any, ...]]:
-    # A sentinel first, so that heapq.merge decompresses a chunk only when its time comes.
-    yield (chunk.start_time, index, chunk.offset, -1, None, None)
-    try:
-        part = mcap.read_chunk(chunk)
-    except ChunkError as err:
-        failures.append(BagTruncatedError(mcap.path, err.problem,
-                                          where=f'chunk at byte offset {err.offset}'))
-        return
-    yield from _sorted_items(mcap, index, chunk.offset, part, wanted, lo, hi)
 
 
 # -- read_wrenches ----------------------------------------------------------------------------
@@ -441,7 +363,7 @@ def read_wrenches(path: str | Path, topics: Sequence[str], *, start_ns: int | No
         if end_s is not None:
             end_ns = origin + int(round(end_s * 1e9))
         lo = 0 if start_ns is None else max(int(start_ns), 0)
-        hi = _MAX_NS if end_ns is None else int(end_ns)
+        hi = MAX_NS if end_ns is None else int(end_ns)
         use_fast = engine == 'fast' or (engine == 'auto' and bag.fast_capable)
         if use_fast and not bag.fast_capable:
             raise BagError(bag.path, 'the fast path reads only MCAP storage without rosbag2 '
@@ -452,7 +374,7 @@ def read_wrenches(path: str | Path, topics: Sequence[str], *, start_ns: int | No
                                     partial=WrenchCollector(bag.path, names, 'rosbags').finish())
         collector = WrenchCollector(bag.path, names, 'fast' if use_fast else 'rosbags')
         if use_fast:
-            _read_fast(bag, collector, lo, hi, progress)
+            read_fast(bag.mcap_files(), bag.typestore, collector, lo, hi, progress)
         else:
             _read_rosbags(bag, collector, lo, hi, progress)
         return collector.finish()
@@ -482,7 +404,7 @@ def _read_rosbags(bag: BagSource, out: WrenchCollector, lo: int, hi: int,
             where = f'message {out.count(topic)} of {topic}'
             raise BagTruncatedError(bag.path, f'cannot decode ({err})', topic=topic,
                                     where=where, partial=out.finish()) from err
-        rows.append((topic_index[topic], log_ns) + _fields(msg))
+        rows.append((topic_index[topic], log_ns) + wrench_fields(msg))
         done += 1
         if len(rows) >= 65536:
             out.add_rows(rows)
@@ -492,164 +414,3 @@ def _read_rosbags(bag: BagSource, out: WrenchCollector, lo: int, hi: int,
     out.add_rows(rows)
     if progress is not None:
         progress(done, total)
-
-
-def _fields(msg: Any) -> tuple[int, str, tuple[float, ...]]:
-    stamp = msg.header.stamp
-    force, torque = msg.wrench.force, msg.wrench.torque
-    return (stamp.sec * 1_000_000_000 + stamp.nanosec, msg.header.frame_id,
-            (force.x, force.y, force.z, torque.x, torque.y, torque.z))
-
-
-def _read_fast(bag: BagSource, out: WrenchCollector, lo: int, hi: int,
-               progress: Progress | None) -> None:
-    """
-    Read the MCAP files chunk by chunk.
-
-    On a break the messages read so far are kept. Inside the breaking chunk, messages before
-    the bad one are kept only when the chunk carries a CRC that matched: without one, bytes
-    that still decode may be damaged too, so nothing of that chunk is kept.
-    """
-    mcaps = bag.mcap_files()
-    jobs = []
-    for mcap in mcaps:
-        wanted = {cid for cid, ch in mcap.channels.items() if ch.topic in out.topic_index}
-        for chunk in mcap.chunks:
-            if chunk.end_time < lo or chunk.start_time > hi:
-                continue
-            held = mcap.chunk_channels(chunk)
-            if held is not None and wanted and not (held & wanted):
-                continue
-            jobs.append((mcap, chunk))
-    total = sum(chunk.data_length for _, chunk in jobs)
-    done = 0
-    for mcap in mcaps:
-        failure = _decode_part(bag, out, mcap, mcap.read_loose(), lo, hi)
-        if failure is not None:
-            topic, index, err = failure
-            raise BagTruncatedError(mcap.path, f'cannot decode ({err})', topic=topic,
-                                    where=f'message {index} of {topic} (outside chunks)',
-                                    partial=out.finish()) from err
-    with closing(_decompressed(jobs)) as chunks:
-        for mcap, chunk, raw in chunks:
-            _read_chunk(bag, out, mcap, chunk, raw, lo, hi)
-            done += chunk.data_length
-            if progress is not None:
-                progress(done, total)
-    for mcap in mcaps:
-        if mcap.broken is not None:
-            pos, problem = mcap.broken
-            raise BagTruncatedError(mcap.path, problem, partial=out.finish(),
-                                    where=f'record at byte offset {pos}')
-
-
-def _decompressed(jobs: Sequence[tuple[McapFile, Any]], ahead: int = 2
-                  ) -> Iterator[tuple[McapFile, Any, Callable[[], bytes]]]:
-    """
-    Yield ``(mcap, chunk, raw)`` for each job in order; ``raw()`` returns the chunk's records
-    or raises its :class:`ChunkError`.
-
-    Up to ``ahead`` chunks are decompressed on a second thread while this one decodes (zstd
-    and crc32 release the GIL); on a single core, each when asked for.
-    """
-    if (os.cpu_count() or 1) < 2:
-        for mcap, chunk in jobs:
-            yield mcap, chunk, partial(mcap.decompress, chunk)
-        return
-    pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix='mcap_decompress')
-    try:
-        pending: deque = deque()
-        for mcap, chunk in jobs:
-            pending.append((mcap, chunk, pool.submit(mcap.decompress, chunk).result))
-            if len(pending) > ahead:
-                yield pending.popleft()
-        while pending:
-            yield pending.popleft()
-    finally:
-        # Nothing may still read the file when the caller closes it.
-        pool.shutdown(wait=True, cancel_futures=True)
-
-
-def _read_chunk(bag: BagSource, out: WrenchCollector, mcap: McapFile, chunk: Any,
-                raw: Callable[[], bytes], lo: int, hi: int) -> None:
-    """Decode one chunk into ``out``; on a break, raise BagTruncatedError (what is kept: above)."""
-    mark = out.mark()
-    verified = chunk.crc != 0
-    try:
-        part = mcap.locate(chunk, raw())
-    except ChunkError as err:
-        problem = err.problem
-        if err.partial is not None and verified:
-            if _decode_part(bag, out, mcap, err.partial, lo, hi) is not None:
-                out.rollback(mark)
-        elif err.partial is not None:
-            problem += '; the chunk has no CRC, so none of its messages are kept'
-        raise BagTruncatedError(mcap.path, problem, partial=out.finish(),
-                                where=f'chunk at byte offset {err.offset}') from err
-    failure = _decode_part(bag, out, mcap, part, lo, hi)
-    if failure is not None:
-        topic, index, err = failure
-        problem = f'cannot decode ({err})'
-        if not verified:
-            out.rollback(mark)
-            problem += '; the chunk has no CRC, so none of its messages are kept'
-        raise BagTruncatedError(
-            mcap.path, problem, topic=topic, partial=out.finish(),
-            where=f'message {index} of {topic} (chunk at byte offset {chunk.offset})'
-        ) from err
-
-
-def _decode_part(bag: BagSource, out: WrenchCollector, mcap: McapFile, part: ChunkMessages,
-                 lo: int, hi: int) -> tuple[str, int, Exception] | None:
-    """
-    Decode the wanted messages of one chunk and hand them to the collector.
-
-    Returns None, or ``(topic, index in topic, error)`` for a message that neither decoder can
-    read; the messages before it have been added.
-    """
-    if not part.channel.size:
-        return None
-    lookup = {cid: out.topic_index[ch.topic] for cid, ch in mcap.channels.items()
-              if ch.topic in out.topic_index}
-    if not lookup:
-        return None
-    ids = np.fromiter(lookup.keys(), dtype=np.int64, count=len(lookup))
-    vals = np.fromiter(lookup.values(), dtype=np.int64, count=len(lookup))
-    mask = np.isin(part.channel, ids)
-    if lo > 0 or hi < _MAX_NS:
-        mask &= (part.log_time >= lo) & (part.log_time <= hi)
-    if not mask.any():
-        return None
-    sel = part.select(mask)
-    order = np.argsort(ids)
-    topic_idx = vals[order][np.searchsorted(ids[order], sel.channel)]
-    batch = decode_wrench_stamped(sel.buffer, sel.payload_offset, sel.payload_length)
-    frame_ids = list(batch.frame_ids)
-    frame_index = batch.frame_index
-    bad = np.flatnonzero(~batch.ok)
-    stop = None
-    failure: Exception | None = None
-    if bad.size:
-        frame_index = frame_index.copy()
-        for i in bad.tolist():
-            off, size = int(sel.payload_offset[i]), int(sel.payload_length[i])
-            try:
-                msg = bag.typestore.deserialize_cdr(bytes(sel.buffer[off:off + size]),
-                                                    WRENCH_STAMPED)
-            except Exception as err:  # noqa: BLE001 - SerdeError and friends
-                stop, failure = i, err
-                break
-            stamp, frame, wrench = _fields(msg)
-            batch.stamp_ns[i] = stamp
-            batch.wrench[i] = wrench
-            if frame not in frame_ids:
-                frame_ids.append(frame)
-            frame_index[i] = frame_ids.index(frame)
-            out.fallback_decoded += 1
-    keep = slice(None) if stop is None else slice(0, stop)
-    out.add_arrays(topic_idx[keep], sel.log_time[keep], batch.stamp_ns[keep],
-                   batch.wrench[keep], frame_index[keep], frame_ids)
-    if failure is None:
-        return None
-    topic = out.topics[int(topic_idx[stop])]
-    return topic, out.count(topic), failure

@@ -238,8 +238,10 @@ def contact_points_message(state: GraspState, grasp_frame: str) -> PoseArray:
 
 def contact_points_cdr(state: GraspState, grasp_frame: str) -> bytes:
     """
-    :func:`contact_points_message` serialized (CDR, what ``publish`` sends), built with
-    :mod:`struct` instead of message objects: the same bytes as rclpy's ``serialize_message``.
+    Return :func:`contact_points_message` serialized (CDR, what ``publish`` sends).
+
+    Built with :mod:`struct` instead of message objects: the same bytes as rclpy's
+    ``serialize_message``.
     """
     values: list[float] = []
     for finger in state.fingers:
