@@ -4,7 +4,8 @@ Bag tools: read rosbag2 bags fast, analyze them offline, write the analyzer's re
 * :mod:`.reader` -- :class:`BagSource` (any rosbag2 bag: directory with metadata.yaml, bare
   ``.mcap`` or ``.db3``), :func:`read_wrenches` (WrenchStamped topics into numpy arrays; a direct
   MCAP + vectorised CDR fast path, rosbags elsewhere).
-* :mod:`.mcapfile` -- MCAP framing (the CDR codecs are :mod:`grasp_stiffness_ros.cdr`).
+* :mod:`.mcapread` -- that direct MCAP path (chunk merge, decompression ahead, decoding);
+  :mod:`.mcapfile` -- MCAP framing. The CDR codecs are :mod:`grasp_stiffness_ros.cdr`.
 * :mod:`.results` -- :class:`ResultsWriter` for ``results.mcap``.
 * :mod:`.errors` -- :class:`BagError`, :class:`BagTruncatedError`, :class:`BagTopicError`.
 
