@@ -8,10 +8,12 @@ from __future__ import annotations
 
 import json
 import os
+from pathlib import Path
 import struct
 import subprocess
 import sys
 
+import grasp_stiffness_ros
 from grasp_stiffness_ros.cdr import (decode_wrench_stamped, decode_wrench_stamped_messages,
                                      float64_cdr, float64_multiarray_cdr, pose_array_cdr,
                                      pose_array_cdr_values, stiffness_cdr, WRENCH_STAMPED,
@@ -211,9 +213,11 @@ def test_node_import_chain_does_not_import_the_bag_package():
             'import grasp_stiffness_ros.ros.node\n'
             'print(json.dumps(sorted(m for m in sys.modules '
             "if m.startswith('grasp_stiffness_ros'))))\n")
+    root = str(Path(grasp_stiffness_ros.__file__).resolve().parents[1])   # this checkout
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        p for p in (root, os.environ.get('PYTHONPATH')) if p))
     result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                            env=dict(os.environ), timeout=120, check=True)
+                            env=env, timeout=120, check=True)
     loaded = json.loads(result.stdout.strip().splitlines()[-1])
     assert 'grasp_stiffness_ros.ros.node' in loaded and 'grasp_stiffness_ros.cdr' in loaded
-    assert [m for m in loaded if m == 'grasp_stiffness_ros.bag' or
-            m.startswith('grasp_stiffness_ros.bag.')] == []
+    assert [m for m in loaded if m.split('.')[:2] == ['grasp_stiffness_ros', 'bag']] == []
