@@ -28,7 +28,7 @@ import grasp_stiffness_ros
 assert grasp_stiffness_ros.__file__.startswith(sys.argv[1]), grasp_stiffness_ros.__file__
 from grasp_stiffness_ros.bag import analyze as an
 from grasp_stiffness_ros.bag.reader import read_wrenches
-from grasp_stiffness_ros.core.config import load_config
+from grasp_stiffness_ros.core.param_file import load_config
 topics = ('/f1/wrench', '/f2/wrench', '/f3/wrench')
 config = load_config(sys.argv[1] + '/bags/three_finger_hold/grasp_monitor.yaml')
 reads, computes = [], []

@@ -38,7 +38,7 @@ import bench_read  # noqa: E402
 from bench_read import _payloads  # noqa: E402
 from grasp_stiffness_ros.bag import analyze as an  # noqa: E402
 from grasp_stiffness_ros.bag.reader import read_wrenches  # noqa: E402
-from grasp_stiffness_ros.core.config import load_config  # noqa: E402
+from grasp_stiffness_ros.core.param_file import load_config  # noqa: E402
 
 SOURCE = ROOT / 'bags' / 'three_finger_hold'
 TOPICS = ('/f1/wrench', '/f2/wrench', '/f3/wrench')

@@ -24,9 +24,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / 'test'))
 
-from grasp_stiffness_ros.core.config import load_config  # noqa: E402
 from grasp_stiffness_ros.core.grasp_stiffness import (  # noqa: E402
     contact_stiffness_matrix, grasp_stiffness)
+from grasp_stiffness_ros.core.param_file import load_config  # noqa: E402
 from grasp_stiffness_ros.core.pipeline import GraspPipeline  # noqa: E402
 
 

@@ -343,7 +343,7 @@ def workload(config_path: Path):
     import numpy as np
     sys.path.insert(0, str(ROOT / 'test'))
     from grasp_support import squeeze_wrench
-    from grasp_stiffness_ros.core.config import load_config
+    from grasp_stiffness_ros.core.param_file import load_config
     config = load_config(config_path)
     direction = np.array([1.0, 0.5, 0.0]) / np.linalg.norm([1.0, 0.5, 0.0])
     u = [list(squeeze_wrench(f, 1.0, tangential=0.15 * direction)) for f in config.contacts]

@@ -27,7 +27,7 @@ import bench_analyze  # noqa: E402
 from grasp_stiffness_ros.bag import analyze as an  # noqa: E402
 from grasp_stiffness_ros.bag.reader import read_wrenches  # noqa: E402
 from grasp_stiffness_ros.core import monitor, pipeline  # noqa: E402
-from grasp_stiffness_ros.core.config import load_config  # noqa: E402
+from grasp_stiffness_ros.core.param_file import load_config  # noqa: E402
 
 PHASES = ((monitor.MonitorCore, 'ingest_recording'), (pipeline.GraspPipeline, 'update_batch'),
           (pipeline.GraspPipeline, '_batch_block'), (pipeline.GraspPipeline, '_batch_alerts'))

@@ -4,8 +4,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .core.config import load_config, parameter_table_markdown
 from .core.errors import GraspConfigError
+from .core.param_docs import parameter_table_markdown
+from .core.param_file import load_config
 
 
 def add_params_arguments(parser: argparse.ArgumentParser) -> None:

@@ -13,7 +13,7 @@ import sys
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from grasp_stiffness_ros.core.config import parameter_table_markdown  # noqa: E402
+from grasp_stiffness_ros.core.param_docs import parameter_table_markdown  # noqa: E402
 
 BEGIN, END = '<!-- params:begin -->', '<!-- params:end -->'
 FILES = (ROOT / 'README.md', ROOT / 'docs' / 'node.md')

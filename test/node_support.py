@@ -18,8 +18,9 @@ from typing import Callable, Sequence
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseArray, WrenchStamped
-from grasp_stiffness_ros.core.config import config_from_parameters, load_parameters
+from grasp_stiffness_ros.core.config import config_from_parameters
 from grasp_stiffness_ros.core.monitor import MonitorCore
+from grasp_stiffness_ros.core.param_file import load_parameters
 from grasp_stiffness_ros.ros.conversions import level_from_byte, ns_to_stamp, stamp_to_ns
 from grasp_stiffness_ros.ros.node import GraspMonitorNode
 from grasp_stiffness_ros.ros.params import prepare_ros_args

@@ -19,7 +19,7 @@ from rosbags.typesys import get_typestore, Stores
 
 from grasp_stiffness_ros.bag.analyze import analyze
 from grasp_stiffness_ros.bag.simulate import simulate
-from grasp_stiffness_ros.core.config import load_config
+from grasp_stiffness_ros.core.param_file import load_config
 from grasp_support import squeeze_wrench
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -1,7 +1,8 @@
-"""Parameter spec, validation and YAML loading (DESIGN.md section 4)."""
+"""Parameter spec, validation and YAML loading (docs/design.md §4)."""
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import math
 from pathlib import Path
 
@@ -12,21 +13,26 @@ import pytest
 from scipy.spatial.transform import Rotation
 import yaml
 
-from grasp_stiffness_ros.core.config import (
-    config_from_parameters, defaults_for_model, finger_defaults, FINGER_PARAMETERS,
-    finger_parameters, flatten_parameters, GLOBAL_PARAMETERS, load_config, load_parameters,
-    OBJECT_PARAMETERS, parameter_spec, parameter_table_markdown, ParamSpec)
+from grasp_stiffness_ros.core.config import config_from_parameters, FingerConfig, GraspConfig
 from grasp_stiffness_ros.core.errors import GraspConfigError
-from grasp_stiffness_ros.core.materials import MATERIALS
+from grasp_stiffness_ros.core.materials import Material, MATERIALS
+from grasp_stiffness_ros.core.param_docs import parameter_table_markdown
+from grasp_stiffness_ros.core.param_file import flatten_parameters, load_config, load_parameters
+from grasp_stiffness_ros.core.parameters import (
+    defaults_for_model, finger_defaults, FINGER_PARAMETERS, finger_parameters, GLOBAL_PARAMETERS,
+    OBJECT_PARAMETERS, parameter_spec, ParamSpec)
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 DESIGN_EXAMPLE = HERE / 'data' / 'design_example.yaml'
 THREE_FINGER = ROOT / 'config' / 'three_finger_paper.yaml'
 TWO_FINGER = ROOT / 'config' / 'two_finger_parallel.yaml'
-DESIGN_MD = ROOT.parent / 'shared' / 'docs' / 'DESIGN.md'
+DESIGN_DOC = ROOT / 'docs' / 'design.md'
+#: SHA-256 of DESIGN_EXAMPLE, the docs/design.md §4 example copied verbatim (comments included)
+#: when it was checked against the document: the copy must not drift from the documentation.
+DESIGN_EXAMPLE_SHA256 = 'bd08f1526d78506fb00d1bec48ef772495bf60d3a006332c6c059f2390c06ae2'
 
-# What DESIGN.md section 4 documents, typed by hand (flattened).
+# What docs/design.md §4 documents, typed by hand (flattened).
 DESIGN_VALUES = {
     'grasp_frame': 'object',
     'fingers': ['f1', 'f2', 'f3'],
@@ -89,10 +95,14 @@ def raises_naming(parameter, values):
 
 # --- the DESIGN example ---------------------------------------------------------------------
 
+def test_design_example_copy_is_unchanged():
+    assert hashlib.sha256(DESIGN_EXAMPLE.read_bytes()).hexdigest() == DESIGN_EXAMPLE_SHA256
+
+
 def test_design_example_copy_is_verbatim():
-    if not DESIGN_MD.exists():
-        pytest.skip('shared/docs/DESIGN.md not beside the checkout')
-    text = DESIGN_MD.read_text(encoding='utf-8')
+    if not DESIGN_DOC.exists():
+        pytest.skip('docs/design.md not in this checkout')
+    text = DESIGN_DOC.read_text(encoding='utf-8')
     section = text[text.index('## 4. Parameters'):]
     start = section.index('```yaml\n') + len('```yaml\n')
     assert DESIGN_EXAMPLE.read_text(encoding='utf-8') == section[start:section.index('```', start)]
@@ -103,7 +113,7 @@ def test_design_example_reads_the_documented_values():
 
 
 def test_design_example_is_abbreviated_so_f2_is_missing():
-    # The example lists fingers [f1, f2, f3] but shows only the f1 block; DESIGN's own rule
+    # The example lists fingers [f1, f2, f3] but shows only the f1 block; the design's own rule
     # "each finger in fingers has a contacts block" rejects it, naming the missing block.
     with pytest.raises(GraspConfigError) as info:
         load_config(DESIGN_EXAMPLE)
@@ -185,6 +195,89 @@ def test_spec_types_and_extension_defaults():
     assert fingers['sensor_position'].required
     with pytest.raises(ValueError):
         ParamSpec('x', 'float', 1.0, 'not a ROS type')
+
+
+# --- the typed config names each parameter once --------------------------------------------
+
+#: The numeric fields of a Material, each set by one ``*youngs_modulus`` ... parameter.
+MATERIAL_PROPERTIES = ('youngs_modulus', 'poisson_ratio', 'shear_modulus')
+#: FingerConfig fields resolved from a finger parameter of another name.
+FINGER_FIELD_OF = {'fingertip_facing': 'facing', 'fingertip_half_angle': 'half_angle'}
+#: Fields that no parameter sets (computed, or the containers of the resolved values).
+GRASP_NON_PARAMETER_FIELDS = {'contacts', 'parameters'}
+FINGER_NON_PARAMETER_FIELDS = {'name', 'sensor_rotation', 'facing_auto'}
+
+
+def _field_paths(cls):
+    """Give every field of a config class, plus ``<field>.<property>`` for its Materials."""
+    paths = set()
+    for f in dataclasses.fields(cls):
+        paths.add(f.name)
+        if f.type == 'Material':
+            paths |= {f'{f.name}.{p}' for p in MATERIAL_PROPERTIES}
+    return paths
+
+
+def _global_path(name):
+    if name == 'object.material':
+        return 'object_material'
+    if name.startswith('object.'):
+        return 'object_material.' + name[len('object.'):]
+    return name
+
+
+def _finger_path(name):
+    if name in FINGER_FIELD_OF:
+        return FINGER_FIELD_OF[name]
+    sub = name[len('fingertip_'):]
+    if name.startswith('fingertip_') and sub in MATERIAL_PROPERTIES:
+        return 'fingertip_material.' + sub
+    return name
+
+
+def _check_one_to_one(specs, to_path, cls, non_parameter):
+    paths = {spec.name: to_path(spec.name) for spec in specs}
+    assert len(set(paths.values())) == len(paths), paths  # no two parameters share a field
+    fields = _field_paths(cls)
+    assert set(paths.values()) <= fields, set(paths.values()) - fields
+    assert fields - set(paths.values()) == non_parameter  # every other field is a parameter's
+
+
+def test_material_has_one_field_per_material_parameter():
+    assert [f.name for f in dataclasses.fields(Material)] == [
+        'name', *MATERIAL_PROPERTIES, 'source']
+
+
+def test_every_global_parameter_is_one_grasp_config_field_and_back():
+    _check_one_to_one(GLOBAL_PARAMETERS, _global_path, GraspConfig, GRASP_NON_PARAMETER_FIELDS)
+
+
+def test_every_finger_parameter_is_one_finger_config_field_and_back():
+    _check_one_to_one(FINGER_PARAMETERS, _finger_path, FingerConfig,
+                      FINGER_NON_PARAMETER_FIELDS)
+
+
+def test_same_named_fields_hold_the_resolved_parameter_values():
+    cfg = config_from_parameters(minimal(**{
+        'object.material': 'custom', 'object.youngs_modulus': 2e9, 'object.poisson_ratio': 0.25,
+        'object.shear_modulus': 7e8, 'contacts.f2.fingertip_material': 'custom',
+        'contacts.f2.fingertip_youngs_modulus': 1e6, 'contacts.f2.fingertip_poisson_ratio': 0.45,
+        'contacts.f2.fingertip_shear_modulus': 3e5, 'contacts.f2.fingertip_facing': [0, 0, 1],
+        'contacts.f2.fingertip_half_angle': 1.0}))
+
+    def value(obj, path):
+        for part in path.split('.'):
+            obj = getattr(obj, part)
+        if isinstance(obj, Material):
+            return obj.name
+        return tuple(obj.tolist()) if isinstance(obj, np.ndarray) else obj
+
+    for spec in GLOBAL_PARAMETERS:
+        assert value(cfg, _global_path(spec.name)) == cfg.parameters[spec.name], spec.name
+    f2 = cfg.finger('f2')
+    for spec in FINGER_PARAMETERS:  # facing: a unit vector given, so stored as given
+        assert value(f2, _finger_path(spec.name)) == cfg.parameters[spec.full_name('f2')], \
+            spec.name
 
 
 # --- integer literals and YAML number forms ------------------------------------------------
@@ -759,7 +852,7 @@ def test_two_finger_config_is_an_antipodal_pinch():
 
 
 def _hertz(p, r1, r2, tip, obj):
-    """Independent closed forms (CONTACT_MECHANICS 1.2-1.5): a, tangent kt0 and k_tau0."""
+    """Give independent closed forms of a, tangent kt0, k_tau0 (contact_mechanics §1.2-§1.5)."""
     rc = 1.0 / (1.0 / r1 + 1.0 / r2)
     estar = 1.0 / ((1 - tip.poisson_ratio ** 2) / tip.youngs_modulus
                    + (1 - obj.poisson_ratio ** 2) / obj.youngs_modulus)
@@ -770,7 +863,8 @@ def _hertz(p, r1, r2, tip, obj):
 
 
 def test_three_finger_threshold_fits_the_grasp():
-    # symmetric grasp, scaled index = (3/2)(kt d^2 + k_tau) / L^2 (CONTACT_MECHANICS 4.3, 4.6)
+    # symmetric grasp, scaled index = (3/2)(kt d^2 + k_tau) / L^2
+    # (docs/contact_mechanics.md §4.3, §4.6)
     cfg = load_config(THREE_FINGER)
     c = cfg.contacts[0]
     d = float(np.linalg.norm(c.sensor_position)) - c.fingertip_radii[0]
@@ -781,7 +875,7 @@ def test_three_finger_threshold_fits_the_grasp():
                              cfg.object_material)
         return 1.5 * (kt * d ** 2 + ktau) / length ** 2
 
-    assert index(5.0) == pytest.approx(13849, rel=1e-3)  # CONTACT_MECHANICS 4.6
+    assert index(5.0) == pytest.approx(13849, rel=1e-3)  # docs/contact_mechanics.md §4.6
     clear = cfg.stability_threshold * (1 + cfg.alert_hysteresis)
     assert index(1.0) < cfg.stability_threshold        # a 1 N squeeze is unstable
     assert index(5.0) > 1.3 * clear                    # a healthy squeeze clears with margin

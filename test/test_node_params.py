@@ -14,8 +14,9 @@ from domains import module_domain  # noqa: E402
 DOMAIN = module_domain(2)  # this run's domain + 2, localhost discovery
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from grasp_stiffness_ros.core.config import FINGER_PARAMETERS, GLOBAL_PARAMETERS  # noqa: E402
 from grasp_stiffness_ros.core.errors import GraspConfigError  # noqa: E402
+from grasp_stiffness_ros.core.parameters import (  # noqa: E402
+    FINGER_PARAMETERS, GLOBAL_PARAMETERS)
 from grasp_stiffness_ros.ros.node import GraspMonitorNode  # noqa: E402
 from grasp_stiffness_ros.ros.params import prepare_ros_args  # noqa: E402
 from node_support import (  # noqa: E402

@@ -14,10 +14,11 @@ DOMAIN = module_domain(4)  # this run's domain + 4, localhost discovery
 
 from builtin_interfaces.msg import Time  # noqa: E402
 from geometry_msgs.msg import WrenchStamped  # noqa: E402
-from grasp_stiffness_ros.core.config import (  # noqa: E402
-    config_from_parameters, load_parameters, parameter_spec)
+from grasp_stiffness_ros.core.config import config_from_parameters  # noqa: E402
 from grasp_stiffness_ros.core.conventions import Level  # noqa: E402
 from grasp_stiffness_ros.core.monitor import MonitorCore  # noqa: E402
+from grasp_stiffness_ros.core.param_file import load_parameters  # noqa: E402
+from grasp_stiffness_ros.core.parameters import parameter_spec  # noqa: E402
 from grasp_stiffness_ros.core.spatial import quaternion_from_rotation  # noqa: E402
 from grasp_stiffness_ros.ros import conversions as cv  # noqa: E402
 from grasp_stiffness_ros.ros.diagnostics import (  # noqa: E402

@@ -17,7 +17,7 @@ from domains import module_domain  # noqa: E402
 DOMAIN = module_domain(5)  # this run's domain + 5, localhost discovery
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from grasp_stiffness_ros.core.config import load_config  # noqa: E402
+from grasp_stiffness_ros.core.param_file import load_config  # noqa: E402
 from node_support import CONFIG, DT_NS, forward_wrench, node_env, T0_NS  # noqa: E402
 import pytest  # noqa: E402
 

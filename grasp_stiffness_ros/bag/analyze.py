@@ -21,10 +21,11 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..core.config import GraspConfig, load_config
+from ..core.config import GraspConfig
 from ..core.conventions import ALERT_LEVELS, NS_PER_S
 from ..core.errors import GraspConfigError
 from ..core.monitor import MonitorCore
+from ..core.param_file import load_config
 from ..core.pipeline import BatchResult, FINGER_STATUS_NAMES, GatheredWrenches
 from .errors import BagError, BagTruncatedError
 from .reader import read_wrenches

@@ -28,9 +28,9 @@ import sys
 import threading
 import time
 
-from ..core.config import load_config
 from ..core.conventions import Level, NS_PER_S
 from ..core.errors import GraspConfigError
+from ..core.param_file import load_config
 
 __all__ = ['add_demo_arguments', 'run_demo', 'DEFAULT_BAG', 'NODE_NAME']
 

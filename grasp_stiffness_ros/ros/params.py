@@ -1,5 +1,5 @@
 """
-ROS parameters of the node, declared from the core's spec (:mod:`..core.config`).
+ROS parameters of the node, declared from the core's spec (:mod:`..core.parameters`).
 
 Start-up (:meth:`NodeParameters.declare`):
 
@@ -8,7 +8,7 @@ Start-up (:meth:`NodeParameters.declare`):
    exactly as the offline tools validate the same YAML file. An invalid value raises
    :class:`~..core.errors.GraspConfigError` naming the parameter before anything is declared.
 2. ``model`` is declared first; every other global parameter is declared with the default of
-   that model (:func:`~..core.config.defaults_for_model`: ``model: paper`` switches
+   that model (:func:`~..core.parameters.defaults_for_model`: ``model: paper`` switches
    ``normal_stiffness``, ``partial_slip`` and ``index``) unless it was given; then
    ``contacts.<f>.*`` for each finger in ``fingers``.
 3. Each parameter gets a ``ParameterDescriptor``: its ROS type, the description (unit and
@@ -18,7 +18,7 @@ Start-up (:meth:`NodeParameters.declare`):
 
 Integer literals. rclpy types a parameter statically from its declared default and rejects an
 INTEGER value for a DOUBLE parameter, and rcl cannot even parse a YAML list that mixes integers
-and doubles (``[0, 0.05, 0]``). Both are accepted here, as DESIGN.md section 4 requires:
+and doubles (``[0, 0.05, 0]``). Both are accepted here, as docs/design.md §4 requires:
 
 * the values given at start-up are read from the node's overrides, coerced by the core
   (``1000`` -> ``1000.0``, ``[0, 1, 0]`` -> ``[0.0, 1.0, 0.0]``) and declared with
@@ -53,10 +53,11 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 import yaml
 
-from ..core.config import (
-    config_from_parameters, defaults_for_model, FINGER_PARAMETERS, GLOBAL_PARAMETERS,
-    GraspConfig, parameter_spec, ParamSpec)
+from ..core.config import config_from_parameters, GraspConfig
 from ..core.errors import GraspConfigError
+from ..core.param_file import RosSafeLoader
+from ..core.parameters import (
+    defaults_for_model, FINGER_PARAMETERS, GLOBAL_PARAMETERS, parameter_spec, ParamSpec)
 
 __all__ = ['NodeParameters', 'descriptor_for', 'prepare_ros_args', 'PreparedArgs',
            'coerce_parameter']
@@ -79,8 +80,8 @@ def descriptor_for(spec: ParamSpec, name: str) -> ParameterDescriptor:
     Parameters
     ----------
     spec : ParamSpec
-        The parameter's spec (:data:`~..core.config.GLOBAL_PARAMETERS` or
-        :data:`~..core.config.FINGER_PARAMETERS`).
+        The parameter's spec (:data:`~..core.parameters.GLOBAL_PARAMETERS` or
+        :data:`~..core.parameters.FINGER_PARAMETERS`).
     name : str
         Full parameter name.
 
@@ -261,16 +262,6 @@ def _reason(err: InvalidParameterValueException) -> str:
 
 
 # ---------------------------------------------------------------------------- argument files
-class _RosLoader(yaml.SafeLoader):
-    """SafeLoader that reads ``1e3`` / ``2.5e-6`` as floats, as rcl does (YAML 1.1 does not)."""
-
-
-_RosLoader.add_implicit_resolver(
-    'tag:yaml.org,2002:float',
-    re.compile(r'^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$'),
-    list('-+0123456789.'))
-
-
 class _RosDumper(yaml.SafeDumper):
     """SafeDumper that quotes every string, so rcl reads it back as a string (``'1e3'``)."""
 
@@ -362,7 +353,7 @@ class PreparedArgs:
 def _rewrite_params_file(path: str, files: list[str], errors: list[str]) -> str:
     try:
         with open(path, encoding='utf-8') as stream:
-            tree = yaml.load(stream, Loader=_RosLoader)
+            tree = yaml.load(stream, Loader=RosSafeLoader)
     except (OSError, UnicodeDecodeError) as err:
         errors.append(f'{path}: cannot read parameter file: {getattr(err, "strerror", err)}')
         return path
@@ -388,7 +379,7 @@ def _rewrite_param_arg(arg: str) -> str:
     if not sep:
         return arg
     try:
-        value = yaml.load(text, Loader=_RosLoader)
+        value = yaml.load(text, Loader=RosSafeLoader)
     except yaml.YAMLError:
         return arg
     fixed, did = _fix_value(name, value)
