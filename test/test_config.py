@@ -13,7 +13,8 @@ import pytest
 from scipy.spatial.transform import Rotation
 import yaml
 
-from grasp_stiffness_ros.core.config import config_from_parameters, FingerConfig, GraspConfig
+from grasp_stiffness_ros.core.config import (
+    config_from_parameters, FingerConfig, GraspConfig, ignored_warning)
 from grasp_stiffness_ros.core.errors import GraspConfigError
 from grasp_stiffness_ros.core.materials import Material, MATERIALS
 from grasp_stiffness_ros.core.param_docs import parameter_table_markdown
@@ -204,7 +205,7 @@ MATERIAL_PROPERTIES = ('youngs_modulus', 'poisson_ratio', 'shear_modulus')
 #: FingerConfig fields resolved from a finger parameter of another name.
 FINGER_FIELD_OF = {'fingertip_facing': 'facing', 'fingertip_half_angle': 'half_angle'}
 #: Fields that no parameter sets (computed, or the containers of the resolved values).
-GRASP_NON_PARAMETER_FIELDS = {'contacts', 'parameters'}
+GRASP_NON_PARAMETER_FIELDS = {'contacts', 'parameters', 'ignored'}
 FINGER_NON_PARAMETER_FIELDS = {'name', 'sensor_rotation', 'facing_auto'}
 
 
@@ -484,23 +485,75 @@ def test_custom_materials_resolve():
     ({'fingers': ['f.1']}, 'fingers'),
     ({'fingers': ['']}, 'fingers'),
     ({'fingers': ['f1', 'f2', 'f3', 'f4']}, 'contacts.f4'),
-    ({'fingers': ['f1', 'f2']}, 'contacts.f3'),
-    ({'stability_treshold': 10.0}, 'stability_treshold'),
-    ({'object.colour': 'red'}, 'object.colour'),
-    ({'object': 'aluminium'}, 'object'),
-    ({'contacts': {}}, 'contacts'),
-    ({'contacts.f1': [0.0, 0.05, 0.0]}, 'contacts.f1'),
-    ({'contacts.f1.sensor_pos': [0.0, 0.0, 0.0]}, 'contacts.f1.sensor_pos'),
-    ({'contacts.f9.sensor_position': [0.0, 0.0, 0.0]}, 'contacts.f9'),
-    ({'contacts.f1.fingertip_radius': 0.01}, 'contacts.f1.fingertip_radius'),
 ])
-def test_structure_and_unknown_names(overrides, parameter):
+def test_structure_errors(overrides, parameter):
     raises_naming(parameter, minimal(**overrides))
 
 
+# Names outside the spec were errors; issue #11 (bring-up): a shared `/**:` parameter file holds
+# other nodes' parameters, so they are ignored and named in a warning instead.
+@pytest.mark.parametrize(('name', 'value', 'reason'), [
+    ('stability_treshold', 10.0, "unknown parameter (did you mean 'stability_threshold'?)"),
+    ('robot_description', '<robot/>', 'unknown parameter'),
+    ('other_node_param', 3, 'unknown parameter'),
+    ('object.colour', 'red', "unknown parameter (did you mean 'object.poisson_ratio'?)"),
+    ('object', 'aluminium', 'unknown parameter'),
+    ('contacts', {}, 'not a finger parameter (contacts.<finger>.<name>)'),
+    ('contacts.f1', [0.0, 0.05, 0.0], 'not a finger parameter (contacts.<finger>.<name>)'),
+    ('contacts.f1.sensor_pos', [0.0, 0.0, 0.0],
+     "unknown finger parameter (did you mean 'sensor_position'?)"),
+    ('contacts.f9.sensor_position', [0.0, 0.0, 0.0],
+     "finger 'f9' is not listed in fingers ['f1', 'f2', 'f3']"),
+    ('contacts.f1.fingertip_radius', 0.01,
+     "unknown finger parameter (did you mean 'fingertip_radii'?)"),
+])
+def test_unknown_names_are_ignored_and_named(name, value, reason):
+    cfg = config_from_parameters(minimal(**{name: value}))
+    assert cfg.ignored == {name: reason}
+    assert name not in cfg.parameters
+    assert cfg.fingers == ('f1', 'f2', 'f3')
+    assert cfg.parameters == config_from_parameters(minimal()).parameters
+    warning = ignored_warning(cfg.ignored)
+    assert f'{name}: {reason}' in warning and '\n' not in warning
+
+
+def test_a_misspelt_required_parameter_is_named_in_the_error():
+    # the ignored typo would otherwise only be logged after the error stopped the start-up
+    values = minimal(**{'contacts.f2.sensor_pos': [0.0, -0.05, 0.0]})
+    del values['contacts.f2.sensor_position']
+    err = raises_naming('contacts.f2', values)
+    assert "contacts.f2.sensor_pos: unknown finger parameter (did you mean 'sensor_position'?)" \
+        in str(err)
+    values['contacts.f2.fingertip_material'] = 'silicone'
+    err = raises_naming('contacts.f2.sensor_position', values)
+    assert "(ignored contacts.f2.sensor_pos: unknown finger parameter" in str(err)
+    values = minimal(**{'contacts.f3.object_radius': 0.04})
+    del values['contacts.f3.sensor_position']
+    assert 'ignored' not in str(raises_naming('contacts.f3.sensor_position', values))
+
+
+def test_a_block_for_a_finger_not_in_fingers_is_ignored():
+    # e.g. another hand's node in the same file; it was an error before issue #11
+    cfg = config_from_parameters(minimal(fingers=['f1', 'f2']))
+    assert cfg.fingers == ('f1', 'f2') and len(cfg.contacts) == 2
+    assert cfg.ignored == {
+        'contacts.f3.sensor_position': "finger 'f3' is not listed in fingers ['f1', 'f2']"}
+
+
 def test_a_typo_suggests_the_name():
-    err = raises_naming('stability_treshold', minimal(stability_treshold=10.0))
-    assert 'stability_threshold' in str(err)
+    cfg = config_from_parameters(minimal(stability_treshold=10.0))
+    assert "did you mean 'stability_threshold'" in ignored_warning(cfg.ignored)
+    assert cfg.stability_threshold == 1000.0  # the typo does not set the parameter
+    assert config_from_parameters(minimal()).ignored == {}
+    assert ignored_warning({}) == ''
+
+
+def test_unknown_names_do_not_hide_invalid_known_values():
+    raises_naming('stability_threshold', minimal(robot_description='<robot/>',
+                                                 stability_threshold=-1.0))
+    raises_naming('contacts.f1.fingertip_radii', minimal(**{
+        'contacts.f9.sensor_position': [0.0, 0.0, 0.0],
+        'contacts.f1.fingertip_radii': [0.01, -0.01, 0.01]}))
 
 
 def test_missing_block_and_missing_sensor_position():
@@ -777,6 +830,44 @@ def test_load_config_errors_name_the_parameter_and_mention_the_file(tmp_path):
     assert info.value.parameter == 'friction_coefficient'
     assert str(info.value).startswith('friction_coefficient: ')
     assert str(path) in str(info.value)
+
+
+SHARED_FILE = """\
+/**:
+  ros__parameters:
+    robot_description: '<robot/>'
+    other_node_param: 3
+    stability_treshold: 5.0
+    fingers: [f1]
+    contacts:
+      f1:
+        sensor_position: [0.0, 0.05, 0.0]
+      f2:
+        sensor_position: [0.0, -0.05, 0.0]
+"""
+
+
+def test_load_config_warns_about_other_nodes_parameters(tmp_path, caplog):
+    path = write(tmp_path, SHARED_FILE)
+    with caplog.at_level('WARNING', logger='grasp_stiffness_ros.core.param_file'):
+        cfg = load_config(path)
+    assert cfg.fingers == ('f1',) and cfg.stability_threshold == 1000.0
+    assert list(cfg.ignored) == ['robot_description', 'other_node_param', 'stability_treshold',
+                                 'contacts.f2.sensor_position']
+    records = [r for r in caplog.records if r.name == 'grasp_stiffness_ros.core.param_file']
+    assert len(records) == 1 and records[0].levelname == 'WARNING'
+    message = records[0].getMessage()
+    assert message.startswith(f'{path}: ')
+    for name in cfg.ignored:
+        assert name in message
+    assert "did you mean 'stability_threshold'" in message
+    assert "finger 'f2' is not listed in fingers ['f1']" in message
+
+
+def test_load_config_is_quiet_without_unknown_names(caplog):
+    with caplog.at_level('WARNING'):
+        cfg = load_config(THREE_FINGER)
+    assert cfg.ignored == {} and not caplog.records
 
 
 def test_flatten_parameters():

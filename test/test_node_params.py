@@ -6,28 +6,35 @@ parameter); run-time changes go through ``set_parameters`` and through the param
 """
 from __future__ import annotations
 
+import math
 import os
 import sys
+import time
 
 from domains import module_domain  # noqa: E402
 
 DOMAIN = module_domain(2)  # this run's domain + 2, localhost discovery
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
+from geometry_msgs.msg import WrenchStamped  # noqa: E402
 from grasp_stiffness_ros.core.errors import GraspConfigError  # noqa: E402
+from grasp_stiffness_ros.core.param_file import load_config  # noqa: E402
 from grasp_stiffness_ros.core.parameters import (  # noqa: E402
     FINGER_PARAMETERS, GLOBAL_PARAMETERS)
 from grasp_stiffness_ros.ros.node import GraspMonitorNode  # noqa: E402
 from grasp_stiffness_ros.ros.params import prepare_ros_args  # noqa: E402
 from node_support import (  # noqa: E402
     base_parameters, CONFIG, DT_NS, forward_wrench, Harness, read_until, reference_states,
-    start_node, stop_node, T0_NS)
+    start_node, stop_node, T0_NS, wrench_msg)
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 import rclpy  # noqa: E402
 from rclpy.context import Context  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.parameter_client import AsyncParameterClient  # noqa: E402
+from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
+from std_msgs.msg import Float64  # noqa: E402
 
 
 INT_LITERALS_YAML = """\
@@ -56,7 +63,6 @@ STARTUP_INVALID = [
     ('object.material', 'unobtainium'),
     ('stale_timeout', '0.0001'),
     ('contacts.f3.wrench_sign', '0.5'),
-    ('stabilty_threshold', '5.0'),  # a typo: unknown parameter, did you mean ...
 ]
 
 
@@ -94,6 +100,74 @@ def test_unparseable_params_file_exits_2(tmp_path):
     out, _ = proc.communicate(timeout=60)
     assert proc.returncode == 2, out
     assert len([line for line in out.splitlines() if line.strip()]) == 1, out
+
+
+#: Other nodes' parameters (and a typo) in the shared ``/**`` block (issue #11, bring-up).
+SHARED_EXTRA = """\
+    robot_description: '<robot/>'
+    other_node_param: 3
+    stabilty_threshold: 5.0
+"""
+
+
+def test_other_nodes_parameters_in_a_shared_file_are_a_warning(tmp_path):
+    """The node starts with them, warns once naming them, and publishes."""
+    text = CONFIG.read_text(encoding='utf-8')
+    block = '/**:\n  ros__parameters:\n'
+    assert text.count(block) == 1
+    shared = tmp_path / 'shared.yaml'
+    shared.write_text(text.replace(block, block + SHARED_EXTRA), encoding='utf-8')
+    config = load_config(CONFIG)
+    proc = start_node(DOMAIN, '--params-file', str(shared),
+                      '-p', 'contacts.f4.sensor_position:=[0.0, 0.0, 0.0]')
+    context = Context()
+    rclpy.init(args=[], context=context, domain_id=DOMAIN)
+    probe = rclpy.create_node('shared_file_probe', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(probe)
+    try:
+        lines = read_until(proc, 'monitoring 3 fingers')
+        assert any('monitoring 3 fingers' in line for line in lines), ''.join(lines)
+        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        pubs = [probe.create_publisher(WrenchStamped, f.wrench_topic, qos)
+                for f in config.contacts]
+        index = []
+        probe.create_subscription(Float64, '/grasp_monitor/stability_index',
+                                  lambda m: index.append(m.data), 1000)
+
+        def spin_until(predicate, timeout=30.0):
+            end = time.monotonic() + timeout
+            while time.monotonic() < end and not predicate():
+                executor.spin_once(timeout_sec=0.05)
+            return predicate()
+
+        assert spin_until(lambda: all(p.get_subscription_count() for p in pubs)
+                          and probe.count_publishers('/grasp_monitor/stability_index'))
+        # the node's inputs are best effort: publish in rounds until ten samples came out
+        for k in range(0, 300, 30):
+            for i in range(k, k + 30):
+                for pub, finger in zip(pubs, config.contacts):
+                    pub.publish(wrench_msg(T0_NS + i * DT_NS, forward_wrench(finger, 3.0),
+                                           finger.frame_id))
+            if spin_until(lambda: len(index) >= 10, timeout=3.0):
+                break
+        assert len(index) >= 10, len(index)
+        assert all(math.isfinite(v) and v > config.stability_threshold for v in index)
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        probe.destroy_node()
+        rclpy.try_shutdown(context=context)
+        code, out = stop_node(proc)
+    assert code == 0, ''.join(lines) + out
+    warnings = [line for line in lines if 'robot_description' in line]
+    assert len(warnings) == 1, ''.join(lines)
+    warning = warnings[0]
+    assert warning.startswith('[WARN]') and '[grasp_monitor]' in warning, warning
+    for name in ('robot_description', 'other_node_param', 'stabilty_threshold',
+                 'contacts.f4.sensor_position'):
+        assert name in warning, warning
+    assert "did you mean 'stability_threshold'" in warning
+    assert "finger 'f4' is not listed in fingers" in warning
 
 
 def test_integer_literals_params_file_in_process(tmp_path):

@@ -9,9 +9,13 @@ expected, checks every rule and returns a resolved, immutable :class:`GraspConfi
 is a :class:`~grasp_stiffness_ros.core.errors.GraspConfigError` whose message starts with the
 parameter's full name, e.g. ``contacts.f1.fingertip_radii: ...``.
 
-Names outside the spec are errors, so a typo never passes silently; ``use_sim_time``,
-``start_type_description_service``, ``qos_overrides.*`` and ``diagnostic_updater.*`` belong to
-rclpy and are ignored.
+Names outside the spec are not errors: a parameter file shared by several nodes (``/**:``)
+holds other nodes' parameters (``robot_description``, ...). They are left out and listed in
+:attr:`GraspConfig.ignored` with the reason, a "did you mean" suggestion included when a name is
+close to a known one, so that the caller warns about them (:func:`ignored_warning`) and a typo
+does not pass silently. ``use_sim_time``, ``start_type_description_service``,
+``qos_overrides.*`` and ``diagnostic_updater.*`` belong to rclpy and are ignored without a word.
+An invalid value of a known parameter is always an error.
 """
 from __future__ import annotations
 
@@ -31,7 +35,7 @@ from grasp_stiffness_ros.core.parameters import (
 
 __all__ = [
     'QUATERNION_TOLERANCE', 'DEFAULT_FACING', 'FingerConfig', 'GraspConfig',
-    'config_from_parameters',
+    'config_from_parameters', 'ignored_warning',
 ]
 
 #: A sensor_orientation whose norm differs from 1 by more than this is an error; within it the
@@ -113,7 +117,8 @@ class GraspConfig:
     into ``object_material``, ``contacts.<finger>.*`` into ``contacts`` (in ``fingers`` order).
     ``parameters`` holds the flat resolved values (full names, defaults applied, numbers as
     float/int, arrays as tuples): a run-time change is applied by re-validating the merged dict,
-    see :meth:`with_changes`.
+    see :meth:`with_changes`. ``ignored`` maps each given name outside the spec to why it was
+    ignored, e.g. ``unknown parameter (did you mean 'stability_threshold'?)``.
     """
 
     grasp_frame: str
@@ -145,6 +150,7 @@ class GraspConfig:
     object_material: Material
     contacts: tuple[FingerConfig, ...]
     parameters: dict[str, object] = field(default_factory=dict)
+    ignored: dict[str, str] = field(default_factory=dict)
 
     def finger(self, name: str) -> FingerConfig:
         """
@@ -331,12 +337,13 @@ def config_from_parameters(values: Mapping[str, object]) -> GraspConfig:
     Raises
     ------
     GraspConfigError
-        Naming the offending parameter in full: unknown names, wrong types (a bool is never a
-        number), wrong lengths, out-of-range values, unknown choices or materials, a missing
+        Naming the offending parameter in full: wrong types (a bool is never a number), wrong
+        lengths, out-of-range values, unknown choices or materials, a missing
         ``contacts.<finger>`` block or ``sensor_position``, duplicate fingers, a non-unit
         quaternion, a conforming concave contact, ``stale_timeout <= sync_slop``, ...
     """
     given: dict[str, object] = {}
+    ignored: dict[str, str] = {}
     for name, value in values.items():
         if not isinstance(name, str):
             raise GraspConfigError(repr(name), 'parameter names must be strings')
@@ -347,7 +354,7 @@ def config_from_parameters(values: Mapping[str, object]) -> GraspConfig:
         if full in given:
             return coerce_value(spec, given[full], full)
         if spec.required:
-            raise GraspConfigError(full, 'is required')
+            raise GraspConfigError(full, 'is required' + _ignored_near(full, ignored))
         return coerce_value(spec, default, full)
 
     model_spec = GLOBAL_BY_NAME['model']
@@ -365,24 +372,11 @@ def config_from_parameters(values: Mapping[str, object]) -> GraspConfig:
     if duplicates:
         raise GraspConfigError('fingers', f'names must be unique (repeated: {duplicates})')
 
-    # Unknown names: a typo must not pass silently.
-    for name in given:
-        if name in GLOBAL_BY_NAME:
-            continue
-        if name == 'contacts' or name.startswith('contacts.'):
-            finger, sep, sub = name[len('contacts.'):].partition('.')
-            if not sep or not finger:
-                raise GraspConfigError(
-                    name, 'must be a block of finger parameters (contacts.<finger>.<name>)')
-            if finger not in fingers:
-                raise GraspConfigError(
-                    f'contacts.{finger}', f'is not listed in fingers {list(fingers)}'
-                    + _suggest(finger, fingers))
-            if sub not in FINGER_BY_NAME:
-                raise GraspConfigError(
-                    name, 'unknown finger parameter' + _suggest(sub, list(FINGER_BY_NAME)))
-            continue
-        raise GraspConfigError(name, 'unknown parameter' + _suggest(name, list(GLOBAL_BY_NAME)))
+    # Names outside the spec (another node's, or a typo): left out, reported by the caller.
+    ignored.update((name, reason) for name in given
+                   if (reason := _unknown_reason(name, fingers)) is not None)
+    for name in ignored:
+        del given[name]
 
     flat: dict[str, object] = {}
     for spec in GLOBAL_PARAMETERS:
@@ -405,7 +399,7 @@ def config_from_parameters(values: Mapping[str, object]) -> GraspConfig:
             raise GraspConfigError(
                 f'contacts.{finger}',
                 f'missing: every finger in fingers needs a contacts.{finger} block with at '
-                'least sensor_position')
+                'least sensor_position' + _ignored_near(f'contacts.{finger}', ignored))
         for spec in FINGER_PARAMETERS:
             full = spec.full_name(finger)
             flat[full] = pick(spec, full, spec.default_for(model, finger))
@@ -414,4 +408,49 @@ def config_from_parameters(values: Mapping[str, object]) -> GraspConfig:
     typed = {spec.name: flat[spec.name] for spec in GLOBAL_PARAMETERS
              if not spec.name.startswith('object.')}
     return GraspConfig(
-        **typed, object_material=object_material, contacts=tuple(contacts), parameters=flat)
+        **typed, object_material=object_material, contacts=tuple(contacts), parameters=flat,
+        ignored=ignored)
+
+
+def _unknown_reason(name: str, fingers: Sequence[str]) -> str | None:
+    """Say why a given name is not a parameter of this configuration; ``None`` if it is one."""
+    if name in GLOBAL_BY_NAME:
+        return None
+    if name == 'contacts' or name.startswith('contacts.'):
+        finger, sep, sub = name[len('contacts.'):].partition('.')
+        if not sep or not finger:
+            return 'not a finger parameter (contacts.<finger>.<name>)'
+        if finger not in fingers:
+            return f'finger {finger!r} is not listed in fingers {list(fingers)}' + _suggest(
+                finger, fingers)
+        if sub not in FINGER_BY_NAME:
+            return 'unknown finger parameter' + _suggest(sub, list(FINGER_BY_NAME))
+        return None
+    return 'unknown parameter' + _suggest(name, list(GLOBAL_BY_NAME))
+
+
+def _ignored_near(name: str, ignored: Mapping[str, str]) -> str:
+    """Name the ignored names of the same finger block, to explain a missing parameter."""
+    block = name if name.count('.') == 1 else name.rpartition('.')[0]
+    near = [f'{n}: {r}' for n, r in ignored.items() if n.startswith(block + '.')]
+    return f' (ignored {"; ".join(near)})' if near else ''
+
+
+def ignored_warning(ignored: Mapping[str, str]) -> str:
+    """
+    Word the warning about ignored parameter names.
+
+    Parameters
+    ----------
+    ignored : Mapping
+        :attr:`GraspConfig.ignored`: name -> reason.
+
+    Returns
+    -------
+    str
+        One line naming every ignored parameter and why, '' when there is none.
+    """
+    if not ignored:
+        return ''
+    return ("ignoring parameters grasp_monitor does not know (another node's, or a typo): "
+            + '; '.join(f'{name}: {reason}' for name, reason in ignored.items()))

@@ -10,16 +10,19 @@ the same file. The node's argument rewriting
 from __future__ import annotations
 
 from collections.abc import Mapping
+import logging
 import os
 import re
 from typing import Final
 
 import yaml
 
-from grasp_stiffness_ros.core.config import config_from_parameters, GraspConfig
+from grasp_stiffness_ros.core.config import config_from_parameters, GraspConfig, ignored_warning
 from grasp_stiffness_ros.core.errors import GraspConfigError
 
 __all__ = ['RosSafeLoader', 'flatten_parameters', 'load_parameters', 'load_config']
+
+_LOG: Final = logging.getLogger(__name__)
 
 # Exponent-form numbers (1e-3, 2.5e6, 1.0e+3): YAML 1.1, which PyYAML follows, needs a dot and a
 # signed exponent for a float and reads the others as strings; rcl_yaml_param_parser reads them
@@ -204,6 +207,10 @@ def load_config(path: str | os.PathLike, node_name: str = 'grasp_monitor') -> Gr
     Returns
     -------
     GraspConfig
+        Names in the file that are not parameters of the monitor (another node's in a shared
+        ``/**`` block, or a typo) are not errors: they are listed in ``config.ignored`` and
+        logged at WARNING on this module's logger (stderr unless logging is configured), one
+        line naming them all, with a "did you mean" suggestion where there is one.
 
     Raises
     ------
@@ -213,6 +220,9 @@ def load_config(path: str | os.PathLike, node_name: str = 'grasp_monitor') -> Gr
     """
     params = load_parameters(path, node_name)
     try:
-        return config_from_parameters(params)
+        config = config_from_parameters(params)
     except GraspConfigError as exc:
         raise GraspConfigError(exc.parameter, f'{exc.problem} (in {os.fspath(path)})') from None
+    if config.ignored:
+        _LOG.warning('%s: %s', os.fspath(path), ignored_warning(config.ignored))
+    return config

@@ -6,7 +6,9 @@ Start-up (:meth:`NodeParameters.declare`):
 1. The explicitly given values (parameter overrides from ``--params-file``, ``-p`` or
    ``parameter_overrides``) are validated with :func:`~..core.config.config_from_parameters`,
    exactly as the offline tools validate the same YAML file. An invalid value raises
-   :class:`~..core.errors.GraspConfigError` naming the parameter before anything is declared.
+   :class:`~..core.errors.GraspConfigError` naming the parameter before anything is declared;
+   a name outside the spec (another node's parameter in a shared ``/**`` file, or a typo) is
+   logged in one warning naming it, with a "did you mean" suggestion, and left undeclared.
 2. ``model`` is declared first; every other global parameter is declared with the default of
    that model (:func:`~..core.parameters.defaults_for_model`: ``model: paper`` switches
    ``normal_stiffness``, ``partial_slip`` and ``index``) unless it was given; then
@@ -53,7 +55,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 import yaml
 
-from ..core.config import config_from_parameters, GraspConfig
+from ..core.config import config_from_parameters, GraspConfig, ignored_warning
 from ..core.errors import GraspConfigError
 from ..core.param_file import RosSafeLoader
 from ..core.parameters import (
@@ -187,10 +189,13 @@ class NodeParameters:
         Raises
         ------
         GraspConfigError
-            Naming the first invalid parameter (the node must not start).
+            Naming the first invalid parameter (the node must not start). Names outside the
+            spec are not errors: they are logged in one warning and left alone.
         """
         given = self.given_values()
         config = config_from_parameters(given)
+        if config.ignored:  # another node's parameters in a shared /** file, or a typo
+            self._node.get_logger().warning(ignored_warning(config.ignored))
         resolved = config.parameters
         model = config.model
         defaults = defaults_for_model(model)
