@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from grasp_stiffness_ros.core import conventions  # noqa: E402
-from grasp_stiffness_ros.core.config import parameter_table_markdown  # noqa: E402
+from grasp_stiffness_ros.core.param_docs import parameter_table_markdown  # noqa: E402
 
 BEGIN, END = '<!-- params:begin -->', '<!-- params:end -->'
 FILES = (ROOT / 'README.md', ROOT / 'docs' / 'node.md', ROOT / 'docs' / 'design.md')

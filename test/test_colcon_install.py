@@ -182,7 +182,7 @@ def test_installed_demo_finds_the_installed_bag(ws, tmp_path):
 def test_installed_monitor_comes_up_and_publishes(ws, tmp_path):
     from diagnostic_msgs.msg import DiagnosticArray
     from geometry_msgs.msg import WrenchStamped
-    from grasp_stiffness_ros.core.config import load_config
+    from grasp_stiffness_ros.core.param_file import load_config
     from node_support import forward_wrench, T0_NS, wrench_msg
     import rclpy
     from rclpy.context import Context

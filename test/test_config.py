@@ -1,7 +1,8 @@
-"""Parameter spec, validation and YAML loading (DESIGN.md section 4)."""
+"""Parameter spec, validation and YAML loading (docs/design.md §4)."""
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import math
 from pathlib import Path
 
@@ -13,20 +14,26 @@ from scipy.spatial.transform import Rotation
 import yaml
 
 from grasp_stiffness_ros.core.config import (
-    config_from_parameters, defaults_for_model, finger_defaults, FINGER_PARAMETERS,
-    finger_parameters, flatten_parameters, GLOBAL_PARAMETERS, load_config, load_parameters,
-    OBJECT_PARAMETERS, parameter_spec, parameter_table_markdown, ParamSpec)
+    config_from_parameters, FingerConfig, GraspConfig, ignored_warning)
 from grasp_stiffness_ros.core.errors import GraspConfigError
-from grasp_stiffness_ros.core.materials import MATERIALS
+from grasp_stiffness_ros.core.materials import Material, MATERIALS
+from grasp_stiffness_ros.core.param_docs import parameter_table_markdown
+from grasp_stiffness_ros.core.param_file import flatten_parameters, load_config, load_parameters
+from grasp_stiffness_ros.core.parameters import (
+    defaults_for_model, finger_defaults, FINGER_PARAMETERS, finger_parameters, GLOBAL_PARAMETERS,
+    OBJECT_PARAMETERS, parameter_spec, ParamSpec)
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 DESIGN_EXAMPLE = HERE / 'data' / 'design_example.yaml'
 THREE_FINGER = ROOT / 'config' / 'three_finger_paper.yaml'
 TWO_FINGER = ROOT / 'config' / 'two_finger_parallel.yaml'
-DESIGN_MD = ROOT.parent / 'shared' / 'docs' / 'DESIGN.md'
+DESIGN_DOC = ROOT / 'docs' / 'design.md'
+#: SHA-256 of DESIGN_EXAMPLE, the docs/design.md §4 example copied verbatim (comments included)
+#: when it was checked against the document: the copy must not drift from the documentation.
+DESIGN_EXAMPLE_SHA256 = 'bd08f1526d78506fb00d1bec48ef772495bf60d3a006332c6c059f2390c06ae2'
 
-# What DESIGN.md section 4 documents, typed by hand (flattened).
+# What docs/design.md §4 documents, typed by hand (flattened).
 DESIGN_VALUES = {
     'grasp_frame': 'object',
     'fingers': ['f1', 'f2', 'f3'],
@@ -89,10 +96,14 @@ def raises_naming(parameter, values):
 
 # --- the DESIGN example ---------------------------------------------------------------------
 
+def test_design_example_copy_is_unchanged():
+    assert hashlib.sha256(DESIGN_EXAMPLE.read_bytes()).hexdigest() == DESIGN_EXAMPLE_SHA256
+
+
 def test_design_example_copy_is_verbatim():
-    if not DESIGN_MD.exists():
-        pytest.skip('shared/docs/DESIGN.md not beside the checkout')
-    text = DESIGN_MD.read_text(encoding='utf-8')
+    if not DESIGN_DOC.exists():
+        pytest.skip('docs/design.md not in this checkout')
+    text = DESIGN_DOC.read_text(encoding='utf-8')
     section = text[text.index('## 4. Parameters'):]
     start = section.index('```yaml\n') + len('```yaml\n')
     assert DESIGN_EXAMPLE.read_text(encoding='utf-8') == section[start:section.index('```', start)]
@@ -103,7 +114,7 @@ def test_design_example_reads_the_documented_values():
 
 
 def test_design_example_is_abbreviated_so_f2_is_missing():
-    # The example lists fingers [f1, f2, f3] but shows only the f1 block; DESIGN's own rule
+    # The example lists fingers [f1, f2, f3] but shows only the f1 block; the design's own rule
     # "each finger in fingers has a contacts block" rejects it, naming the missing block.
     with pytest.raises(GraspConfigError) as info:
         load_config(DESIGN_EXAMPLE)
@@ -185,6 +196,89 @@ def test_spec_types_and_extension_defaults():
     assert fingers['sensor_position'].required
     with pytest.raises(ValueError):
         ParamSpec('x', 'float', 1.0, 'not a ROS type')
+
+
+# --- the typed config names each parameter once --------------------------------------------
+
+#: The numeric fields of a Material, each set by one ``*youngs_modulus`` ... parameter.
+MATERIAL_PROPERTIES = ('youngs_modulus', 'poisson_ratio', 'shear_modulus')
+#: FingerConfig fields resolved from a finger parameter of another name.
+FINGER_FIELD_OF = {'fingertip_facing': 'facing', 'fingertip_half_angle': 'half_angle'}
+#: Fields that no parameter sets (computed, or the containers of the resolved values).
+GRASP_NON_PARAMETER_FIELDS = {'contacts', 'parameters', 'ignored'}
+FINGER_NON_PARAMETER_FIELDS = {'name', 'sensor_rotation', 'facing_auto'}
+
+
+def _field_paths(cls):
+    """Give every field of a config class, plus ``<field>.<property>`` for its Materials."""
+    paths = set()
+    for f in dataclasses.fields(cls):
+        paths.add(f.name)
+        if f.type == 'Material':
+            paths |= {f'{f.name}.{p}' for p in MATERIAL_PROPERTIES}
+    return paths
+
+
+def _global_path(name):
+    if name == 'object.material':
+        return 'object_material'
+    if name.startswith('object.'):
+        return 'object_material.' + name[len('object.'):]
+    return name
+
+
+def _finger_path(name):
+    if name in FINGER_FIELD_OF:
+        return FINGER_FIELD_OF[name]
+    sub = name[len('fingertip_'):]
+    if name.startswith('fingertip_') and sub in MATERIAL_PROPERTIES:
+        return 'fingertip_material.' + sub
+    return name
+
+
+def _check_one_to_one(specs, to_path, cls, non_parameter):
+    paths = {spec.name: to_path(spec.name) for spec in specs}
+    assert len(set(paths.values())) == len(paths), paths  # no two parameters share a field
+    fields = _field_paths(cls)
+    assert set(paths.values()) <= fields, set(paths.values()) - fields
+    assert fields - set(paths.values()) == non_parameter  # every other field is a parameter's
+
+
+def test_material_has_one_field_per_material_parameter():
+    assert [f.name for f in dataclasses.fields(Material)] == [
+        'name', *MATERIAL_PROPERTIES, 'source']
+
+
+def test_every_global_parameter_is_one_grasp_config_field_and_back():
+    _check_one_to_one(GLOBAL_PARAMETERS, _global_path, GraspConfig, GRASP_NON_PARAMETER_FIELDS)
+
+
+def test_every_finger_parameter_is_one_finger_config_field_and_back():
+    _check_one_to_one(FINGER_PARAMETERS, _finger_path, FingerConfig,
+                      FINGER_NON_PARAMETER_FIELDS)
+
+
+def test_same_named_fields_hold_the_resolved_parameter_values():
+    cfg = config_from_parameters(minimal(**{
+        'object.material': 'custom', 'object.youngs_modulus': 2e9, 'object.poisson_ratio': 0.25,
+        'object.shear_modulus': 7e8, 'contacts.f2.fingertip_material': 'custom',
+        'contacts.f2.fingertip_youngs_modulus': 1e6, 'contacts.f2.fingertip_poisson_ratio': 0.45,
+        'contacts.f2.fingertip_shear_modulus': 3e5, 'contacts.f2.fingertip_facing': [0, 0, 1],
+        'contacts.f2.fingertip_half_angle': 1.0}))
+
+    def value(obj, path):
+        for part in path.split('.'):
+            obj = getattr(obj, part)
+        if isinstance(obj, Material):
+            return obj.name
+        return tuple(obj.tolist()) if isinstance(obj, np.ndarray) else obj
+
+    for spec in GLOBAL_PARAMETERS:
+        assert value(cfg, _global_path(spec.name)) == cfg.parameters[spec.name], spec.name
+    f2 = cfg.finger('f2')
+    for spec in FINGER_PARAMETERS:  # facing: a unit vector given, so stored as given
+        assert value(f2, _finger_path(spec.name)) == cfg.parameters[spec.full_name('f2')], \
+            spec.name
 
 
 # --- integer literals and YAML number forms ------------------------------------------------
@@ -391,23 +485,75 @@ def test_custom_materials_resolve():
     ({'fingers': ['f.1']}, 'fingers'),
     ({'fingers': ['']}, 'fingers'),
     ({'fingers': ['f1', 'f2', 'f3', 'f4']}, 'contacts.f4'),
-    ({'fingers': ['f1', 'f2']}, 'contacts.f3'),
-    ({'stability_treshold': 10.0}, 'stability_treshold'),
-    ({'object.colour': 'red'}, 'object.colour'),
-    ({'object': 'aluminium'}, 'object'),
-    ({'contacts': {}}, 'contacts'),
-    ({'contacts.f1': [0.0, 0.05, 0.0]}, 'contacts.f1'),
-    ({'contacts.f1.sensor_pos': [0.0, 0.0, 0.0]}, 'contacts.f1.sensor_pos'),
-    ({'contacts.f9.sensor_position': [0.0, 0.0, 0.0]}, 'contacts.f9'),
-    ({'contacts.f1.fingertip_radius': 0.01}, 'contacts.f1.fingertip_radius'),
 ])
-def test_structure_and_unknown_names(overrides, parameter):
+def test_structure_errors(overrides, parameter):
     raises_naming(parameter, minimal(**overrides))
 
 
+# Names outside the spec were errors; issue #11 (bring-up): a shared `/**:` parameter file holds
+# other nodes' parameters, so they are ignored and named in a warning instead.
+@pytest.mark.parametrize(('name', 'value', 'reason'), [
+    ('stability_treshold', 10.0, "unknown parameter (did you mean 'stability_threshold'?)"),
+    ('robot_description', '<robot/>', 'unknown parameter'),
+    ('other_node_param', 3, 'unknown parameter'),
+    ('object.colour', 'red', "unknown parameter (did you mean 'object.poisson_ratio'?)"),
+    ('object', 'aluminium', 'unknown parameter'),
+    ('contacts', {}, 'not a finger parameter (contacts.<finger>.<name>)'),
+    ('contacts.f1', [0.0, 0.05, 0.0], 'not a finger parameter (contacts.<finger>.<name>)'),
+    ('contacts.f1.sensor_pos', [0.0, 0.0, 0.0],
+     "unknown finger parameter (did you mean 'sensor_position'?)"),
+    ('contacts.f9.sensor_position', [0.0, 0.0, 0.0],
+     "finger 'f9' is not listed in fingers ['f1', 'f2', 'f3']"),
+    ('contacts.f1.fingertip_radius', 0.01,
+     "unknown finger parameter (did you mean 'fingertip_radii'?)"),
+])
+def test_unknown_names_are_ignored_and_named(name, value, reason):
+    cfg = config_from_parameters(minimal(**{name: value}))
+    assert cfg.ignored == {name: reason}
+    assert name not in cfg.parameters
+    assert cfg.fingers == ('f1', 'f2', 'f3')
+    assert cfg.parameters == config_from_parameters(minimal()).parameters
+    warning = ignored_warning(cfg.ignored)
+    assert f'{name}: {reason}' in warning and '\n' not in warning
+
+
+def test_a_misspelt_required_parameter_is_named_in_the_error():
+    # the ignored typo would otherwise only be logged after the error stopped the start-up
+    values = minimal(**{'contacts.f2.sensor_pos': [0.0, -0.05, 0.0]})
+    del values['contacts.f2.sensor_position']
+    err = raises_naming('contacts.f2', values)
+    assert "contacts.f2.sensor_pos: unknown finger parameter (did you mean 'sensor_position'?)" \
+        in str(err)
+    values['contacts.f2.fingertip_material'] = 'silicone'
+    err = raises_naming('contacts.f2.sensor_position', values)
+    assert "(ignored contacts.f2.sensor_pos: unknown finger parameter" in str(err)
+    values = minimal(**{'contacts.f3.object_radius': 0.04})
+    del values['contacts.f3.sensor_position']
+    assert 'ignored' not in str(raises_naming('contacts.f3.sensor_position', values))
+
+
+def test_a_block_for_a_finger_not_in_fingers_is_ignored():
+    # e.g. another hand's node in the same file; it was an error before issue #11
+    cfg = config_from_parameters(minimal(fingers=['f1', 'f2']))
+    assert cfg.fingers == ('f1', 'f2') and len(cfg.contacts) == 2
+    assert cfg.ignored == {
+        'contacts.f3.sensor_position': "finger 'f3' is not listed in fingers ['f1', 'f2']"}
+
+
 def test_a_typo_suggests_the_name():
-    err = raises_naming('stability_treshold', minimal(stability_treshold=10.0))
-    assert 'stability_threshold' in str(err)
+    cfg = config_from_parameters(minimal(stability_treshold=10.0))
+    assert "did you mean 'stability_threshold'" in ignored_warning(cfg.ignored)
+    assert cfg.stability_threshold == 1000.0  # the typo does not set the parameter
+    assert config_from_parameters(minimal()).ignored == {}
+    assert ignored_warning({}) == ''
+
+
+def test_unknown_names_do_not_hide_invalid_known_values():
+    raises_naming('stability_threshold', minimal(robot_description='<robot/>',
+                                                 stability_threshold=-1.0))
+    raises_naming('contacts.f1.fingertip_radii', minimal(**{
+        'contacts.f9.sensor_position': [0.0, 0.0, 0.0],
+        'contacts.f1.fingertip_radii': [0.01, -0.01, 0.01]}))
 
 
 def test_missing_block_and_missing_sensor_position():
@@ -686,6 +832,44 @@ def test_load_config_errors_name_the_parameter_and_mention_the_file(tmp_path):
     assert str(path) in str(info.value)
 
 
+SHARED_FILE = """\
+/**:
+  ros__parameters:
+    robot_description: '<robot/>'
+    other_node_param: 3
+    stability_treshold: 5.0
+    fingers: [f1]
+    contacts:
+      f1:
+        sensor_position: [0.0, 0.05, 0.0]
+      f2:
+        sensor_position: [0.0, -0.05, 0.0]
+"""
+
+
+def test_load_config_warns_about_other_nodes_parameters(tmp_path, caplog):
+    path = write(tmp_path, SHARED_FILE)
+    with caplog.at_level('WARNING', logger='grasp_stiffness_ros.core.param_file'):
+        cfg = load_config(path)
+    assert cfg.fingers == ('f1',) and cfg.stability_threshold == 1000.0
+    assert list(cfg.ignored) == ['robot_description', 'other_node_param', 'stability_treshold',
+                                 'contacts.f2.sensor_position']
+    records = [r for r in caplog.records if r.name == 'grasp_stiffness_ros.core.param_file']
+    assert len(records) == 1 and records[0].levelname == 'WARNING'
+    message = records[0].getMessage()
+    assert message.startswith(f'{path}: ')
+    for name in cfg.ignored:
+        assert name in message
+    assert "did you mean 'stability_threshold'" in message
+    assert "finger 'f2' is not listed in fingers ['f1']" in message
+
+
+def test_load_config_is_quiet_without_unknown_names(caplog):
+    with caplog.at_level('WARNING'):
+        cfg = load_config(THREE_FINGER)
+    assert cfg.ignored == {} and not caplog.records
+
+
 def test_flatten_parameters():
     assert flatten_parameters({'a': 1, 'object': {'material': 'x', 'deep': {'k': [1]}}}) == {
         'a': 1, 'object.material': 'x', 'object.deep.k': [1]}
@@ -759,7 +943,7 @@ def test_two_finger_config_is_an_antipodal_pinch():
 
 
 def _hertz(p, r1, r2, tip, obj):
-    """Independent closed forms (CONTACT_MECHANICS 1.2-1.5): a, tangent kt0 and k_tau0."""
+    """Give independent closed forms of a, tangent kt0, k_tau0 (contact_mechanics §1.2-§1.5)."""
     rc = 1.0 / (1.0 / r1 + 1.0 / r2)
     estar = 1.0 / ((1 - tip.poisson_ratio ** 2) / tip.youngs_modulus
                    + (1 - obj.poisson_ratio ** 2) / obj.youngs_modulus)
@@ -770,7 +954,8 @@ def _hertz(p, r1, r2, tip, obj):
 
 
 def test_three_finger_threshold_fits_the_grasp():
-    # symmetric grasp, scaled index = (3/2)(kt d^2 + k_tau) / L^2 (CONTACT_MECHANICS 4.3, 4.6)
+    # symmetric grasp, scaled index = (3/2)(kt d^2 + k_tau) / L^2
+    # (docs/contact_mechanics.md §4.3, §4.6)
     cfg = load_config(THREE_FINGER)
     c = cfg.contacts[0]
     d = float(np.linalg.norm(c.sensor_position)) - c.fingertip_radii[0]
@@ -781,7 +966,7 @@ def test_three_finger_threshold_fits_the_grasp():
                              cfg.object_material)
         return 1.5 * (kt * d ** 2 + ktau) / length ** 2
 
-    assert index(5.0) == pytest.approx(13849, rel=1e-3)  # CONTACT_MECHANICS 4.6
+    assert index(5.0) == pytest.approx(13849, rel=1e-3)  # docs/contact_mechanics.md §4.6
     clear = cfg.stability_threshold * (1 + cfg.alert_hysteresis)
     assert index(1.0) < cfg.stability_threshold        # a 1 N squeeze is unstable
     assert index(5.0) > 1.3 * clear                    # a healthy squeeze clears with margin

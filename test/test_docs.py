@@ -7,7 +7,7 @@ import sys
 import pytest
 
 from grasp_stiffness_ros.core import conventions
-from grasp_stiffness_ros.core.config import parameter_table_markdown
+from grasp_stiffness_ros.core.param_docs import parameter_table_markdown
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / 'scripts'))

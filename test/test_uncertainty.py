@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from grasp_stiffness_ros.core import contact_stiffness as cs
-from grasp_stiffness_ros.core.config import load_config
+from grasp_stiffness_ros.core.param_file import load_config
 from grasp_stiffness_ros.core.contact_sensing import sense_contacts
 from grasp_stiffness_ros.core.fingertip import Fingertip
 from grasp_stiffness_ros.core.grasp_stiffness import full_entries, soft_finger_terms
