@@ -1,10 +1,13 @@
 """
 Every bundled bag replayed by ``grasp-stiffness replay`` into the live ``grasp_monitor`` node over
 real DDS: the node publishes the same index sequence as ``analyze`` on the same bag (every sample,
-same stamps, to 1e-9), the same alert changes, and the expected alerts of bags/README.md at their
-ground-truth times.
+same stamps, to 1e-9), the same contact points as ``analyze``'s results.mcap (same poses of the
+same fingers per sample), the same alert changes, and the expected alerts of bags/README.md at
+their ground-truth times. Every published message passes an RViz-style finiteness check, also
+while a finger is off contact (``contact_loss``: a finger lifts).
 """
 import json
+import math
 import os
 
 from domains import module_domain  # noqa: E402
@@ -24,7 +27,9 @@ import rclpy  # noqa: E402
 from rclpy.context import Context  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa
-from std_msgs.msg import Float64  # noqa: E402
+from rviz_check import marker_array_problems, pose_array_problems  # noqa: E402
+from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
+from visualization_msgs.msg import Marker, MarkerArray  # noqa: E402
 
 from grasp_stiffness_ros.bag.analyze import analyze  # noqa: E402
 from grasp_stiffness_ros.core.alerts import alert_message  # noqa: E402
@@ -65,16 +70,30 @@ class Listener:
                              reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.index, self.points, self.alerts = [], [], []
+        self.poses, self.stiffness, self.markers = [], [], []
         self.node.create_subscription(Float64, '/grasp_monitor/stability_index',
                                       lambda m: self.index.append(m.data), deep)
         self.node.create_subscription(PoseArray, '/grasp_monitor/contact_points',
-                                      lambda m: self.points.append(
-                                          m.header.stamp.sec * 1_000_000_000
-                                          + m.header.stamp.nanosec), deep)
+                                      self.on_points, deep)
+        self.node.create_subscription(Float64MultiArray, '/grasp_monitor/stiffness',
+                                      lambda m: self.stiffness.append(list(m.data)), deep)
+        self.node.create_subscription(MarkerArray, '/grasp_monitor/markers',
+                                      self.markers.append, deep)
         self.node.create_subscription(DiagnosticStatus, '/grasp_monitor/alert',
                                       self.alerts.append, latched)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
+
+    def on_points(self, msg):
+        """Keep a ~/contact_points message and its stamp."""
+        self.points.append(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
+        self.poses.append(msg)
+
+    def clear(self):
+        """Forget every message received."""
+        for series in (self.index, self.points, self.alerts, self.poses, self.stiffness,
+                       self.markers):
+            series.clear()
 
     def spin_until(self, predicate, timeout):
         end = time.monotonic() + timeout
@@ -107,15 +126,13 @@ def test_live_node_matches_offline_analysis(bag, listener, tmp_path):
     r = analysis.result
     expected_stamps = r.stamp_ns.tolist()
     topics = list(analysis.topics)
-    listener.index.clear()
-    listener.points.clear()
-    listener.alerts.clear()
+    listener.clear()
     node = subprocess.Popen(node_command(params, topics), env=env(), stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True, start_new_session=True)
     try:
         # Outputs are volatile: the listener must be connected before the first sample.
         outputs = ('/grasp_monitor/stability_index', '/grasp_monitor/contact_points',
-                   '/grasp_monitor/alert')
+                   '/grasp_monitor/alert', '/grasp_monitor/stiffness', '/grasp_monitor/markers')
         assert listener.spin_until(lambda: all(listener.node.count_publishers(t) >= 1
                                                for t in outputs), 30.0)
         listener.spin_until(lambda: False, 1.0)
@@ -130,7 +147,8 @@ def test_live_node_matches_offline_analysis(bag, listener, tmp_path):
         n = len(expected_stamps)
         # The node evaluates the last samples when its watchdog sees the stream stop (1 s).
         got = listener.spin_until(lambda: len(listener.index) >= n and
-                                  len(listener.points) >= n, 30.0)
+                                  len(listener.points) >= n and
+                                  len(listener.stiffness) >= n, 30.0)
         if not got:
             missing = sorted(set(expected_stamps) - set(listener.points))
             print('missing', len(missing), (missing[0] - expected_stamps[0]) / 1e9,
@@ -151,6 +169,8 @@ def test_live_node_matches_offline_analysis(bag, listener, tmp_path):
     assert node.returncode == 0, out[-2000:]
     assert listener.points == expected_stamps  # every sample, none missing, same stamps
     np.testing.assert_allclose(listener.index, r.index, rtol=1e-9, atol=1e-9)
+    compare_contact_points(listener.poses, tmp_path / 'offline' / 'results.mcap', r)
+    check_finite(bag, listener, r)
 
     live = [(int(values(a)['stamp_ns']), a.message) for a in listener.alerts
             if values(a).get('source') == 'sample']
@@ -179,3 +199,56 @@ def test_live_node_matches_offline_analysis(bag, listener, tmp_path):
         stamps = raised_at.get((ev['kind'], ev['finger']), [])
         # active at the expected start: some change at or before t0 + tol lists it
         assert any(s <= t0 + tol for s in stamps), (bag.name, ev)
+
+
+def pose_values(msg):
+    """Give the poses of a PoseArray as an (n, 7) array ``x, y, z, qx, qy, qz, qw``."""
+    return np.array([(p.position.x, p.position.y, p.position.z, p.orientation.x,
+                      p.orientation.y, p.orientation.z, p.orientation.w)
+                     for p in msg.poses]).reshape(-1, 7)
+
+
+def compare_contact_points(live, results_mcap, r):
+    """
+    Check that the node's ~/contact_points equal results.mcap's, sample by sample.
+
+    Same fingers (the ones in contact, in fingers order, the others left out), same poses.
+    """
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import get_typestore, Stores
+    with AnyReader([results_mcap], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
+        conns = [c for c in reader.connections if c.topic == '/grasp_monitor/contact_points']
+        offline = [reader.deserialize(raw, c.msgtype)
+                   for c, _, raw in reader.messages(connections=conns)]
+    assert len(offline) == len(live) == len(r.stamp_ns)
+    in_contact = r.in_contact
+    for i, (a, b) in enumerate(zip(live, offline)):
+        assert a.header.frame_id == b.header.frame_id
+        assert (a.header.stamp.sec, a.header.stamp.nanosec) == (b.header.stamp.sec,
+                                                                b.header.stamp.nanosec)
+        got, want = pose_values(a), pose_values(b)
+        # the same finger set: offline poses are the in-contact fingers' points, in order
+        np.testing.assert_array_equal(want[:, :3], r.point_grasp[i][in_contact[i]])
+        assert got.shape == want.shape, (i, got.shape, want.shape)
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-9, err_msg=f'sample {i}')
+
+
+def check_finite(bag, listener, r):
+    """Every message the node published passes the RViz-style check; K and the index finite."""
+    for msg in listener.poses:
+        assert pose_array_problems(msg) == []
+    assert listener.markers, 'no marker message'
+    for msg in listener.markers:
+        assert marker_array_problems(msg) == []
+    for data in listener.stiffness:
+        assert len(data) == 36 and all(math.isfinite(v) for v in data)
+    assert all(math.isfinite(v) for v in listener.index)
+    if bag.name == 'contact_loss':
+        # not vacuous: samples with a finger off contact while another holds, and markers
+        # deleting that finger's ids while showing the others
+        partial = [i for i, msg in enumerate(listener.poses)
+                   if 0 < len(msg.poses) < r.in_contact.shape[1]]
+        assert len(partial) > 100
+        assert any(
+            {m.action for m in msg.markers if m.ns == 'contact'} == {Marker.ADD, Marker.DELETE}
+            for msg in listener.markers)

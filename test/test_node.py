@@ -24,6 +24,7 @@ from node_support import (  # noqa: E402
     points_stamps, reference_states, T0_NS)
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from rviz_check import marker_array_problems, pose_array_problems  # noqa: E402
 from visualization_msgs.msg import Marker  # noqa: E402
 
 #: Stamp offsets of f2, f3 relative to f1 inside one sample (within sync_slop = 0.5 ms).
@@ -243,7 +244,7 @@ class TestSqueeze:
         assert node.get_parameter('diagnostic_period').value == 0.2
 
 
-def test_contact_loss_publishes_nan_pose_and_delete_markers():
+def test_contact_loss_leaves_the_finger_out_without_nan():
     params = {**base_parameters(), 'alert_clear_samples': 3, 'marker_rate': 30.0}
     with Harness(params) as h:
         config = h.config
@@ -257,22 +258,34 @@ def test_contact_loss_publishes_nan_pose_and_delete_markers():
         h.publish_samples(rows + lost)
         h.settle([len(rows) + len(lost)] * 3)
         h.spin_for(0.3)  # markers
+        # f3 lifted: its pose is left out, the other two keep fingers order; RViz accepts all
+        assert [len(m.poses) for m in h.points[-len(lost):]] == [2] * len(lost)
+        for msg in h.points:
+            assert pose_array_problems(msg) == []
+        for msg in h.markers:
+            assert marker_array_problems(msg) == []
+        assert len(h.stiffness) == len(h.index) == len(rows) + len(lost)
+        for msg in h.stiffness:
+            assert all(math.isfinite(v) for v in msg.data)
+        assert all(math.isfinite(v) for v in h.index)
         last = h.points[-1]
-        p = last.poses[2]
-        assert math.isnan(p.position.x) and math.isnan(p.position.y)
-        assert (p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w) == (
-            0.0, 0.0, 0.0, 1.0)
-        assert not math.isnan(last.poses[0].position.x)
+        core, reference = reference_states(h.parameters, rows + lost)
+        for pose, finger in zip(last.poses, reference[-1].fingers[:2]):
+            np.testing.assert_allclose(
+                (pose.position.x, pose.position.y, pose.position.z), finger.point_grasp,
+                atol=1e-12)
         messages = [a.message for a in h.sample_alerts()]
         assert any('contact_lost: f3' in m for m in messages)
         assert int(level_of([a for a in h.sample_alerts()
                              if 'contact_lost' in a.message][0])) == 2  # ERROR
         marker = {(m.ns, m.id): m for m in h.markers[-1].markers}
         assert marker[('contact', 2)].action == Marker.DELETE
+        assert marker[('normal', 2)].action == Marker.DELETE
         assert marker[('force', 2)].action == Marker.DELETE
         assert marker[('contact', 0)].action == Marker.ADD
         _, values = h.finger_diag(2)
         assert values['status'] == 'no_contact'
+        assert values['contact_points_slot'] == '-1'
         assert int(values['rejected.no_contact']) == len(lost)
-        core, reference = reference_states(h.parameters, rows + lost)
+        assert [h.finger_diag(j)[1]['contact_points_slot'] for j in (0, 1)] == ['0', '1']
         np.testing.assert_allclose(h.index, [s.index for s in reference], rtol=1e-9, atol=1e-9)

@@ -30,6 +30,7 @@ import pytest  # noqa: E402
 import rclpy  # noqa: E402
 from rclpy.context import Context  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
+from rviz_check import marker_array_problems, pose_array_problems  # noqa: E402
 from visualization_msgs.msg import Marker  # noqa: E402
 import yaml  # noqa: E402
 
@@ -121,23 +122,63 @@ def test_stiffness_message(states):
     assert cv.index_message(state).data == state.index
 
 
-def test_contact_points_message(states):
+@pytest.fixture(scope='module')
+def lifted():
+    """Give a core state with no finger in contact (every normal force zero)."""
+    config = config_from_parameters(load_parameters(CONFIG))
+    core = MonitorCore(config)
+    out = []
+    for j in range(len(config.contacts)):
+        out += core.on_wrench(j, 1_000_000_000, '', (0.0,) * 6)
+    assert len(out) == 1 and not any(f.in_contact for f in out[0].fingers)
+    return out[0]
+
+
+def test_contact_points_message(states, lifted):
     config, _, (full, partial) = states
+    msg = cv.contact_points_message(full, 'object')
+    assert len(msg.poses) == len(config.fingers) == 3
+    assert cv.contact_slots(full) == [0, 1, 2]
     msg = cv.contact_points_message(partial, 'object')
     assert msg.header.frame_id == 'object'
     assert cv.stamp_to_ns(msg.header.stamp) == partial.stamp_ns
-    assert len(msg.poses) == len(config.fingers)
-    lost = msg.poses[2]
-    assert all(math.isnan(v) for v in (lost.position.x, lost.position.y, lost.position.z))
-    assert (lost.orientation.x, lost.orientation.y, lost.orientation.z,
-            lost.orientation.w) == (0.0, 0.0, 0.0, 1.0)
-    held = msg.poses[0]
-    np.testing.assert_allclose((held.position.x, held.position.y, held.position.z),
-                               partial.fingers[0].point_grasp)
+    # f3 is out of contact: left out, the others in fingers order, nothing but finite floats
+    assert cv.contact_slots(partial) == [0, 1, -1]
+    assert len(msg.poses) == 2
+    assert pose_array_problems(msg) == []
+    for pose, finger in zip(msg.poses, partial.fingers[:2]):
+        np.testing.assert_allclose((pose.position.x, pose.position.y, pose.position.z),
+                                   finger.point_grasp, atol=0)
+        q = (pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w)
+        np.testing.assert_allclose(q, quaternion_from_rotation(np.array(finger.frame_grasp)),
+                                   atol=1e-12)
+    assert cv.contact_slots(lifted) == [-1, -1, -1]
+    assert cv.contact_points_message(lifted, 'object').poses == []
+
+
+def test_contact_points_leave_out_non_finite_geometry(states):
+    """Leave out a finger flagged in contact but with a NaN or Inf point or frame."""
+    import dataclasses
+    _, _, (full, _) = states
+    for bad in (math.nan, math.inf):
+        fingers = list(full.fingers)
+        fingers[1] = dataclasses.replace(fingers[1], point_grasp=(0.0, bad, 0.0))
+        frame = [list(row) for row in fingers[2].frame_grasp]
+        frame[2][2] = -bad
+        fingers[2] = dataclasses.replace(fingers[2], frame_grasp=tuple(map(tuple, frame)))
+        state = dataclasses.replace(full, fingers=fingers)
+        assert cv.contact_slots(state) == [0, -1, -1]
+        msg = cv.contact_points_message(state, 'object')
+        assert len(msg.poses) == 1 and pose_array_problems(msg) == []
+        markers = markers_message(state, 'object')
+        assert marker_array_problems(markers) == []
+        actions = {(m.ns, m.id): m.action for m in markers.markers}
+        assert actions[('contact', 0)] == Marker.ADD
+        assert actions[('contact', 1)] == actions[('force', 2)] == Marker.DELETE
 
 
 @pytest.mark.parametrize('frame', ['object', '', 'a_longer_grasp_frame'])
-def test_serialized_outputs_are_rclpy_serializations(states, frame):
+def test_serialized_outputs_are_rclpy_serializations(states, lifted, frame):
     """
     The node publishes struct-built bytes: rclpy deserializes them to the message it would have
     built, and they equal its serialization but for the alignment padding (which Fast CDR
@@ -153,19 +194,22 @@ def test_serialized_outputs_are_rclpy_serializations(states, frame):
                 pose.position.x, pose.position.y, pose.position.z, pose.orientation.x,
                 pose.orientation.y, pose.orientation.z, pose.orientation.w)]
 
-    for state in (full, partial):
+    for state, count in ((full, 3), (partial, 2), (lifted, 0)):
         ours = cv.contact_points_cdr(state, frame)
         expected = cv.contact_points_message(state, frame)
+        assert len(expected.poses) == count
         assert fields(deserialize_message(ours, PoseArray)) == fields(expected)
         theirs = serialize_message(expected)
         assert len(ours) == len(theirs)
-        assert ours[-56 * len(state.fingers):] == theirs[-56 * len(state.fingers):]
+        if count:
+            assert ours[-56 * count:] == theirs[-56 * count:]
         assert cv.index_cdr(state) == serialize_message(cv.index_message(state))
 
 
-def test_markers(states):
+def test_markers(states, lifted):
     _, _, (full, partial) = states
     msg = markers_message(full, 'object')
+    assert marker_array_problems(msg) == []
     keys = [(m.ns, m.id) for m in msg.markers]
     assert len(keys) == len(set(keys)) == 3 * 3 + 2
     assert all(m.action == Marker.ADD for m in msg.markers)
@@ -175,10 +219,33 @@ def test_markers(states):
     # f1 pushes the object at (0.04, 0, 0) towards its centre: along -x
     assert end.x < start.x and abs(end.y - start.y) < 1e-12
     msg = markers_message(partial, 'object')
+    assert marker_array_problems(msg) == []
     by_key = {(m.ns, m.id): m for m in msg.markers}
+    # every id of every finger is in every message: RViz keeps a marker until it is deleted
+    assert len(by_key) == len(msg.markers) == 3 * 3 + 2
     assert [by_key[(ns, 2)].action for ns in ('contact', 'normal', 'force')] == [
         Marker.DELETE] * 3
     assert by_key[('contact', 0)].action == Marker.ADD
+    assert by_key[('weakest', 0)].action == Marker.ADD
+    msg = markers_message(lifted, 'object')
+    assert marker_array_problems(msg) == []
+    assert len(msg.markers) == 3 * 3 + 2
+    assert all(m.action == Marker.DELETE for m in msg.markers)
+
+
+def test_markers_without_a_finite_weakest_direction(states):
+    """Delete the weakest markers for a K with NaN (eigh fails) or a NaN eigenvector."""
+    import dataclasses
+    _, _, (full, _) = states
+    nan_k = dataclasses.replace(full, decomposed=np.full((6, 6), math.nan))
+    nan_w = dataclasses.replace(full)
+    nan_w.__dict__['weakest'] = np.full(6, math.nan)  # the cached property, preset
+    for state in (nan_k, nan_w):
+        msg = markers_message(state, 'object')
+        assert marker_array_problems(msg) == []
+        actions = {(m.ns, m.id): m.action for m in msg.markers}
+        assert actions[('weakest', 0)] == actions[('weakest', 1)] == Marker.DELETE
+        assert actions[('contact', 0)] == Marker.ADD
 
 
 def test_diagnostic_array_names_levels_and_keys(states):
@@ -194,6 +261,12 @@ def test_diagnostic_array_names_levels_and_keys(states):
     values = {kv.key: kv.value for kv in msg.status[3].values}
     assert values['status'] == 'no_contact'
     assert values['in_contact'] == 'false'
+    assert values['contact_points_slot'] == '-1'  # left out of ~/contact_points
+    slots = [{kv.key: kv.value for kv in s.values}['contact_points_slot']
+             for s in msg.status[1:3]]
+    assert slots == ['0', '1']
+    grasp = {kv.key: kv.value for kv in msg.status[0].values}
+    assert grasp['contact_points_fingers'] == 'f1 f2'
     assert values['message_rate_hz'] == '0.0'
     assert values['rejected.no_contact'] == '1'
     assert msg.status[3].hardware_id == 'none'

@@ -220,7 +220,8 @@ def write_results_mcap(path: Path, analysis: Analysis) -> None:
     results.mcap: the node's output topics, log time = input stamp (DESIGN.md section 6).
 
     ``~/stability_index`` and ``~/stiffness`` every sample, ``~/contact_points`` every sample
-    (NaN position and identity orientation for a finger not in contact, as the node does) and
+    (as the node publishes it, :func:`..ros.conversions.contact_slots`: the fingers in contact in
+    ``fingers`` order, a finger not in contact left out, quaternion with ``w >= 0``) and
     ``~/alert`` on every change of the active set.
     """
     from scipy.spatial.transform import Rotation
@@ -231,11 +232,14 @@ def write_results_mcap(path: Path, analysis: Analysis) -> None:
     r = analysis.result
     cfg = analysis.config
     n, F = r.in_contact.shape
+    shown = (r.in_contact & np.isfinite(r.point_grasp).all(axis=-1)
+             & np.isfinite(r.frame_grasp).all(axis=(-2, -1)))
     quat = np.zeros((n, F, 4))
     quat[..., 3] = 1.0
-    if r.in_contact.any():
-        quat[r.in_contact] = Rotation.from_matrix(r.frame_grasp[r.in_contact]).as_quat()
-    position = np.where(r.in_contact[..., None], r.point_grasp, np.nan)
+    if shown.any():
+        quat[shown] = Rotation.from_matrix(r.frame_grasp[shown]).as_quat()
+        quat[quat[..., 3] < 0.0] *= -1.0  # the node's sign (conversions.quaternion_from_matrix)
+    position = r.point_grasp
     stamps = r.stamp_ns.tolist()
     index = r.index.tolist()
     with ResultsWriter(path) as writer:
@@ -247,7 +251,8 @@ def write_results_mcap(path: Path, analysis: Analysis) -> None:
             writer.write_float64('/grasp_monitor/stability_index', t, index[i])
             writer.write('/grasp_monitor/stiffness', t, stiffness_cdr(r.stiffness[i]))
             writer.write('/grasp_monitor/contact_points', t,
-                         pose_array_cdr(t, cfg.grasp_frame, position[i], quat[i]))
+                         pose_array_cdr(t, cfg.grasp_frame, position[i][shown[i]],
+                                        quat[i][shown[i]]))
             if r.alerts_changed[i]:
                 message = alert_message(r.alerts[i])
                 writer.write('/grasp_monitor/alert', t, status_type(

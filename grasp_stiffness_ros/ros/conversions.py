@@ -27,11 +27,9 @@ from ..core.pipeline import GraspState
 __all__ = [
     'stamp_to_ns', 'ns_to_stamp', 'wrench_from_msg', 'wrench_from_cdr', 'level_to_byte',
     'level_from_byte', 'index_message', 'index_cdr', 'stiffness_message', 'quaternion_from_matrix',
-    'contact_points_message', 'contact_points_cdr', 'format_value', 'key_values',
+    'contact_slots', 'contact_points_message', 'contact_points_cdr', 'format_value', 'key_values',
     'diagnostic_status',
 ]
-
-_NAN = float('nan')
 
 
 def stamp_to_ns(stamp: Time) -> int:
@@ -208,30 +206,69 @@ def quaternion_from_matrix(rows: Sequence[Sequence[float]]) -> tuple[float, floa
     return (q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm)
 
 
+def contact_slots(state: GraspState) -> list[int]:
+    """
+    Give each finger's pose index in this sample's ``~/contact_points`` (-1: not published).
+
+    The order rule of ``~/contact_points``: the poses are the fingers in contact (with a finite
+    contact point and frame), in ``fingers`` order; a finger not in contact (no contact, stale,
+    rejected reading) is left out, so that every published float is finite (RViz's PoseArray
+    display rejects a whole message with one NaN). ``/diagnostics`` reports the slot of each
+    finger as ``contact_points_slot``.
+
+    Parameters
+    ----------
+    state : GraspState
+        The sample (F fingers).
+
+    Returns
+    -------
+    list of int
+        F entries: ``0, 1, ...`` for the published fingers in order, ``-1`` for the others.
+    """
+    slots = []
+    n = 0
+    for finger in state.fingers:
+        if _published(finger):
+            slots.append(n)
+            n += 1
+        else:
+            slots.append(-1)
+    return slots
+
+
+def _published(finger) -> bool:
+    """Tell whether a finger has a pose in ``~/contact_points`` (in contact, finite geometry)."""
+    if not finger.in_contact or finger.frame_grasp is None:
+        return False
+    (a, b, c), (d, e, f), (g, h, i) = finger.frame_grasp
+    total = sum(finger.point_grasp) + a + b + c + d + e + f + g + h + i
+    return total - total == 0.0  # False for any NaN or Inf among them
+
+
 def contact_points_message(state: GraspState, grasp_frame: str) -> PoseArray:
     """
-    Give ``~/contact_points``: one pose per finger, in ``fingers`` order, in ``grasp_frame``.
+    Give ``~/contact_points``: one pose per finger in contact, in ``fingers`` order.
 
-    ``header.stamp`` is the sample's input stamp (``GraspState.stamp_ns``). A finger in contact
-    gets the sensed contact point (``FingerState.point_grasp``) and the contact frame
-    (``FingerState.frame_grasp``: z = outward fingertip normal, x along the tangential force) as
-    its orientation. A finger not in contact (no contact, stale, rejected reading) keeps its
-    slot so that pose ``i`` is always finger ``i``: its position is NaN and its orientation the
-    identity quaternion.
+    ``header.stamp`` is the sample's input stamp (``GraspState.stamp_ns``), ``frame_id``
+    ``grasp_frame``. A finger in contact gets the sensed contact point
+    (``FingerState.point_grasp``) and the contact frame (``FingerState.frame_grasp``: z =
+    outward fingertip normal, x along the tangential force) as its orientation. A finger not in
+    contact is left out (:func:`contact_slots`: no NaN is ever published); an empty array when
+    no finger is in contact.
     """
     msg = PoseArray()
     msg.header.stamp = ns_to_stamp(state.stamp_ns)
     msg.header.frame_id = grasp_frame
     poses = []
     for finger in state.fingers:
+        if not _published(finger):
+            continue
         pose = Pose()
         position = pose.position
-        if finger.in_contact and finger.frame_grasp is not None:
-            position.x, position.y, position.z = finger.point_grasp
-            o = pose.orientation
-            o.x, o.y, o.z, o.w = quaternion_from_matrix(finger.frame_grasp)
-        else:
-            position.x = position.y = position.z = _NAN
+        position.x, position.y, position.z = finger.point_grasp
+        o = pose.orientation
+        o.x, o.y, o.z, o.w = quaternion_from_matrix(finger.frame_grasp)
         poses.append(pose)
     msg.poses = poses
     return msg
@@ -244,15 +281,10 @@ def contact_points_cdr(state: GraspState, grasp_frame: str) -> bytes:
     """
     values: list[float] = []
     for finger in state.fingers:
-        if finger.in_contact and finger.frame_grasp is not None:
+        if _published(finger):
             values += finger.point_grasp
             values += quaternion_from_matrix(finger.frame_grasp)
-        else:
-            values += _NAN_POSE
     return pose_array_cdr_values(state.stamp_ns, grasp_frame, values)
-
-
-_NAN_POSE = (_NAN, _NAN, _NAN, 0.0, 0.0, 0.0, 1.0)
 
 
 def index_cdr(state: GraspState) -> bytes:

@@ -18,7 +18,7 @@ from typing import Iterable, Sequence
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
-from .conversions import diagnostic_status
+from .conversions import contact_slots, diagnostic_status
 from ..core.alerts import alert_level, alert_message, AlertKey
 from ..core.config import GraspConfig
 from ..core.conventions import ALERT_KINDS, Level, NS_PER_S, REJECT_REASONS
@@ -147,6 +147,9 @@ def grasp_status(node_name: str, config: GraspConfig, monitor: MonitorCore,
             ('grasp_area', state.grasp_area),
             ('characteristic_length', state.characteristic_length),
             ('fingers_in_contact', sum(1 for f in state.fingers if f.in_contact)),
+            ('contact_points_fingers', [f.name for f, slot in zip(state.fingers,
+                                                                  contact_slots(state))
+                                        if slot >= 0]),
         ]
     values += [
         ('samples', monitor.samples),
@@ -166,7 +169,9 @@ def finger_status(node_name: str, config: GraspConfig, monitor: MonitorCore, j: 
 
     Level and message are those of the finger's own alerts (``stale``, ``contact_lost``,
     ``bad_input``, ...); without one the message is the finger's sensing status. The values
-    hold the last reading (sensor frame), the message rate, the rejection counts by reason and
+    hold the last reading (sensor frame), the finger's pose index in that sample's
+    ``~/contact_points`` (``contact_points_slot``, -1 when left out: see
+    :func:`~.conversions.contact_slots`), the message rate, the rejection counts by reason and
     the tare bias.
 
     Parameters
@@ -193,6 +198,7 @@ def finger_status(node_name: str, config: GraspConfig, monitor: MonitorCore, j: 
         values += [
             ('status', fs.status),
             ('in_contact', fs.in_contact),
+            ('contact_points_slot', contact_slots(state)[j]),
             ('stale', fs.stale),
             ('normal_force', fs.normal_force),
             ('tangential_force', fs.tangential_force),

@@ -18,16 +18,24 @@ weakest    0           ARROW from the grasp origin along the translational part 
 weakest    1           ARROW from the grasp origin along its rotational part (the axis)
 =========  ==========  ======================================================================
 
-A finger not in contact gets ``DELETE`` markers for its three ids (they disappear instead of
-freezing); the ``weakest`` markers are deleted while no finger is in contact.
+RViz keeps a marker until it is deleted or its lifetime expires, so a marker that merely stops
+being sent would freeze where it was: every message carries all ``3 F + 2`` ids, and a finger
+not in contact (the fingers left out of ``~/contact_points``,
+:func:`~.conversions.contact_slots`) gets ``DELETE`` for its three ids, so they disappear at
+the next marker message. The ``weakest`` markers are deleted while no finger is in contact. Every
+float of every marker is finite and every orientation a unit quaternion (a marker whose
+geometry would not be finite is sent as ``DELETE`` instead): RViz rejects a marker with a NaN.
 """
 from __future__ import annotations
 
+import math
+
 from geometry_msgs.msg import Point
+import numpy as np
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from .conversions import ns_to_stamp
+from .conversions import contact_slots, ns_to_stamp
 from ..core.pipeline import GraspState
 
 __all__ = ['NS_CONTACT', 'NS_NORMAL', 'NS_FORCE', 'NS_WEAKEST', 'NORMAL_LENGTH', 'FORCE_SCALE',
@@ -73,7 +81,21 @@ def _delete(header, ns: str, marker_id: int) -> Marker:
     m.ns = ns
     m.id = marker_id
     m.action = Marker.DELETE
+    m.pose.orientation.w = 1.0  # unit quaternion: a strict checker accepts a DELETE too
     return m
+
+
+def _finite(values) -> bool:
+    return all(math.isfinite(v) for v in values)
+
+
+def _weakest(state: GraspState) -> list[float] | None:
+    """Give the weakest direction as 6 floats, or None when it is not finite."""
+    try:
+        w = [float(v) for v in state.weakest]
+    except (ArithmeticError, ValueError, np.linalg.LinAlgError):  # a K with NaN: no direction
+        return None
+    return w if _finite(w) else None
 
 
 def _arrow(header, ns: str, marker_id: int, start, direction, length: float,
@@ -111,27 +133,27 @@ def markers_message(state: GraspState, grasp_frame: str) -> MarkerArray:
     header.frame_id = grasp_frame
     markers = []
     any_contact = False
-    for j, f in enumerate(state.fingers):
-        if not f.in_contact or f.frame_grasp is None:
+    for j, (f, slot) in enumerate(zip(state.fingers, contact_slots(state))):
+        P = f.normal_force
+        Q = f.tangential_force if f.tangential_force == f.tangential_force else 0.0
+        if slot < 0 or not _finite((P, Q)):
             markers += [_delete(header, NS_CONTACT, j), _delete(header, NS_NORMAL, j),
                         _delete(header, NS_FORCE, j)]
             continue
+        rows = f.frame_grasp
         any_contact = True
         sphere = _marker(header, NS_CONTACT, j, Marker.SPHERE, _GREEN)
         sphere.pose.position.x, sphere.pose.position.y, sphere.pose.position.z = f.point_grasp
         sphere.scale.x = sphere.scale.y = sphere.scale.z = CONTACT_DIAMETER
         markers.append(sphere)
-        rows = f.frame_grasp
         x_axis = (rows[0][0], rows[1][0], rows[2][0])
         z_axis = (rows[0][2], rows[1][2], rows[2][2])
         markers.append(_arrow(header, NS_NORMAL, j, f.point_grasp, z_axis, NORMAL_LENGTH,
                               _BLUE))
-        P = f.normal_force
-        Q = f.tangential_force if f.tangential_force == f.tangential_force else 0.0
         force = tuple(P * z_axis[i] - Q * x_axis[i] for i in range(3))
         markers.append(_arrow(header, NS_FORCE, j, f.point_grasp, force, FORCE_SCALE, _ORANGE))
-    if any_contact:
-        w = [float(v) for v in state.weakest]
+    w = _weakest(state) if any_contact else None
+    if w is not None:
         origin = (0.0, 0.0, 0.0)
         markers.append(_arrow(header, NS_WEAKEST, 0, origin, w[:3], WEAKEST_LENGTH, _RED))
         markers.append(_arrow(header, NS_WEAKEST, 1, origin, w[3:], WEAKEST_LENGTH, _MAGENTA))
