@@ -235,6 +235,36 @@ class TestSqueeze:
         rates = [float(diag_values(m.status[1])['message_rate_hz']) for m in h.diagnostics]
         assert any(r > 0.0 for r in rates if r == r)
 
+    def test_diagnostics_are_the_message_builders(self, run):
+        """The struct-built /diagnostics equal diagnostic_array of the node's state."""
+        from grasp_stiffness_ros.ros.diagnostics import diagnostic_array
+        h, rows, reference, core = run
+        node = h.node
+        n = len(h.diagnostics)
+        node._publish_diagnostics()
+        assert h.spin_until(lambda: len(h.diagnostics) > n)
+        got = h.diagnostics[-1]
+        expected = diagnostic_array(
+            got.header.stamp, node.get_name(), node.config, node.monitor,
+            node.monitor.last_state, node._alerts, node._rate.rates, node._rate.counts,
+            node.topics, node._watchdog)
+
+        def fields(msg):
+            return [(s.level, s.name, s.message, s.hardware_id,
+                     [(kv.key, kv.value) for kv in s.values]) for s in msg.status]
+        assert fields(got) == fields(expected)
+        assert got.header.frame_id == ''
+
+    def test_warning_throttle(self, run):
+        """At most one throttled warning per key and WARN_THROTTLE_S, the first at once."""
+        from grasp_stiffness_ros.ros import node as node_module
+        node = run[0].node
+        assert node._throttle('test_key') is True
+        assert node._throttle('test_key') is False
+        assert node._throttle('other_key') is True
+        node._last_warn_ns['test_key'] -= node_module._WARN_THROTTLE_NS
+        assert node._throttle('test_key') is True
+
     def test_parameters_from_the_params_file(self, run):
         h, rows, reference, core = run
         node = h.node

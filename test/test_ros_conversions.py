@@ -21,7 +21,7 @@ from grasp_stiffness_ros.core.monitor import MonitorCore  # noqa: E402
 from grasp_stiffness_ros.core.spatial import quaternion_from_rotation  # noqa: E402
 from grasp_stiffness_ros.ros import conversions as cv  # noqa: E402
 from grasp_stiffness_ros.ros.diagnostics import (  # noqa: E402
-    diagnostic_array, merge_alerts, RateMeter)
+    diagnostic_array, diagnostic_array_cdr, merge_alerts, RateMeter)
 from grasp_stiffness_ros.ros.markers import markers_message  # noqa: E402
 from grasp_stiffness_ros.ros.params import (  # noqa: E402
     coerce_parameter, descriptor_for, prepare_ros_args)
@@ -270,6 +270,28 @@ def test_diagnostic_array_names_levels_and_keys(states):
     assert values['message_rate_hz'] == '0.0'
     assert values['rejected.no_contact'] == '1'
     assert msg.status[3].hardware_id == 'none'
+
+
+@pytest.mark.parametrize('with_state', [True, False])
+def test_diagnostic_array_cdr_is_the_message(states, with_state):
+    """rclpy deserializes the struct-built /diagnostics to the message diagnostic_array builds."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rclpy.serialization import deserialize_message
+    config, core, (_, partial) = states
+    state = partial if with_state else None
+    alerts = merge_alerts(partial.alerts, [('stale', 'f1')], config.fingers)
+    args = ('grasp_monitor', config, core, state, alerts, [1000.0, math.nan, 0.0], [2, 2, 2],
+            ['/f1/wrench', '/f2/wrench', '/é/wrench'], True)
+    expected = diagnostic_array(Time(sec=5, nanosec=7), *args)
+    got = deserialize_message(diagnostic_array_cdr(5_000_000_007, *args), DiagnosticArray)
+    assert (got.header.stamp.sec, got.header.stamp.nanosec) == (5, 7)
+    assert got.header.frame_id == expected.header.frame_id == ''
+
+    def fields(msg):
+        return [(s.level, s.name, s.message, s.hardware_id,
+                 [(kv.key, kv.value) for kv in s.values]) for s in msg.status]
+    assert fields(got) == fields(expected)
+    assert len(fields(got)) == 4 and len(fields(got)[1][4]) > (20 if with_state else 10)
 
 
 def test_merge_alerts_keeps_canonical_order():

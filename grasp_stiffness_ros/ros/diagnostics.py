@@ -13,12 +13,13 @@ node's clock (as diagnostic_updater's ``FrequencyStatus`` does).
 from __future__ import annotations
 
 import math
+import struct
 from typing import Iterable, Sequence
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
-from .conversions import contact_slots, diagnostic_status
+from .conversions import contact_slots, diagnostic_status, format_value
 from ..core.alerts import alert_level, alert_message, AlertKey
 from ..core.config import GraspConfig
 from ..core.conventions import ALERT_KINDS, Level, NS_PER_S, REJECT_REASONS
@@ -26,7 +27,7 @@ from ..core.monitor import MonitorCore
 from ..core.pipeline import GraspState
 
 __all__ = ['RateMeter', 'merge_alerts', 'finger_alerts', 'grasp_status', 'finger_status',
-           'diagnostic_array', 'rejected_pairs']
+           'diagnostic_array', 'diagnostic_array_cdr', 'rejected_pairs']
 
 _KIND_ORDER = {kind: i for i, kind in enumerate(ALERT_KINDS)}
 
@@ -126,6 +127,13 @@ def grasp_status(node_name: str, config: GraspConfig, monitor: MonitorCore,
     watchdog : bool
         True while every finger is silent on the node's clock.
     """
+    return diagnostic_status(*_grasp_fields(node_name, config, monitor, state, alerts, watchdog))
+
+
+def _grasp_fields(node_name: str, config: GraspConfig, monitor: MonitorCore,
+                  state: GraspState | None, alerts: Sequence[AlertKey], watchdog: bool
+                  ) -> tuple[str, str, Level, str, list[tuple[str, object]]]:
+    """Give name, hardware id, level, message and values of :func:`grasp_status`."""
     level = alert_level(alerts)
     message = alert_message(alerts)
     if not message:
@@ -158,7 +166,7 @@ def grasp_status(node_name: str, config: GraspConfig, monitor: MonitorCore,
         ('rejected', sum(monitor.rejected.values())),
     ]
     values += rejected_pairs(monitor.rejected)
-    return diagnostic_status(f'{node_name}: grasp', config.grasp_frame, level, message, values)
+    return f'{node_name}: grasp', config.grasp_frame, level, message, values
 
 
 def finger_status(node_name: str, config: GraspConfig, monitor: MonitorCore, j: int,
@@ -183,6 +191,15 @@ def finger_status(node_name: str, config: GraspConfig, monitor: MonitorCore, j: 
     topic : str
         The resolved input topic ('' = the configured ``wrench_topic``).
     """
+    return diagnostic_status(*_finger_fields(node_name, config, monitor, j, state, alerts,
+                                             rate_hz, received, topic))
+
+
+def _finger_fields(node_name: str, config: GraspConfig, monitor: MonitorCore, j: int,
+                   state: GraspState | None, alerts: Sequence[AlertKey], rate_hz: float,
+                   received: int, topic: str
+                   ) -> tuple[str, str, Level, str, list[tuple[str, object]]]:
+    """Give name, hardware id, level, message and values of :func:`finger_status`."""
     finger = config.contacts[j]
     name = finger.name
     mine = finger_alerts(alerts, name)
@@ -223,8 +240,7 @@ def finger_status(node_name: str, config: GraspConfig, monitor: MonitorCore, j: 
     ]
     values += rejected_pairs(counts)
     values += [('bias', gate.bias), ('taring', gate.taring)]
-    return diagnostic_status(f'{node_name}: finger {name}', finger.frame_id or 'none', level,
-                             message, values)
+    return f'{node_name}: finger {name}', finger.frame_id or 'none', level, message, values
 
 
 def diagnostic_array(stamp: Time, node_name: str, config: GraspConfig, monitor: MonitorCore,
@@ -249,15 +265,92 @@ def diagnostic_array(stamp: Time, node_name: str, config: GraspConfig, monitor: 
     """
     msg = DiagnosticArray()
     msg.header.stamp = stamp
-    statuses = [grasp_status(node_name, config, monitor, state, alerts, watchdog)]
+    msg.status = [diagnostic_status(*fields) for fields in _status_fields(
+        node_name, config, monitor, state, alerts, rates, received, topics, watchdog)]
+    return msg
+
+
+def _status_fields(node_name, config, monitor, state, alerts, rates, received, topics,
+                   watchdog):
+    """Give the fields of every status of :func:`diagnostic_array`, grasp first."""
+    out = [_grasp_fields(node_name, config, monitor, state, alerts, watchdog)]
     for j in range(len(config.contacts)):
         topic = topics[j] if j < len(topics) else ''
         rate = rates[j] if j < len(rates) else math.nan
         count = received[j] if j < len(received) else 0
-        statuses.append(finger_status(node_name, config, monitor, j, state, alerts, rate,
-                                      count, topic))
-    msg.status = statuses
-    return msg
+        out.append(_finger_fields(node_name, config, monitor, j, state, alerts, rate, count,
+                                  topic))
+    return out
+
+
+def diagnostic_array_cdr(stamp_ns: int, node_name: str, config: GraspConfig,
+                         monitor: MonitorCore, state: GraspState | None,
+                         alerts: Sequence[AlertKey], rates: Sequence[float],
+                         received: Sequence[int] = (), topics: Sequence[str] = (),
+                         watchdog: bool = False) -> bytes:
+    """
+    Give :func:`diagnostic_array` serialized (CDR, what ``publish`` sends), built with struct.
+
+    The same statuses, keys and value strings, with ``header.stamp`` = ``stamp_ns`` and an
+    empty ``frame_id``: rclpy deserializes the bytes to the message :func:`diagnostic_array`
+    builds. About a tenth of the CPU of building the message objects and serializing them
+    (some 3 ms, a stall that made the node lose input at depth 5 and 1 kHz once per period).
+    """
+    out = bytearray(_CDR_LE)
+    sec, nsec = divmod(int(stamp_ns), NS_PER_S)
+    out += _STAMP.pack(sec, nsec)
+    _cdr_string(out, '')
+    statuses = _status_fields(node_name, config, monitor, state, alerts, rates, received,
+                              topics, watchdog)
+    _cdr_u32(out, len(statuses))
+    for name, hardware_id, level, message, values in statuses:
+        out.append(int(level))
+        _cdr_string(out, name)
+        _cdr_string(out, message)
+        _cdr_string(out, hardware_id or 'none')
+        _cdr_u32(out, len(values))
+        for key, value in values:
+            _cdr_string(out, key)
+            _cdr_string(out, _text(value))
+    return bytes(out)
+
+
+_CDR_LE = b'\x00\x01\x00\x00'  # encapsulation: plain CDR, little endian
+_STAMP = struct.Struct('<iI')
+_U32 = struct.Struct('<I')
+
+
+def _cdr_u32(out: bytearray, value: int) -> None:
+    """Append a uint32 aligned to 4 (offsets count from the end of the 4-byte encapsulation)."""
+    out += bytes((4 - len(out)) % 4)
+    out += _U32.pack(value)
+
+
+def _cdr_string(out: bytearray, text: str) -> None:
+    """Append a CDR string: uint32 length with the NUL, UTF-8 bytes, NUL."""
+    raw = text.encode('utf-8')
+    _cdr_u32(out, len(raw) + 1)
+    out += raw
+    out.append(0)
+
+
+def _text(value: object) -> str:
+    """:func:`~.conversions.format_value` (same strings), without its ABC checks."""
+    kind = type(value)
+    if kind is str:
+        return value
+    if kind is float:
+        return repr(value)
+    if kind is bool:
+        return 'true' if value else 'false'
+    if kind is int:
+        return str(value)
+    if kind is tuple or kind is list:
+        return ' '.join([_text(v) for v in value])
+    tolist = getattr(value, 'tolist', None)  # numpy scalars and arrays: Python values
+    if tolist is not None:
+        return _text(tolist())
+    return format_value(value)
 
 
 def level_name(level: Level | int) -> str:

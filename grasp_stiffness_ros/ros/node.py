@@ -33,6 +33,7 @@ counts and drops it, the node reports the counts in ``/diagnostics`` and in thro
 from __future__ import annotations
 
 from collections import Counter
+import gc
 import sys
 import time
 from typing import Sequence
@@ -51,7 +52,7 @@ from visualization_msgs.msg import MarkerArray
 
 from .conversions import (
     contact_points_cdr, diagnostic_status, index_cdr, stiffness_message, wrench_from_cdr)
-from .diagnostics import diagnostic_array, merge_alerts, RateMeter
+from .diagnostics import diagnostic_array_cdr, merge_alerts, RateMeter
 from .markers import markers_message
 from .params import NodeParameters, prepare_ros_args
 from ..core.alerts import alert_level, alert_message, AlertKey
@@ -98,6 +99,7 @@ def alert_qos() -> QoSProfile:
 
 #: Seconds between two warnings about rejected input.
 WARN_THROTTLE_S = 5.0
+_WARN_THROTTLE_NS = int(WARN_THROTTLE_S * NS_PER_S)
 #: Rejection reasons that are normal operation, not worth a warning.
 QUIET_REASONS = frozenset({'no_contact'})
 
@@ -151,6 +153,7 @@ class GraspMonitorNode(Node):
         self._marker_period_ns = _period_ns(1.0 / config.marker_rate)
         self._next_marker_ns: int | None = None
         self._warned: Counter[tuple[str, str]] = Counter()
+        self._last_warn_ns: dict[str, int] = {}
         self._rejected_total = 0
         self.internal_errors = 0
         self.alerts_published = 0
@@ -208,15 +211,16 @@ class GraspMonitorNode(Node):
             stamp_ns, frame_id, wrench = wrench_from_cdr(data)
         except Exception as err:  # a payload not even rclpy can deserialise
             self.monitor.reject_undecodable(j)
-            self.get_logger().warning(f'{self._names[j]}: undecodable message dropped: {err!r}',
-                                      throttle_duration_sec=WARN_THROTTLE_S)
+            if self._throttle('undecodable'):
+                self.get_logger().warning(
+                    f'{self._names[j]}: undecodable message dropped: {err!r}')
             return
         try:
             states = self.monitor.on_wrench(j, stamp_ns, frame_id, wrench, time.monotonic_ns())
         except Exception as err:  # the node never dies of its input
             self.internal_errors += 1
-            self.get_logger().error(f'{self._names[j]}: message dropped: {err!r}',
-                                    throttle_duration_sec=WARN_THROTTLE_S)
+            if self._throttle('internal'):
+                self.get_logger().error(f'{self._names[j]}: message dropped: {err!r}')
             return
         for state in states:
             self._publish_state(state)
@@ -240,13 +244,29 @@ class GraspMonitorNode(Node):
                 if count > self._warned[key]:
                     self._warned[key] = count
                     new.append(key)
-        if not new:
+        if not new or not self._throttle('rejected'):
             return
         totals = ', '.join(
             f'{name} {reason}: {count}' for (name, reason), count in sorted(self._warned.items())
             if count)
-        self.get_logger().warning(f'rejected input messages (totals): {totals}',
-                                  throttle_duration_sec=WARN_THROTTLE_S)
+        self.get_logger().warning(f'rejected input messages (totals): {totals}')
+
+    def _throttle(self, key: str) -> bool:
+        """
+        Tell whether a throttled message of ``key`` may be logged now (then start its period).
+
+        The throttle of rclpy's logger (``throttle_duration_sec``) costs about 3 ms per call, even
+        when it suppresses the message (it looks up the caller's source line): in an input
+        callback at 1 kHz that stalls the node past a depth-5 queue (lost input, more
+        rejections, more calls). Same rule, on the steady clock: at most one message per
+        :data:`WARN_THROTTLE_S`, the first at once.
+        """
+        now = time.monotonic_ns()
+        last = self._last_warn_ns.get(key)
+        if last is not None and now - last < _WARN_THROTTLE_NS:
+            return False
+        self._last_warn_ns[key] = now
+        return True
 
     # ------------------------------------------------------------------ output
     def _publish_state(self, state: GraspState) -> None:
@@ -293,11 +313,12 @@ class GraspMonitorNode(Node):
         self.alerts_published += 1
 
     def _publish_diagnostics(self) -> None:
-        msg = diagnostic_array(
-            self.get_clock().now().to_msg(), self.get_name(), self.config, self.monitor,
+        # Serialized by struct: message objects cost some 3 ms here, a stall of the input.
+        data = diagnostic_array_cdr(
+            self.get_clock().now().nanoseconds, self.get_name(), self.config, self.monitor,
             self.monitor.last_state, self._alerts, self._rate.rates, self._rate.counts,
             self.topics, self._watchdog)
-        self._diag_pub.publish(msg)
+        self._diag_pub.publish(data)
 
     # ------------------------------------------------------------------ timers and service
     def _on_diagnostics_timer(self) -> None:
@@ -358,7 +379,14 @@ def spin(node: Node, executor: str = 'events') -> None:
     one never returns in the manylinux rclpy wheels (the deadline overflows), which would
     ignore Ctrl-C. Where this rclpy has no EventsExecutor, or for ``single_threaded``:
     :func:`rclpy.spin` (SingleThreadedExecutor).
+
+    Before spinning, the objects of the set-up (some 60 000: modules, message types, the
+    configuration) are moved out of the garbage collector's reach (:func:`gc.freeze`): a full
+    collection then scans only what was made since, instead of stalling the input callbacks
+    for some 50 ms (150 lost messages at 3 x 1 kHz and the default depth 5).
     """
+    gc.collect()
+    gc.freeze()
     events = None
     if executor == 'events':
         try:
