@@ -274,7 +274,7 @@ def test_diagnostic_array_names_levels_and_keys(states):
 
 @pytest.mark.parametrize('with_state', [True, False])
 def test_diagnostic_array_cdr_is_the_message(states, with_state):
-    """rclpy deserializes the struct-built /diagnostics to the message diagnostic_array builds."""
+    """Check that rclpy deserializes the struct-built /diagnostics to diagnostic_array's."""
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.serialization import deserialize_message
     config, core, (_, partial) = states
