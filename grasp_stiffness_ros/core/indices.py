@@ -14,6 +14,8 @@ whichever matrix was decomposed.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import ConvexHull, QhullError
@@ -31,6 +33,27 @@ def scaling_vector(L: ArrayLike) -> NDArray[np.float64]:
     return np.concatenate([one, one / L[..., None]], axis=-1)
 
 
+def scaling_outer(L: ArrayLike) -> NDArray[np.float64]:
+    """
+    Return the elementwise factor ``s s^T`` with ``S K S = K * (s s^T)``, ``s = diag(S)``.
+
+    ``S = diag(I3, I3 / L)`` (CONTACT_MECHANICS.md section 4.6). The per-sample path caches it
+    per L; :func:`scaled_stiffness` applies it.
+
+    Parameters
+    ----------
+    L : array-like, shape (...)
+        Characteristic length, m (> 0).
+
+    Returns
+    -------
+    ndarray, shape (..., 6, 6)
+        1 on the translational block, 1/L on the coupling blocks, 1/L^2 on the rotational one.
+    """
+    s = scaling_vector(L)
+    return s[..., :, None] * s[..., None, :]
+
+
 def scaled_stiffness(K: ArrayLike, L: ArrayLike) -> NDArray[np.float64]:
     """
     ``S K S`` with ``S = diag(I3, I3 / L)`` (CONTACT_MECHANICS.md section 4.6), all blocks in N/m.
@@ -42,8 +65,33 @@ def scaled_stiffness(K: ArrayLike, L: ArrayLike) -> NDArray[np.float64]:
     L : array-like, shape (...)
         Characteristic length, m (> 0).
     """
-    s = scaling_vector(L)
-    return np.asarray(K, dtype=float) * s[..., :, None] * s[..., None, :]
+    return np.asarray(K, dtype=float) * scaling_outer(L)
+
+
+def rms_contact_distance(sum_sq, count):
+    """
+    Return the RMS distance ``sqrt(sum |p_i|^2 / n)`` of n contact points from the grasp origin.
+
+    The characteristic length L when none is configured (``characteristic_length: 0.0``; one of
+    the choices of CONTACT_MECHANICS.md section 4.6), 1.0 m without a contact. A Python int
+    ``count`` (one sample) takes a float path; arrays (one entry per sample) broadcast.
+
+    Parameters
+    ----------
+    sum_sq : float or ndarray, shape (N,)
+        ``sum_i |p_i|^2`` over the contacts, m^2.
+    count : int or ndarray, shape (N,)
+        Number of contacts n.
+
+    Returns
+    -------
+    float or ndarray, shape (N,)
+        L in m.
+    """
+    if isinstance(count, int):
+        return math.sqrt(sum_sq / count) if count else 1.0
+    count = np.asarray(count)
+    return np.where(count > 0, np.sqrt(sum_sq / np.maximum(count, 1)), 1.0)
 
 
 def positive_definite(eigenvalues: ArrayLike) -> NDArray[np.bool_]:

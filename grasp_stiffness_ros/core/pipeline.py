@@ -40,7 +40,8 @@ from .conventions import ALERT_KINDS, ALERT_LEVELS, Level, STATUS_CODES, STATUS_
 from .fingertip import Fingertip
 from .geometric_stiffness import geometric_stiffness
 from .grasp_stiffness import cross3, full_entries, paper_terms, soft_finger_terms
-from .indices import grasp_area, invariant_pair, positive_definite, PD_RTOL
+from .indices import (grasp_area, invariant_pair, PD_RTOL, positive_definite,
+                      rms_contact_distance, scaled_stiffness, scaling_outer)
 
 _NAN3 = (math.nan, math.nan, math.nan)
 #: |f_t| below this (N) leaves the contact x axis to the continuity fallback.
@@ -236,7 +237,7 @@ class BatchResult:
         """(N, 6) unit eigenvectors of the smallest eigenvalues (as :attr:`GraspState.weakest`)."""
         M = self.stiffness
         if not self.raw_is_index:
-            M = M * _scaling(self.characteristic_length)
+            M = scaled_stiffness(M, self.characteristic_length)
         return _canonical_sign(np.linalg.eigh(M)[1][..., 0])
 
 
@@ -300,14 +301,6 @@ def _rotate(R: tuple[tuple[float, float, float], ...], v: Sequence) -> tuple:
     return (r0[0] * v[0] + r0[1] * v[1] + r0[2] * v[2],
             r1[0] * v[0] + r1[1] * v[1] + r1[2] * v[2],
             r2[0] * v[0] + r2[1] * v[1] + r2[2] * v[2])
-
-
-def _scaling(L) -> NDArray[np.float64]:
-    """Elementwise factor ``s s^T`` turning K into S K S, S = diag(I, I/L) (L float or (N,))."""
-    L = np.asarray(L, dtype=float)
-    s = np.ones(L.shape + (6,))
-    s[..., 3:] = (1.0 / L)[..., None]
-    return s[..., :, None] * s[..., None, :]
 
 
 def _canonical_sign(v: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -505,7 +498,9 @@ class GraspPipeline:
                 K = K + self._geometric(contacts)
         L = cfg.characteristic_length
         if L <= 0.0:
-            L = self._length([c.point_grasp for c in contacts])
+            L = rms_contact_distance(sum(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]
+                                         for p in (c.point_grasp for c in contacts)),
+                                     len(contacts))
         raw = cfg.index == 'raw'
         M = K if raw else K * self._scale_outer(L)
         # np.linalg.eigvalsh (the batch path's) is LAPACK dsyevd on the lower triangle; called
@@ -533,21 +528,12 @@ class GraspPipeline:
                                          fm.fingertip_radius(st.point), fm.object_radius)
         return total
 
-    def _length(self, points: Sequence[Sequence[float]]) -> float:
-        L = self.config.characteristic_length
-        if L > 0.0:
-            return L
-        if not points:
-            return 1.0
-        return math.sqrt(sum(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] for p in points)
-                         / len(points))
-
     def _scale_outer(self, L: float) -> NDArray[np.float64]:
-        """:func:`_scaling`, cached per L."""
+        """:func:`indices.scaling_outer`, cached per L."""
         cached = self._scale_cache
         if cached is not None and cached[0] == L:
             return cached[1]
-        outer = _scaling(L)
+        outer = scaling_outer(L)
         self._scale_cache = (L, outer)
         return outer
 
@@ -764,8 +750,8 @@ class GraspPipeline:
             L = np.full(n, L_fixed)
             outer = self._scale_outer(L_fixed)
         else:
-            L = np.where(count > 0, np.sqrt(d2 / np.maximum(count, 1)), 1.0)
-            outer = _scaling(L)
+            L = rms_contact_distance(d2, count)
+            outer = scaling_outer(L)
         r.characteristic_length[rows] = L
         K = r.stiffness[rows]
         _put(K, full_entries(terms))
