@@ -313,7 +313,7 @@ def test_eigenvalues_and_weakest_direction_of_both_paths():
 
 def test_gathered_wrenches_and_eager_raw_min_equal_the_plain_batch():
     """GatheredWrenches (per-finger arrays + index) and raw_min_eigenvalue=True change nothing."""
-    from grasp_stiffness_ros.core.pipeline import GatheredWrenches
+    from grasp_stiffness_ros.core.state import GatheredWrenches
     rng = np.random.default_rng(31)
     n = 500
     W, stale = random_sample_wrenches(rng, n)
@@ -364,7 +364,7 @@ def test_finish_runs_the_jobs_the_worker_has_not_started_on_the_caller_thread():
     from functools import partial
     import threading
 
-    from grasp_stiffness_ros.core.pipeline import _finish
+    from grasp_stiffness_ros.core.eigen_worker import finish
     started, release = threading.Event(), threading.Event()
     ran: list[tuple[int, str]] = []
 
@@ -382,7 +382,7 @@ def test_finish_runs_the_jobs_the_worker_has_not_started_on_the_caller_thread():
     with ThreadPoolExecutor(1, thread_name_prefix='worker') as pool:
         jobs = [(pool.submit(job, k), partial(taken_back, k)) for k in range(5)]
         assert started.wait(10)
-        _finish(jobs)
+        finish(jobs)
     caller = threading.current_thread().name
     assert sorted(k for k, _ in ran) == [0, 1, 2, 3, 4]
     assert ran[:4] == [(4, caller), (3, caller), (2, caller), (1, caller)]
@@ -390,7 +390,7 @@ def test_finish_runs_the_jobs_the_worker_has_not_started_on_the_caller_thread():
 
 
 def test_put_writes_columns_in_row_major_order_and_refuses_a_copy():
-    from grasp_stiffness_ros.core.pipeline import _put
+    from grasp_stiffness_ros.core.batch import _put
     out = np.zeros((4, 2, 3, 3))
     columns = [np.arange(4) * 10 + k for k in range(9)]
     _put(out[:, 1], columns)        # a strided view, as r.frame_grasp[rows, j]
@@ -401,10 +401,10 @@ def test_put_writes_columns_in_row_major_order_and_refuses_a_copy():
 
 
 def test_in_blocks_covers_every_row_once():
-    from grasp_stiffness_ros.core.pipeline import _in_blocks
+    from grasp_stiffness_ros.core.eigen_worker import in_blocks
     hits = np.zeros(10, int)
 
     def job(rows):
         hits[rows] += 1
-    _in_blocks(10, job, size=3)
+    in_blocks(10, job, size=3)
     np.testing.assert_array_equal(hits, 1)

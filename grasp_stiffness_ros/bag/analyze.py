@@ -22,10 +22,10 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..core.config import GraspConfig, load_config
-from ..core.conventions import ALERT_LEVELS, NS_PER_S
+from ..core.conventions import ALERT_LEVELS, FINGER_STATUS_NAMES, NS_PER_S
 from ..core.errors import GraspConfigError
 from ..core.monitor import MonitorCore
-from ..core.pipeline import BatchResult, FINGER_STATUS_NAMES, GatheredWrenches
+from ..core.state import BatchResult, GatheredWrenches
 from .errors import BagError, BagTruncatedError
 from .reader import read_wrenches
 

@@ -33,9 +33,12 @@ import numpy as np
 
 __all__ = [
     'contact_frame', 'contact_frames', 'zyz_angles', 'rotation_from_zyz', 'PREVIOUS_MIN_NORM',
-    'GIMBAL_LOCK_EPS',
+    'GIMBAL_LOCK_EPS', 'TANGENT_EPS',
 ]
 
+#: |f_t| (N) at or below which the tangential force leaves ``x`` to the fallbacks (the default
+#: ``eps``; the pipeline's ``previous_x`` memory uses it too).
+TANGENT_EPS = 1e-6
 #: Minimum norm of the projected ``previous_x`` (unit vector) for it to be used as ``x``.
 PREVIOUS_MIN_NORM = 0.1
 #: ``sin(psi)`` below which :func:`zyz_angles` treats the frame as gimbal-locked (gamma = 0).
@@ -50,7 +53,7 @@ _Rows = tuple[tuple[float, float, float], tuple[float, float, float], tuple[floa
 
 
 def contact_frame(normal: Sequence[float], tangential_force: Sequence[float],
-                  previous_x: Sequence[float] | None = None, eps: float = 1e-6) -> _Rows:
+                  previous_x: Sequence[float] | None = None, eps: float = TANGENT_EPS) -> _Rows:
     """
     Contact frame ``R = [x y z]`` from the normal and the tangential force (paper eq. 13-17).
 
@@ -155,7 +158,7 @@ def contact_frame(normal: Sequence[float], tangential_force: Sequence[float],
     return ((xx, yx, zx), (xy, yy, zy), (xz, yz, zz))
 
 
-def contact_frames(normals: Any, tangential_forces: Any, eps: float = 1e-6,
+def contact_frames(normals: Any, tangential_forces: Any, eps: float = TANGENT_EPS,
                    previous_x: Sequence[float] | None = None, *, return_last: bool = False
                    ) -> np.ndarray | tuple[np.ndarray, tuple[float, float, float] | None]:
     """

@@ -53,5 +53,14 @@ STATUS_CODES: Final[dict[str, int]] = {
     'ok': 0, 'no_contact': 1, 'inconsistent': 2, 'sign_inverted': 3, 'bad_input': 4,
 }
 STATUS_NAMES: Final[tuple[str, ...]] = tuple(STATUS_CODES)
+#: Finger statuses besides the sensing ones: silent for ``stale_timeout``, or no wrench of the
+#: finger in the sample's window.
+STALE: Final[str] = 'stale'
+MISSING: Final[str] = 'missing'
+#: Their codes in the batch path's per-finger ``status`` arrays, after the sensing ones.
+STATUS_STALE: Final[int] = 5
+STATUS_MISSING: Final[int] = 6
+#: The name of every finger status code (index = code).
+FINGER_STATUS_NAMES: Final[tuple[str, ...]] = STATUS_NAMES + (STALE, MISSING)
 
 NS_PER_S: Final[int] = 1_000_000_000

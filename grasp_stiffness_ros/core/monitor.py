@@ -12,9 +12,10 @@ from typing import NamedTuple, Sequence
 import numpy as np
 
 from .config import GraspConfig
-from .conventions import NS_PER_S
+from .conventions import MISSING, NS_PER_S, STALE
 from .ingest import FingerGate
-from .pipeline import GraspPipeline, GraspState, MISSING, STALE
+from .pipeline import GraspPipeline
+from .state import GraspState
 from .sync import Sample, SampleArrays, StampSynchronizer
 
 

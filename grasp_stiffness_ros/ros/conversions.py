@@ -22,7 +22,7 @@ from std_msgs.msg import Float64, Float64MultiArray, MultiArrayDimension
 from ..bag.cdr import wrench_stamped_from_cdr
 from ..bag.results import float64_cdr, pose_array_cdr_values
 from ..core.conventions import Level, NS_PER_S
-from ..core.pipeline import GraspState
+from ..core.state import GraspState
 
 __all__ = [
     'stamp_to_ns', 'ns_to_stamp', 'wrench_from_msg', 'wrench_from_cdr', 'level_to_byte',

@@ -23,7 +23,7 @@ from ..core.alerts import alert_level, alert_message, AlertKey
 from ..core.config import GraspConfig
 from ..core.conventions import ALERT_KINDS, Level, NS_PER_S, REJECT_REASONS
 from ..core.monitor import MonitorCore
-from ..core.pipeline import GraspState
+from ..core.state import GraspState
 
 __all__ = ['RateMeter', 'merge_alerts', 'finger_alerts', 'grasp_status', 'finger_status',
            'diagnostic_array', 'rejected_pairs']

@@ -28,7 +28,7 @@ from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 from .conversions import ns_to_stamp
-from ..core.pipeline import GraspState
+from ..core.state import GraspState
 
 __all__ = ['NS_CONTACT', 'NS_NORMAL', 'NS_FORCE', 'NS_WEAKEST', 'NORMAL_LENGTH', 'FORCE_SCALE',
            'WEAKEST_LENGTH', 'CONTACT_DIAMETER', 'markers_message']

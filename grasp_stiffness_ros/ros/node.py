@@ -59,7 +59,7 @@ from ..core.config import GraspConfig
 from ..core.conventions import Level, NS_PER_S
 from ..core.errors import GraspConfigError
 from ..core.monitor import MonitorCore
-from ..core.pipeline import GraspState
+from ..core.state import GraspState
 
 __all__ = ['GraspMonitorNode', 'main', 'NODE_NAME', 'input_qos', 'data_qos', 'latest_qos',
            'alert_qos']

@@ -1,0 +1,315 @@
+"""
+The batch path of :class:`~grasp_stiffness_ros.core.pipeline.GraspPipeline`: N samples at once.
+
+:meth:`BatchPath.update_batch` evaluates the per-sample path's formulas with numpy, in blocks of
+:data:`eigen_worker.BATCH_CHUNK` samples, with the same operations, so the same numbers
+(``test/test_pipeline.py``); the offline analysis uses it. The eigenvalues of a block run on the
+eigen worker (:mod:`eigen_worker`) while the next block is assembled; the alerts follow, block
+after block, vectorised (:meth:`BatchPath._batch_alerts`).
+"""
+from __future__ import annotations
+
+from concurrent.futures import Future
+from functools import partial
+from operator import add
+from typing import Callable, Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import contact_stiffness as cs
+from .alerts import AlertKey, track_batch
+from .contact_frame import contact_frames, TANGENT_EPS
+from .contact_sensing import sense_contacts
+from .conventions import ALERT_KINDS, ALERT_LEVELS, STATUS_CODES, STATUS_MISSING, STATUS_STALE
+from .eigen_worker import BATCH_CHUNK, eigen_worker, finish
+from .geometric_stiffness import geometric_stiffness
+from .grasp_stiffness import cross3, full_entries, paper_terms, soft_finger_terms
+from .indices import rms_contact_distance, scaling_outer
+from .state import BatchResult, GatheredWrenches
+
+
+def _rotate(R: tuple[tuple[float, float, float], ...], v: Sequence) -> tuple:
+    """Return ``R v`` for arrays of components (the per-sample path inlines these operations)."""
+    r0, r1, r2 = R
+    return (r0[0] * v[0] + r0[1] * v[1] + r0[2] * v[2],
+            r1[0] * v[0] + r1[1] * v[1] + r1[2] * v[2],
+            r2[0] * v[0] + r2[1] * v[1] + r2[2] * v[2])
+
+
+def _put(dest: NDArray[np.float64], columns: Sequence) -> None:
+    """
+    Write the (n,) ``columns`` into the trailing axes of ``dest`` (n, ...), row-major order.
+
+    Column by column: stacking them and writing the transpose into place was ~4x slower
+    (ad-hoc micro-benchmark, 4096 samples).
+    """
+    flat = dest.reshape(dest.shape[0], -1)
+    if not np.may_share_memory(flat, dest):  # a copy: the writes would be lost
+        raise ValueError('_put needs trailing axes that flatten without a copy')
+    for k, column in enumerate(columns):
+        flat[:, k] = column
+
+
+class BatchPath:
+    """
+    The batch twin of the per-sample path, mixed into ``GraspPipeline``.
+
+    Uses and updates the pipeline's configuration, finger constants and state: alerts
+    (``tracker``), consecutive in-contact counts and the contact-frame memory.
+    """
+
+    def update_batch(self, stamps_ns: Sequence[int],
+                     wrenches: NDArray[np.float64] | GatheredWrenches,
+                     stale: NDArray[np.bool_] | None = None,
+                     rejected: NDArray[np.bool_] | None = None, *,
+                     chunk_size: int = BATCH_CHUNK,
+                     raw_min_eigenvalue: bool = False) -> BatchResult:
+        """
+        Evaluate N samples at once; same numbers as N calls of :meth:`update`.
+
+        Continues from (and updates) the pipeline's state — alerts, contact counts and the
+        contact-frame memory — so batches and per-sample updates can be mixed.
+
+        Parameters
+        ----------
+        stamps_ns : array-like of int, shape (N,)
+        wrenches : ndarray, shape (N, F, 6), or GatheredWrenches
+            Corrected wrenches; a row of NaN marks an absent finger (stale or missing).
+        stale : ndarray of bool, shape (N, F), optional
+        rejected : ndarray of bool, shape (N, F), optional
+        chunk_size : int, optional
+            Samples evaluated together (a speed setting; the results do not depend on it).
+        raw_min_eigenvalue : bool, optional
+            Compute :attr:`BatchResult.raw_min_eigenvalue` with the batch (else on demand).
+        """
+        cfg = self.config
+        if not isinstance(wrenches, GatheredWrenches):
+            wrenches = np.asarray(wrenches, dtype=float)
+        N, F = wrenches.shape[:2]
+        stale = np.zeros((N, F), bool) if stale is None else np.asarray(stale, bool)
+
+        def per_finger(*shape, dtype=float):
+            return np.empty((N, F) + shape, dtype)
+
+        r = BatchResult(
+            stamp_ns=np.asarray(stamps_ns, dtype=np.int64), stiffness=np.empty((N, 6, 6)),
+            index=np.empty(N), eigenvalues=np.empty((N, 6)),
+            positive_definite=np.empty(N, bool), characteristic_length=np.empty(N),
+            status=per_finger(dtype=np.int8), in_contact=per_finger(dtype=bool), stale=stale,
+            point=per_finger(3), normal=per_finger(3), normal_force=per_finger(),
+            tangential_force=per_finger(), torsion=per_finger(), friction_use=per_finger(),
+            hertz_ratio=per_finger(), point_grasp=per_finger(3), frame_grasp=per_finger(3, 3),
+            level=np.zeros(N, np.int8), alerts=[], alerts_changed=np.zeros(N, bool),
+            raw_is_index=cfg.index == 'raw')
+        if raw_min_eigenvalue and not r.raw_is_index:
+            r.raw_min = np.empty(N)
+        # Contact-frame memory: the batch carries contact_frames' own last direction from
+        # block to block; self._previous_x keeps what the per-sample path would hold.
+        carry = list(self._previous_x)
+        rejected = None if rejected is None else np.asarray(rejected, dtype=bool)
+        step = max(1, int(chunk_size))
+        blocks = [slice(start, min(N, start + step)) for start in range(0, N, step)]
+        pool = eigen_worker() if N > step else None
+        jobs: list[tuple[Future, Callable[[], None]]] = []
+        for rows in blocks:
+            M = self._batch_block(r, rows, wrenches[rows], carry)
+            block_jobs = [partial(r.fill_eigenvalues, rows, M)]
+            if r.raw_min is not None:
+                block_jobs.append(partial(r.fill_raw_min, rows))
+            for job in block_jobs:
+                if pool is None:
+                    job()
+                else:
+                    jobs.append((pool.submit(job), job))
+        finish(jobs)
+        # The alerts need the index: block after block, carrying their state.
+        for rows in blocks:
+            self._batch_alerts(r, rows, None if rejected is None else rejected[rows])
+        return r
+
+    def _batch_block(self, r: BatchResult, rows: slice, w: NDArray[np.float64],
+                     carry: list) -> NDArray[np.float64]:
+        """
+        Fill ``r[rows]`` but the eigenvalues and the alerts from the wrenches ``w`` of those
+        samples; return the (n, 6, 6) matrices whose eigenvalues are the index
+        (:meth:`BatchResult.fill_eigenvalues`, which may run on another thread).
+        """
+        cfg = self.config
+        n = w.shape[0]
+        paper = cfg.model == 'paper'
+        L_fixed = cfg.characteristic_length
+        terms = None
+        geometric = np.zeros((n, 6, 6)) if cfg.geometric_stiffness else None
+        d2 = count = 0.0  # sum of |p|^2 over the contacts, and their number
+        for j, fm in enumerate(self.fingers):
+            est = sense_contacts(w[:, j, :3], w[:, j, 3:], fm.fingertip,
+                                 min_force=cfg.min_contact_force, facing=fm.facing,
+                                 half_angle=fm.half_angle, max_force=cfg.max_force,
+                                 max_torque=cfg.max_torque)
+            status = est.status
+            # Absent (all-NaN) rows are among the 'bad_input' ones.
+            bad = np.flatnonzero(status == STATUS_CODES['bad_input'])
+            if bad.size:
+                absent = bad[np.isnan(w[bad, j]).all(axis=1)]
+                status[absent] = np.where(r.stale[rows][absent, j], STATUS_STALE, STATUS_MISSING)
+            ok = status == STATUS_CODES['ok']
+            r.status[rows, j] = status
+            r.in_contact[rows, j] = ok
+            P = est.normal_force
+            r.normal_force[rows, j] = np.where(np.isnan(P), 0.0, P)
+            point, normal, ft = est.point, est.normal, est.tangential_force  # NaN unless ok...
+            ft[~ok] = np.nan  # ... but for the zero tangential force of 'no_contact'
+            tau = np.where(ok, est.torsion, np.nan)
+            fx, fy, fz = ft.T
+            Q = np.sqrt(fx * fx + fy * fy + fz * fz)
+            if fm.sphere_radius > 0.0:
+                R1 = fm.sphere_radius
+            else:
+                R1 = np.asarray(fm.fingertip.mean_radius_of_curvature(point), dtype=float)
+            a, kn, kt, ktau, use, hertz = cs.contact_coefficients(
+                P, Q, tau, R1, fm.object_radius, fm.contact_modulus, fm.tangential_compliance,
+                fm.torsional_modulus, cfg.friction_coefficient, partial_slip=cfg.partial_slip,
+                normal=cfg.normal_stiffness)
+            frames, carry[j] = contact_frames(normal, ft, eps=TANGENT_EPS, previous_x=carry[j],
+                                              return_last=True)
+            moving = np.flatnonzero(ok & (Q > TANGENT_EPS))
+            if moving.size:
+                i = moving[-1]
+                q = float(Q[i])
+                self._previous_x[j] = (float(fx[i]) / q, float(fy[i]) / q, float(fz[i]) / q)
+            rot = fm.rotation
+            xg = _rotate(rot, frames[:, :, 0].T)
+            zg = _rotate(rot, frames[:, :, 2].T)
+            yg = cross3(zg, xg)
+            c = _rotate(rot, point.T)
+            pos = fm.position
+            pg = (pos[0] + c[0], pos[1] + c[1], pos[2] + c[2])
+            r.tangential_force[rows, j] = Q
+            r.torsion[rows, j] = tau
+            r.hertz_ratio[rows, j] = np.where(ok, hertz, np.nan)
+            r.friction_use[rows, j] = np.where(ok, use, np.nan)
+            r.point[rows, j] = point
+            r.normal[rows, j] = normal
+            _put(r.point_grasp[rows, j], pg)
+            # [sample, component, column]
+            _put(r.frame_grasp[rows, j], [v[i] for i in range(3) for v in (xg, yg, zg)])
+            # Fingers out of contact add exact zeros (the per-sample path skips them).
+            kn, kt, ktau = (np.where(ok, v, 0.0) for v in (kn, kt, ktau))
+            p = tuple(np.where(ok, v, 0.0) for v in pg)
+            z = tuple(np.where(ok, v, 0.0) for v in zg)
+            if paper:
+                t = paper_terms(kn, kt, ktau, p, tuple(np.where(ok, v, 0.0) for v in xg), z)
+            else:
+                t = soft_finger_terms(kn, kt, ktau, p, z)
+            terms = t if terms is None else tuple(map(add, terms, t))
+            if L_fixed <= 0.0:
+                d2 = d2 + (p[0] * p[0] + p[1] * p[1] + p[2] * p[2])
+                count = count + ok
+            if geometric is not None and ok.any():
+                geometric[ok] += geometric_stiffness(
+                    P[ok], np.stack(zg, axis=-1)[ok], np.stack(pg, axis=-1)[ok],
+                    R1 if np.ndim(R1) == 0 else R1[ok], fm.object_radius)
+        if L_fixed > 0.0:
+            L = np.full(n, L_fixed)
+            outer = self._scale_outer(L_fixed)
+        else:
+            L = rms_contact_distance(d2, count)
+            outer = scaling_outer(L)
+        r.characteristic_length[rows] = L
+        K = r.stiffness[rows]
+        _put(K, full_entries(terms))
+        if geometric is not None:
+            K += geometric
+        return K if cfg.index == 'raw' else K * outer
+
+    def _alert_keys(self) -> list[AlertKey]:
+        """Every alert key in canonical order (kind order of DESIGN.md, then fingers)."""
+        keys: list[AlertKey] = []
+        for kind in ALERT_KINDS:
+            if kind in ('unstable', 'not_positive_definite'):
+                keys.append((kind, ''))
+            else:
+                keys.extend((kind, name) for name in self.names)
+        return keys
+
+    def _batch_alerts(self, r: BatchResult, rows: slice,
+                      rejected: NDArray[np.bool_] | None) -> None:
+        """
+        The alert logic of :meth:`_conditions` and :class:`AlertTracker`, vectorised, for
+        ``r[rows]``.
+
+        Continues from (and updates) the pipeline's alert and contact state, so consecutive
+        blocks, batches and per-sample updates can be mixed.
+        """
+        cfg = self.config
+        h = cfg.alert_hysteresis
+        # Per-finger arrays as (F, N): each finger's samples contiguous for the scans.
+        ic = np.ascontiguousarray(r.in_contact[rows].T)
+        st = np.ascontiguousarray(r.status[rows].T)
+        stale = r.stale[rows].T
+        F, N = ic.shape
+        valid = (st != STATUS_STALE) & (st != STATUS_MISSING)
+        n_contact = ic.sum(axis=0)
+        any_contact = n_contact > 0
+        others = (n_contact - ic) > 0
+        # Consecutive in-contact samples before each sample (stale/missing keep the count).
+        clear = self.tracker.clear_samples
+        counted = np.cumsum(valid & ic, axis=1)
+        last_reset = np.maximum.accumulate(np.where(valid & ~ic, np.arange(N), -1), axis=1)
+        initial = np.asarray(self._contact_run)
+        base = np.where(last_reset >= 0,
+                        np.take_along_axis(counted, np.maximum(last_reset, 0), axis=1),
+                        -initial[:, None])
+        run_after = counted - base
+        established = np.hstack([initial[:, None], run_after[:, :-1]]) >= clear
+        # NaN (not in contact) compares False, as in the per-sample path.
+        use, hz = r.friction_use[rows].T, r.hertz_ratio[rows].T
+        ratio, hvr = cfg.slip_warning_ratio, cfg.hertz_validity_ratio
+        bad = (st == STATUS_CODES['bad_input']) | (st == STATUS_CODES['inconsistent'])
+        if rejected is not None:
+            bad = bad | rejected.T
+        per_kind = {
+            'slip_risk': (ic & (use > ratio), ~ic | (use < ratio * (1.0 - h))),
+            'contact_lost': (~ic & valid & established & others, ic | (valid & ~any_contact)),
+            'stale': (stale, ~stale),
+            'bad_input': (bad, ~bad),
+            'sign_inverted': (st == STATUS_CODES['sign_inverted'], st == STATUS_CODES['ok']),
+            'hertz_validity': (ic & (hz > hvr), ~ic | (hz < hvr * (1.0 - h))),
+        }
+        thr = cfg.stability_threshold
+        index, pd = r.index[rows], r.positive_definite[rows]
+        raised_rows, released_rows = [], []
+        for kind in ALERT_KINDS:
+            if kind == 'unstable':
+                raised_rows.append((index < thr)[None])
+                released_rows.append((index > thr * (1.0 + h))[None])
+            elif kind == 'not_positive_definite':
+                raised_rows.append(~pd[None])
+                released_rows.append(pd[None])
+            else:
+                raised_rows.append(per_kind[kind][0])
+                released_rows.append(per_kind[kind][1])
+        keys = self._alert_keys()
+        state = self.tracker.state()
+        initial_run = np.array([state.get(k, -1) for k in keys])
+        active, final = track_batch(np.concatenate(raised_rows).T,
+                                    np.concatenate(released_rows).T, clear, initial_run)
+        self.tracker.set_state({k: int(final[i]) for i, k in enumerate(keys) if final[i] >= 0})
+        self._contact_run = [int(v) for v in run_after[:, -1]]
+        # Only keys active at some point (or before) matter for the level and the changes.
+        level, changed = r.level[rows], r.alerts_changed[rows]
+        for i in np.flatnonzero(active.any(axis=0) | (initial_run >= 0)):
+            on = active[:, i]
+            np.maximum(level, np.where(on, np.int8(ALERT_LEVELS[keys[i][0]]), np.int8(0)),
+                       out=level)
+            changed[0] |= on[0] != (initial_run[i] >= 0)
+            changed[1:] |= on[1:] != on[:-1]
+        # One tuple per run of samples with the same active set.
+        current: tuple[AlertKey, ...] = tuple(k for k in keys if state.get(k, -1) >= 0)
+        bounds = np.flatnonzero(changed).tolist() + [N]
+        alerts = r.alerts
+        alerts += [current] * bounds[0]
+        for start, stop in zip(bounds, bounds[1:]):
+            current = tuple(k for k, on in zip(keys, active[start].tolist()) if on)
+            alerts += [current] * (stop - start)
