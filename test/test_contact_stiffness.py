@@ -397,21 +397,33 @@ SCALAR_CALLS = [
 
 
 @pytest.mark.parametrize('func, args', SCALAR_CALLS, ids=[f.__name__ for f, _ in SCALAR_CALLS])
-def test_float_in_float_out_without_numpy(func, args, monkeypatch):
+def test_float_in_float_out(func, args):
+    # Each formula is one numpy implementation; scalars (float, float32) give a Python float.
+    # Only the fused contact_coefficients_float promises no numpy call (test below).
     expected = func(*[np.asarray(x) for x in args])      # the array path, computed separately
     assert type(expected) is not float
+    out = func(*args)
+    out32 = func(*[np.float32(x) for x in args])
+    assert type(out) is float
+    assert type(out32) is float
+    assert out == pytest.approx(float(expected), rel=1e-12)
 
+
+def test_fused_float_path_runs_without_numpy(monkeypatch):
     class NoNumpy:
         def __getattr__(self, name):
             raise AssertionError(f'float path used numpy.{name}')
 
+    args = (2.0, 0.3, 2e-4, 0.01, -0.04, 3.3e6, 1.8e-6, 8.3e5, 0.6)
+    expected = cs.contact_coefficients(*[np.asarray(x) for x in args])
     monkeypatch.setattr(cs, 'np', NoNumpy())
-    out = func(*args)
-    out32 = func(*[np.float32(x) for x in args])
+    for slip in (True, False):
+        for normal in ('tangent', 'secant'):
+            out = cs.contact_coefficients_float(*args, slip, normal)
+            assert all(type(v) is float for v in out)
+    out = cs.contact_coefficients_float(*args)
     monkeypatch.undo()
-    assert type(out) is float
-    assert type(out32) is float
-    assert out == pytest.approx(float(expected), rel=1e-12)
+    np.testing.assert_allclose(out, [float(v) for v in expected], rtol=1e-12)
 
 
 def test_integer_arguments_give_floats():
@@ -542,3 +554,58 @@ def test_vectorised_stick_ratio_is_numpy_interp_of_the_table():
     for v in (u_nodes, np.nextafter(u_nodes, 2.0), np.nextafter(u_nodes, -1.0),
               np.arange(cs._BUCKETS + 1) / cs._BUCKETS):
         np.testing.assert_array_equal(cs._interp_torsion(v), np.interp(v, u_nodes, cs._TORSION_X))
+
+
+def test_fused_float_path_equals_the_per_formula_array_functions():
+    """contact_coefficients_float against the array functions composed by hand, to round-off."""
+    rng = np.random.default_rng(12)
+    E = cs.contact_modulus(2.5e6, 0.5, 7.1e10, 0.33)
+    S = cs.tangential_compliance(8.3e5, 0.5, 2.67e10, 0.33)
+    G = cs.torsional_modulus(8.3e5, 2.67e10)
+    n = 400
+    P = rng.uniform(-2.0, 10.0, n)
+    P[:8] = [0.0, -0.0, -1.0, 1e-300, 5e-324, 1e300, 10.0, 10.0]
+    mu = rng.choice([0.0, 0.3, 0.8, 1.5, math.inf], n)
+    Rc_ish = rng.choice([0.01, 0.04, math.inf, -0.04], n)
+    # Tangential force and torsion from no load through partial slip to beyond full slip
+    # (Q >= mu P, |Mz| >= Mz,max), both signs of the torsion.
+    R1 = 0.01
+    a_est = cs.contact_radius(np.maximum(P, 0.0), cs.relative_radius(R1, Rc_ish), E)
+    with np.errstate(invalid='ignore', over='ignore'):
+        Q = rng.choice([0.0, 0.2, 0.9, 1.0, 1.7], n) * np.where(np.isinf(mu), 1.0, mu) \
+            * np.abs(P)
+        Mz = rng.choice([-1.3, -0.5, 0.0, 0.4, 0.99, 1.0], n) * np.where(
+            np.isinf(mu), 1.0, mu) * np.abs(P) * a_est * (3.0 * math.pi / 16.0)
+    Q[6], Mz[7] = 20.0, 1.0  # loads without capacity check against the tabulated edges
+    with np.errstate(invalid='ignore'):
+        Q = np.nan_to_num(Q, nan=0.0, posinf=1e3)
+        Mz = np.nan_to_num(Mz, nan=0.0, posinf=1e3, neginf=-1e3)
+    for slip in (True, False):
+        for normal in ('tangent', 'secant'):
+            Rc = cs.relative_radius(R1, Rc_ish)
+            a = cs.contact_radius(P, Rc, E)
+            want = np.stack([
+                a, cs.normal_stiffness(P, Rc, E, kind=normal),
+                cs.tangential_stiffness(a, S, Q, mu, P, partial_slip=slip),
+                cs.torsional_stiffness(a, G, Mz, mu, P, partial_slip=slip),
+                cs.friction_use(Q, Mz, mu, P, a), cs.hertz_validity(a, R1, Rc_ish)], axis=1)
+            got = np.array([cs.contact_coefficients_float(
+                float(P[i]), float(Q[i]), float(Mz[i]), R1, float(Rc_ish[i]), E, S, G,
+                float(mu[i]), slip, normal) for i in range(n)])
+            # NaN and inf where the array functions give them; the rest to round-off. At the
+            # edge of full spin slip (|Mz| = Mz,max from a rounded differently) the stick ratio
+            # is ill-conditioned: there the stiffnesses agree to round-off of their no-slip value.
+            np.testing.assert_array_equal(np.isnan(got), np.isnan(want))
+            np.testing.assert_array_equal(np.isinf(got), np.isinf(want))
+            scale = np.abs(want)
+            with np.errstate(invalid='ignore'):
+                scale[:, 2] = np.maximum(scale[:, 2], cs.tangential_stiffness(
+                    a, S, partial_slip=False))
+                scale[:, 3] = np.maximum(scale[:, 3], cs.torsional_stiffness(
+                    a, G, partial_slip=False))
+            finite = np.isfinite(want)
+            np.testing.assert_array_less(np.abs(got[finite] - want[finite]),
+                                         1e-12 * scale[finite] + 1e-300)
+            assert (got[:, 2] == 0.0).any() and (got[:, 3] == 0.0).any()  # full slip reached
+            assert ((got[:, 2] > 0.0) & (got[:, 2] < 8.0 * got[:, 0] / S * (1 - 1e-6))).any() \
+                or not slip  # partial slip reached

@@ -5,10 +5,18 @@ Every formula is the corrected form of ``shared/docs/CONTACT_MECHANICS.md`` (pap
 checked against Johnson 1985 *Contact Mechanics*, Mindlin 1949, Lubkin 1951, Deresiewicz 1954).
 SI units throughout: m, N, Pa, N/m, N m/rad.
 
-Every function accepts Python floats or numpy arrays. With only scalar arguments it runs pure
-float arithmetic (no numpy call) and returns a Python ``float``; with any array argument the
-arguments broadcast and an ``ndarray`` is returned. A normal load ``P <= 0`` (no contact) gives
-zero size and zero stiffness, never an error; NaN inputs propagate as NaN.
+Every formula is written once, with numpy: each function accepts Python floats or numpy arrays;
+with any array argument the arguments broadcast and an ``ndarray`` is returned, with only scalar
+arguments (Python or numpy scalars) a Python ``float`` (:func:`_float_for_scalars`, the one
+dispatch). A normal load ``P <= 0`` (no contact) gives zero size and zero stiffness, never an
+error; NaN inputs propagate as NaN, zero divisors give numpy's inf/NaN.
+
+The one exception is :func:`contact_coefficients_float`, the per-finger hot path of the 1 kHz
+loop: the same formulas fused into one pure-float function (no numpy call),
+``test/test_contact_stiffness.py`` proves it equal to the per-formula functions.
+
+The module's size (~800 lines) is earned: 14 formulas with their literature docstrings, the exact
+torsional stick-ratio table and the fused float path.
 
 Radii are signed: convex > 0, concave < 0, flat = ``inf``. Hertz theory needs ``Rc > 0``, i.e.
 ``|R2| > R1`` for a concave object; the configuration layer rejects conforming contacts.
@@ -16,8 +24,9 @@ Radii are signed: convex > 0, concave < 0, flat = ``inf``. Hertz theory needs ``
 from __future__ import annotations
 
 from bisect import bisect_right
+import functools
 import math
-from typing import NamedTuple
+from typing import Callable, NamedTuple
 
 import numpy as np
 from scipy.special import ellipe
@@ -43,6 +52,7 @@ __all__ = [
 ]
 
 _SCALAR_TYPES = (float, int, np.floating, np.integer)
+_FLAG_TYPES = (bool, np.bool_, str)
 _FLOAT_ERRORS = (ZeroDivisionError, OverflowError, ValueError)
 _THIRD = 1.0 / 3.0
 _INF = math.inf
@@ -52,10 +62,27 @@ _SPIN = 3.0 * math.pi / 16.0
 
 
 def _scalars(*args) -> bool:
+    """Return True when every argument is a Python or numpy scalar (not an array, not 0-d)."""
     for arg in args:
         if not isinstance(arg, _SCALAR_TYPES):
             return False
     return True
+
+
+def _float_for_scalars(formula: Callable) -> Callable:
+    """
+    Return ``formula`` (a numpy implementation) giving a Python float for scalar arguments.
+
+    Numeric arguments count; flags and kinds (``bool``, ``str``) do not. Any array argument,
+    0-d included, keeps numpy's result.
+    """
+    @functools.wraps(formula)
+    def dispatch(*args, **kwargs):
+        out = formula(*args, **kwargs)
+        if _scalars(*[v for v in (*args, *kwargs.values()) if not isinstance(v, _FLAG_TYPES)]):
+            return float(out)
+        return out
+    return dispatch
 
 
 def _arrays(*args) -> list[np.ndarray]:
@@ -66,19 +93,7 @@ def _arrays(*args) -> list[np.ndarray]:
 # Geometry and moduli
 # --------------------------------------------------------------------------------------------
 
-def _relative_radius_a(R1, R2):
-    R1, R2 = _arrays(R1, R2)
-    with np.errstate(divide='ignore', invalid='ignore'):
-        return 1.0 / (1.0 / R1 + 1.0 / R2)
-
-
-def _relative_radius_f(R1, R2):
-    """Float path of :func:`relative_radius` (no dispatch; may raise on overflow)."""
-    R1, R2 = float(R1), float(R2)
-    inv = 1.0 / R1 + 1.0 / R2
-    return 1.0 / inv if inv != 0.0 else _INF
-
-
+@_float_for_scalars
 def relative_radius(R1, R2):
     """
     Return the relative radius of curvature ``Rc`` with ``1/Rc = 1/R1 + 1/R2`` (paper eq. 29).
@@ -99,26 +114,12 @@ def relative_radius(R1, R2):
         ``Rc`` in m.
 
     """
-    if _scalars(R1, R2):
-        try:
-            return _relative_radius_f(R1, R2)
-        except _FLOAT_ERRORS:
-            return float(_relative_radius_a(R1, R2))
-    return _relative_radius_a(R1, R2)
-
-
-def _contact_modulus_a(E1, nu1, E2, nu2):
-    E1, nu1, E2, nu2 = _arrays(E1, nu1, E2, nu2)
+    R1, R2 = _arrays(R1, R2)
     with np.errstate(divide='ignore', invalid='ignore'):
-        return 1.0 / ((1.0 - nu1 * nu1) / E1 + (1.0 - nu2 * nu2) / E2)
+        return 1.0 / (1.0 / R1 + 1.0 / R2)
 
 
-def _contact_modulus_f(E1, nu1, E2, nu2):
-    """Float path of :func:`contact_modulus` (no dispatch; may raise on overflow)."""
-    E1, nu1, E2, nu2 = float(E1), float(nu1), float(E2), float(nu2)
-    return 1.0 / ((1.0 - nu1 * nu1) / E1 + (1.0 - nu2 * nu2) / E2)
-
-
+@_float_for_scalars
 def contact_modulus(E1, nu1, E2, nu2):
     """
     Return the contact modulus ``E*``, ``1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2`` (paper eq. 32).
@@ -138,26 +139,12 @@ def contact_modulus(E1, nu1, E2, nu2):
         ``E*`` in Pa.
 
     """
-    if _scalars(E1, nu1, E2, nu2):
-        try:
-            return _contact_modulus_f(E1, nu1, E2, nu2)
-        except _FLOAT_ERRORS:
-            return float(_contact_modulus_a(E1, nu1, E2, nu2))
-    return _contact_modulus_a(E1, nu1, E2, nu2)
-
-
-def _tangential_compliance_a(G1, nu1, G2, nu2):
-    G1, nu1, G2, nu2 = _arrays(G1, nu1, G2, nu2)
+    E1, nu1, E2, nu2 = _arrays(E1, nu1, E2, nu2)
     with np.errstate(divide='ignore', invalid='ignore'):
-        return (2.0 - nu1) / G1 + (2.0 - nu2) / G2
+        return 1.0 / ((1.0 - nu1 * nu1) / E1 + (1.0 - nu2 * nu2) / E2)
 
 
-def _tangential_compliance_f(G1, nu1, G2, nu2):
-    """Float path of :func:`tangential_compliance` (no dispatch; may raise on overflow)."""
-    G1, nu1, G2, nu2 = float(G1), float(nu1), float(G2), float(nu2)
-    return (2.0 - nu1) / G1 + (2.0 - nu2) / G2
-
-
+@_float_for_scalars
 def tangential_compliance(G1, nu1, G2, nu2):
     """
     Return Mindlin's tangential compliance ``S = (2-nu1)/G1 + (2-nu2)/G2`` (paper eq. 47/48).
@@ -178,26 +165,12 @@ def tangential_compliance(G1, nu1, G2, nu2):
         ``S`` in 1/Pa.
 
     """
-    if _scalars(G1, nu1, G2, nu2):
-        try:
-            return _tangential_compliance_f(G1, nu1, G2, nu2)
-        except _FLOAT_ERRORS:
-            return float(_tangential_compliance_a(G1, nu1, G2, nu2))
-    return _tangential_compliance_a(G1, nu1, G2, nu2)
-
-
-def _torsional_modulus_a(G1, G2):
-    G1, G2 = _arrays(G1, G2)
+    G1, nu1, G2, nu2 = _arrays(G1, nu1, G2, nu2)
     with np.errstate(divide='ignore', invalid='ignore'):
-        return 1.0 / (1.0 / G1 + 1.0 / G2)
+        return (2.0 - nu1) / G1 + (2.0 - nu2) / G2
 
 
-def _torsional_modulus_f(G1, G2):
-    """Float path of :func:`torsional_modulus` (no dispatch; may raise on overflow)."""
-    G1, G2 = float(G1), float(G2)
-    return 1.0 / (1.0 / G1 + 1.0 / G2)
-
-
+@_float_for_scalars
 def torsional_modulus(G1, G2):
     """
     Return the torsional contact modulus ``G*``, ``1/G* = 1/G1 + 1/G2`` (paper eq. 58/59).
@@ -215,45 +188,23 @@ def torsional_modulus(G1, G2):
         ``G*`` in Pa.
 
     """
-    if _scalars(G1, G2):
-        try:
-            return _torsional_modulus_f(G1, G2)
-        except _FLOAT_ERRORS:
-            return float(_torsional_modulus_a(G1, G2))
-    return _torsional_modulus_a(G1, G2)
+    G1, G2 = _arrays(G1, G2)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        return 1.0 / (1.0 / G1 + 1.0 / G2)
 
 
 # --------------------------------------------------------------------------------------------
 # Hertz normal contact
 # --------------------------------------------------------------------------------------------
 
-def _positive_load_cbrt_a(P, base):
+def _positive_load_cbrt(P, base):
     """Cube root of ``base`` where ``P > 0``; 0 where ``P <= 0``; NaN for NaN / negative base."""
     with np.errstate(invalid='ignore'):
         root = np.where(base >= 0.0, np.cbrt(np.abs(base)), _NAN)
         return np.where(P > 0.0, root, np.where(P <= 0.0, 0.0, _NAN))
 
 
-def _positive_load_cbrt_f(P, base):
-    if P > 0.0:
-        return base ** _THIRD if base >= 0.0 else _NAN
-    return 0.0 if P <= 0.0 else _NAN
-
-
-def _contact_radius_a(P, Rc, Estar):
-    P, Rc, Estar = _arrays(P, Rc, Estar)
-    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
-        return _positive_load_cbrt_a(P, 0.75 * P * Rc / Estar)
-
-
-def _contact_radius_f(P, Rc, Estar):
-    """Float path of :func:`contact_radius` (no dispatch; may raise on overflow)."""
-    P, Rc, Estar = float(P), float(Rc), float(Estar)
-    if not P > 0.0:
-        return 0.0 if P <= 0.0 else _NAN
-    return _positive_load_cbrt_f(P, 0.75 * P * Rc / Estar)
-
-
+@_float_for_scalars
 def contact_radius(P, Rc, Estar):
     """
     Return the Hertz contact radius ``a = (3 P Rc / (4 E*))^(1/3)`` (paper eq. 37).
@@ -275,28 +226,12 @@ def contact_radius(P, Rc, Estar):
         ``a`` in m.
 
     """
-    if _scalars(P, Rc, Estar):
-        try:
-            return _contact_radius_f(P, Rc, Estar)
-        except _FLOAT_ERRORS:
-            return float(_contact_radius_a(P, Rc, Estar))
-    return _contact_radius_a(P, Rc, Estar)
-
-
-def _normal_approach_a(P, Rc, Estar):
     P, Rc, Estar = _arrays(P, Rc, Estar)
     with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
-        return _positive_load_cbrt_a(P, 9.0 * P * P / (16.0 * Rc * Estar * Estar))
+        return _positive_load_cbrt(P, 0.75 * P * Rc / Estar)
 
 
-def _normal_approach_f(P, Rc, Estar):
-    """Float path of :func:`normal_approach` (no dispatch; may raise on overflow)."""
-    P, Rc, Estar = float(P), float(Rc), float(Estar)
-    if not P > 0.0:
-        return 0.0 if P <= 0.0 else _NAN
-    return _positive_load_cbrt_f(P, 9.0 * P * P / (16.0 * Rc * Estar * Estar))
-
-
+@_float_for_scalars
 def normal_approach(P, Rc, Estar):
     """
     Return the Hertz approach ``delta = a^2 / Rc = (9 P^2 / (16 Rc E*^2))^(1/3)`` (paper eq. 38).
@@ -318,29 +253,12 @@ def normal_approach(P, Rc, Estar):
         Approach of distant points ``delta`` in m.
 
     """
-    if _scalars(P, Rc, Estar):
-        try:
-            return _normal_approach_f(P, Rc, Estar)
-        except _FLOAT_ERRORS:
-            return float(_normal_approach_a(P, Rc, Estar))
-    return _normal_approach_a(P, Rc, Estar)
+    P, Rc, Estar = _arrays(P, Rc, Estar)
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+        return _positive_load_cbrt(P, 9.0 * P * P / (16.0 * Rc * Estar * Estar))
 
 
-def _hertz_load_a(delta, Rc, Estar):
-    delta, Rc, Estar = _arrays(delta, Rc, Estar)
-    with np.errstate(invalid='ignore', over='ignore'):
-        load = (4.0 / 3.0) * Estar * np.sqrt(Rc) * np.abs(delta) ** 1.5
-        return np.where(delta > 0.0, load, np.where(delta <= 0.0, 0.0, _NAN))
-
-
-def _hertz_load_f(delta, Rc, Estar):
-    """Float path of :func:`hertz_load` (no dispatch; may raise on overflow)."""
-    delta, Rc, Estar = float(delta), float(Rc), float(Estar)
-    if not delta > 0.0:
-        return 0.0 if delta <= 0.0 else _NAN
-    return (4.0 / 3.0) * Estar * math.sqrt(Rc) * delta ** 1.5
-
-
+@_float_for_scalars
 def hertz_load(delta, Rc, Estar):
     """
     Return the Hertz load ``P(delta) = (4/3) E* sqrt(Rc) delta^(3/2)`` (inverse of paper eq. 38).
@@ -362,29 +280,16 @@ def hertz_load(delta, Rc, Estar):
         Normal load ``P`` in N.
 
     """
-    if _scalars(delta, Rc, Estar):
-        try:
-            return _hertz_load_f(delta, Rc, Estar)
-        except _FLOAT_ERRORS:
-            return float(_hertz_load_a(delta, Rc, Estar))
-    return _hertz_load_a(delta, Rc, Estar)
+    delta, Rc, Estar = _arrays(delta, Rc, Estar)
+    with np.errstate(invalid='ignore', over='ignore'):
+        load = (4.0 / 3.0) * Estar * np.sqrt(Rc) * np.abs(delta) ** 1.5
+        return np.where(delta > 0.0, load, np.where(delta <= 0.0, 0.0, _NAN))
 
 
 _NORMAL_KINDS = {'tangent': 6.0, 'secant': 16.0 / 9.0}
 
 
-def _normal_stiffness_a(P, Rc, Estar, c):
-    P, Rc, Estar = _arrays(P, Rc, Estar)
-    with np.errstate(invalid='ignore', over='ignore'):
-        return _positive_load_cbrt_a(P, c * P * Rc * Estar * Estar)
-
-
-def _normal_stiffness_f(P, Rc, Estar, c):
-    """Float path of :func:`normal_stiffness` (no dispatch; may raise on overflow)."""
-    P, Rc, Estar = float(P), float(Rc), float(Estar)
-    return _positive_load_cbrt_f(P, c * P * Rc * Estar * Estar)
-
-
+@_float_for_scalars
 def normal_stiffness(P, Rc, Estar, kind: str = 'tangent'):
     """
     Return the Hertz normal contact stiffness.
@@ -420,55 +325,23 @@ def normal_stiffness(P, Rc, Estar, kind: str = 'tangent'):
     c = _NORMAL_KINDS.get(kind) if isinstance(kind, str) else None
     if c is None:
         raise ValueError(f"kind must be 'tangent' or 'secant' (got {kind!r})")
-    if _scalars(P, Rc, Estar):
-        try:
-            return _normal_stiffness_f(P, Rc, Estar, c)
-        except _FLOAT_ERRORS:
-            return float(_normal_stiffness_a(P, Rc, Estar, c))
-    return _normal_stiffness_a(P, Rc, Estar, c)
+    P, Rc, Estar = _arrays(P, Rc, Estar)
+    with np.errstate(invalid='ignore', over='ignore'):
+        return _positive_load_cbrt(P, c * P * Rc * Estar * Estar)
 
 
 # --------------------------------------------------------------------------------------------
 # Tangential (Mindlin) stiffness
 # --------------------------------------------------------------------------------------------
 
-def _capacity_a(mu, P):
+def _capacity(mu, P):
     """``mu P`` where both are > 0, else 0 (avoids ``inf * 0``); NaN propagates."""
     with np.errstate(invalid='ignore', over='ignore'):
         cap = np.where((mu > 0.0) & (P > 0.0), mu * P, 0.0)
         return np.where(np.isnan(mu) | np.isnan(P), _NAN, cap)
 
 
-def _tangential_stiffness_a(a, S, Q, mu, P, partial_slip):
-    a, S, Q, mu, P = _arrays(a, S, Q, mu, P)
-    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
-        kt0 = np.where(a > 0.0, 8.0 * a / S, np.where(a <= 0.0, 0.0, _NAN))
-        if not partial_slip:
-            return kt0 + np.zeros_like(Q + mu + P)
-        cap = _capacity_a(mu, P)
-        ratio = np.where(cap > 0.0, np.abs(Q) / cap, np.where(np.isnan(cap), _NAN, _INF))
-        factor = np.where(ratio >= 1.0, 0.0, np.cbrt(1.0 - np.minimum(ratio, 1.0)))
-        return np.where(a > 0.0, kt0 * factor, kt0)
-
-
-def _tangential_stiffness_f(a, S, Q, mu, P, partial_slip):
-    """Float path of :func:`tangential_stiffness` (no dispatch; may raise on overflow)."""
-    a, S, Q, mu, P = float(a), float(S), float(Q), float(mu), float(P)
-    if not a > 0.0:
-        return 0.0 if a <= 0.0 else _NAN
-    kt0 = 8.0 * a / S
-    if not partial_slip:
-        return kt0
-    if mu != mu or P != P:
-        return _NAN
-    if mu <= 0.0 or P <= 0.0:
-        return 0.0
-    ratio = abs(Q) / (mu * P)
-    if ratio >= 1.0:
-        return 0.0
-    return kt0 * (1.0 - ratio) ** _THIRD
-
-
+@_float_for_scalars
 def tangential_stiffness(a, S, Q=0.0, mu=_INF, P=_INF, partial_slip: bool = True):
     """
     Return the tangential contact stiffness ``kt``.
@@ -500,12 +373,15 @@ def tangential_stiffness(a, S, Q=0.0, mu=_INF, P=_INF, partial_slip: bool = True
         ``kt`` in N/m.
 
     """
-    if _scalars(a, S, Q, mu, P):
-        try:
-            return _tangential_stiffness_f(a, S, Q, mu, P, partial_slip)
-        except _FLOAT_ERRORS:
-            return float(_tangential_stiffness_a(a, S, Q, mu, P, partial_slip))
-    return _tangential_stiffness_a(a, S, Q, mu, P, partial_slip)
+    a, S, Q, mu, P = _arrays(a, S, Q, mu, P)
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+        kt0 = np.where(a > 0.0, 8.0 * a / S, np.where(a <= 0.0, 0.0, _NAN))
+        if not partial_slip:
+            return kt0 + np.zeros_like(Q + mu + P)
+        cap = _capacity(mu, P)
+        ratio = np.where(cap > 0.0, np.abs(Q) / cap, np.where(np.isnan(cap), _NAN, _INF))
+        factor = np.where(ratio >= 1.0, 0.0, np.cbrt(1.0 - np.minimum(ratio, 1.0)))
+        return np.where(a > 0.0, kt0 * factor, kt0)
 
 
 # --------------------------------------------------------------------------------------------
@@ -554,23 +430,6 @@ _TORSION_X_LIST = _TORSION_X.tolist()
 _TORSION_LAST = len(_TORSION_U_LIST) - 1
 
 
-def _stick_ratio_f(r: float) -> float:
-    r = abs(r)
-    if r >= 1.0:
-        return 0.0
-    if r <= 0.0:
-        return 1.0
-    if r != r:
-        return _NAN
-    u = (1.0 - r) ** _THIRD
-    i = bisect_right(_TORSION_U_LIST, u)
-    if i > _TORSION_LAST:
-        return 1.0
-    u0, u1 = _TORSION_U_LIST[i - 1], _TORSION_U_LIST[i]
-    x0, x1 = _TORSION_X_LIST[i - 1], _TORSION_X_LIST[i]
-    return x0 + (u - u0) * (x1 - x0) / (u1 - u0)
-
-
 # np.interp(u, _TORSION_U, _TORSION_X) for many u at once, without its per-value bisection:
 # u in bucket floor(u B) lies at most one table node above the bucket's first (checked below).
 _BUCKETS = 16384
@@ -593,12 +452,14 @@ def _interp_torsion(u):
     return np.where(nan, _NAN, x)
 
 
-def _stick_ratio_a(r):
+def _stick_ratio(r):
+    """Stick ratio ``b/a`` of |moment ratio| ``r`` (array): the table at ``u = (1 - r)^(1/3)``."""
     r = np.abs(np.asarray(r, dtype=float))
     u = np.cbrt(1.0 - np.clip(r, 0.0, 1.0))
     return _interp_torsion(u)
 
 
+@_float_for_scalars
 def stick_radius_ratio_torsion(moment_ratio):
     """
     Return the torsional stick-zone ratio ``x = b/a`` for a spin moment ratio ``Mz/Mz,max``.
@@ -620,25 +481,16 @@ def stick_radius_ratio_torsion(moment_ratio):
         ``b/a`` in [0, 1] (dimensionless).
 
     """
-    if _scalars(moment_ratio):
-        return _stick_ratio_f(float(moment_ratio))
-    return _stick_ratio_a(moment_ratio)
+    return _stick_ratio(moment_ratio)
 
 
-def _spin_capacity_a(mu, P, a):
+def _spin_capacity(mu, P, a):
     with np.errstate(invalid='ignore', over='ignore'):
         cap = np.where((mu > 0.0) & (P > 0.0) & (a > 0.0), _SPIN * mu * P * a, 0.0)
         return np.where(np.isnan(mu) | np.isnan(P) | np.isnan(a), _NAN, cap)
 
 
-def _spin_capacity_f(mu, P, a):
-    if mu != mu or P != P or a != a:
-        return _NAN
-    if mu <= 0.0 or P <= 0.0 or a <= 0.0:
-        return 0.0
-    return _SPIN * mu * P * a
-
-
+@_float_for_scalars
 def max_spin_moment(mu, P, a):
     """
     Return the full-slip spin moment ``Mz,max = (3 pi / 16) mu P a``.
@@ -662,41 +514,11 @@ def max_spin_moment(mu, P, a):
         ``Mz,max`` in N m.
 
     """
-    if _scalars(mu, P, a):
-        return _spin_capacity_f(float(mu), float(P), float(a))
     mu, P, a = _arrays(mu, P, a)
-    return _spin_capacity_a(mu, P, a)
+    return _spin_capacity(mu, P, a)
 
 
-def _torsional_stiffness_a(a, Gstar, Mz, mu, P, partial_slip):
-    a, Gstar, Mz, mu, P = _arrays(a, Gstar, Mz, mu, P)
-    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
-        kt0 = np.where(a > 0.0, (16.0 / 3.0) * Gstar * a ** 3, np.where(a <= 0.0, 0.0, _NAN))
-        if not partial_slip:
-            return kt0 + np.zeros_like(Mz + mu + P)
-        cap = _spin_capacity_a(mu, P, a)
-        ratio = np.where(cap > 0.0, np.abs(Mz) / cap, np.where(np.isnan(cap), _NAN, _INF))
-        x = _stick_ratio_a(ratio)
-        return np.where(a > 0.0, kt0 * x ** 3, kt0)
-
-
-def _torsional_stiffness_f(a, Gstar, Mz, mu, P, partial_slip):
-    """Float path of :func:`torsional_stiffness` (no dispatch; may raise on overflow)."""
-    a, Gstar, Mz, mu, P = float(a), float(Gstar), float(Mz), float(mu), float(P)
-    if not a > 0.0:
-        return 0.0 if a <= 0.0 else _NAN
-    kt0 = (16.0 / 3.0) * Gstar * a * a * a
-    if not partial_slip:
-        return kt0
-    cap = _spin_capacity_f(mu, P, a)
-    if cap != cap:
-        return _NAN
-    if cap <= 0.0:
-        return 0.0
-    x = _stick_ratio_f(abs(Mz) / cap)
-    return kt0 * x * x * x
-
-
+@_float_for_scalars
 def torsional_stiffness(a, Gstar, Mz=0.0, mu=_INF, P=_INF, partial_slip: bool = True):
     """
     Return the torsional (spin) contact stiffness ``ktau``.
@@ -729,30 +551,23 @@ def torsional_stiffness(a, Gstar, Mz=0.0, mu=_INF, P=_INF, partial_slip: bool = 
         ``ktau`` in N m/rad.
 
     """
-    if _scalars(a, Gstar, Mz, mu, P):
-        try:
-            return _torsional_stiffness_f(a, Gstar, Mz, mu, P, partial_slip)
-        except _FLOAT_ERRORS:
-            return float(_torsional_stiffness_a(a, Gstar, Mz, mu, P, partial_slip))
-    return _torsional_stiffness_a(a, Gstar, Mz, mu, P, partial_slip)
+    a, Gstar, Mz, mu, P = _arrays(a, Gstar, Mz, mu, P)
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+        kt0 = np.where(a > 0.0, (16.0 / 3.0) * Gstar * a ** 3, np.where(a <= 0.0, 0.0, _NAN))
+        if not partial_slip:
+            return kt0 + np.zeros_like(Mz + mu + P)
+        cap = _spin_capacity(mu, P, a)
+        ratio = np.where(cap > 0.0, np.abs(Mz) / cap, np.where(np.isnan(cap), _NAN, _INF))
+        x = _stick_ratio(ratio)
+        return np.where(a > 0.0, kt0 * x ** 3, kt0)
 
 
 # --------------------------------------------------------------------------------------------
 # Friction use and Hertz validity
 # --------------------------------------------------------------------------------------------
 
-def _use_f(load: float, cap: float) -> float:
-    load = abs(load)
-    if load != load or cap != cap:
-        return _NAN
-    if load == 0.0:
-        return 0.0
-    if cap <= 0.0:
-        return _INF
-    return load / cap
-
-
-def _use_a(load, cap):
+def _use(load, cap):
+    """Friction use ``|load| / cap``: 0 for no load, inf for no capacity, NaN propagates."""
     load = np.abs(load)
     with np.errstate(divide='ignore', invalid='ignore'):
         use = np.where(cap > 0.0, load / cap, _INF)
@@ -760,18 +575,7 @@ def _use_a(load, cap):
         return np.where(np.isnan(load) | np.isnan(cap), _NAN, use)
 
 
-def _friction_use_f(Q, Mz, mu, P, a):
-    """Float path of :func:`friction_use`."""
-    if mu != mu or P != P:
-        slide = _NAN
-    else:
-        slide = _use_f(Q, mu * P if (mu > 0.0 and P > 0.0) else 0.0)
-    spin = _use_f(Mz, _spin_capacity_f(mu, P, a))
-    if slide != slide or spin != spin:
-        return _NAN
-    return slide if slide >= spin else spin
-
-
+@_float_for_scalars
 def friction_use(Q, Mz, mu, P, a):
     """
     Return the friction use ``max(|Q| / (mu P), |Mz| / Mz,max)`` of a contact.
@@ -801,26 +605,13 @@ def friction_use(Q, Mz, mu, P, a):
         Friction use (dimensionless, >= 0).
 
     """
-    if _scalars(Q, Mz, mu, P, a):
-        return _friction_use_f(float(Q), float(Mz), float(mu), float(P), float(a))
     Q, Mz, mu, P, a = _arrays(Q, Mz, mu, P, a)
-    slide = _use_a(Q, _capacity_a(mu, P))
-    spin = _use_a(Mz, _spin_capacity_a(mu, P, a))
+    slide = _use(Q, _capacity(mu, P))
+    spin = _use(Mz, _spin_capacity(mu, P, a))
     return np.maximum(slide, spin)
 
 
-def _hertz_validity_a(a, R1, R2):
-    a, R1, R2 = _arrays(a, R1, R2)
-    with np.errstate(divide='ignore', invalid='ignore'):
-        return a / np.minimum(np.abs(R1), np.abs(R2))
-
-
-def _hertz_validity_f(a, R1, R2):
-    """Float path of :func:`hertz_validity` (no dispatch; may raise on overflow)."""
-    a, R1, R2 = float(a), float(R1), float(R2)
-    return a / min(abs(R1), abs(R2))
-
-
+@_float_for_scalars
 def hertz_validity(a, R1, R2):
     """
     Return the Hertz validity ratio ``a / min(R1, |R2|)`` (CONTACT_MECHANICS §1.8).
@@ -841,12 +632,9 @@ def hertz_validity(a, R1, R2):
         The ratio (dimensionless).
 
     """
-    if _scalars(a, R1, R2):
-        try:
-            return _hertz_validity_f(a, R1, R2)
-        except _FLOAT_ERRORS:
-            return float(_hertz_validity_a(a, R1, R2))
-    return _hertz_validity_a(a, R1, R2)
+    a, R1, R2 = _arrays(a, R1, R2)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        return a / np.minimum(np.abs(R1), np.abs(R2))
 
 
 # --------------------------------------------------------------------------------------------
@@ -864,17 +652,52 @@ class ContactCoefficients(NamedTuple):
     hertz_ratio: float
 
 
+def _use_float(load: float, cap: float) -> float:
+    """:func:`_use` for floats (fused path)."""
+    load = abs(load)
+    if load != load or cap != cap:
+        return _NAN
+    if load == 0.0:
+        return 0.0
+    if cap <= 0.0:
+        return _INF
+    return load / cap
+
+
+def _stick_ratio_float(r: float) -> float:
+    """:func:`_stick_ratio` for one float (bisection of the table lists; fused path)."""
+    r = abs(r)
+    if r >= 1.0:
+        return 0.0
+    if r <= 0.0:
+        return 1.0
+    if r != r:
+        return _NAN
+    u = (1.0 - r) ** _THIRD
+    i = bisect_right(_TORSION_U_LIST, u)
+    if i > _TORSION_LAST:
+        return 1.0
+    u0, u1 = _TORSION_U_LIST[i - 1], _TORSION_U_LIST[i]
+    x0, x1 = _TORSION_X_LIST[i - 1], _TORSION_X_LIST[i]
+    return x0 + (u - u0) * (x1 - x0) / (u1 - u0)
+
+
 def contact_coefficients_float(P: float, Q: float, Mz: float, R1: float, R2: float,
                                Estar: float, S: float, Gstar: float, mu: float,
                                partial_slip: bool = True, normal: str = 'tangent'
                                ) -> tuple[float, float, float, float, float, float]:
     """
-    :func:`contact_coefficients` for Python floats, without dispatch (the 1 kHz hot path).
+    Return :func:`contact_coefficients` for Python floats (the 1 kHz hot path), without numpy.
 
-    The float paths of eq. 29, 37, 39 (or tangent), 48, 59, the friction use and the Hertz
-    ratio inlined with the same operations in the same order, so the same numbers. Every
+    The formulas of eq. 29 (:func:`relative_radius`), 37 (:func:`contact_radius`), 39 or the
+    tangent (:func:`normal_stiffness`), 48 with Mindlin partial slip
+    (:func:`tangential_stiffness`), 59 with the exact Lubkin partial slip
+    (:func:`torsional_stiffness`), :func:`friction_use` and :func:`hertz_validity`, fused into
+    float arithmetic; equal to those functions to round-off (float ``** (1/3)`` and the bisected
+    table lookup may differ from numpy's cube root and interpolation in the last bit). Every
     argument must be a ``float`` (pass them positionally); ``normal`` as in
-    :func:`contact_coefficients`.
+    :func:`contact_coefficients`. A float error (a zero divisor) falls back to the array
+    functions, whose inf/NaN it returns.
 
     Returns
     -------
@@ -917,15 +740,15 @@ def contact_coefficients_float(P: float, Q: float, Mz: float, R1: float, R2: flo
                 elif spin_cap <= 0.0:
                     ktau = 0.0
                 else:
-                    x = _stick_ratio_f(abs(Mz) / spin_cap)
+                    x = _stick_ratio_float(abs(Mz) / spin_cap)
                     ktau = ktau * x * x * x
         else:
             kt = ktau = 0.0 if a <= 0.0 else _NAN
         if mu != mu or P != P:
             slide = _NAN
         else:
-            slide = _use_f(Q, mu * P if (mu > 0.0 and P > 0.0) else 0.0)
-        spin = _use_f(Mz, spin_cap)
+            slide = _use_float(Q, mu * P if (mu > 0.0 and P > 0.0) else 0.0)
+        spin = _use_float(Mz, spin_cap)
         if slide != slide or spin != spin:
             use = _NAN
         else:
@@ -933,8 +756,8 @@ def contact_coefficients_float(P: float, Q: float, Mz: float, R1: float, R2: flo
         return a, kn, kt, ktau, use, a / min(abs(R1), abs(R2))
     except _FLOAT_ERRORS:
         # A zero divisor (e.g. mu P underflowing): numpy's rules give inf/NaN instead.
-        return tuple(float(v) for v in _coefficients_a(P, Q, Mz, R1, R2, Estar, S, Gstar, mu,
-                                                       partial_slip, normal))
+        return tuple(float(v) for v in _coefficients_arrays(
+            P, Q, Mz, R1, R2, Estar, S, Gstar, mu, partial_slip, normal))
 
 
 def contact_coefficients(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, *, partial_slip: bool = True,
@@ -946,7 +769,7 @@ def contact_coefficients(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, *, partial_slip:
     (eq. 37), :func:`normal_stiffness` (tangent ``2 a E*`` or secant eq. 39),
     :func:`tangential_stiffness` (eq. 48 with Mindlin partial slip), :func:`torsional_stiffness`
     (eq. 59 with the exact Lubkin partial slip), :func:`friction_use` and :func:`hertz_validity`.
-    Floats take a dispatch-free path (the node calls this per finger at 1 kHz).
+    Scalars take :func:`contact_coefficients_float` (the node's per-finger path at 1 kHz).
 
     Parameters
     ----------
@@ -979,10 +802,10 @@ def contact_coefficients(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, *, partial_slip:
         return ContactCoefficients._make(contact_coefficients_float(
             float(P), float(Q), float(Mz), float(R1), float(R2), float(Estar), float(S),
             float(Gstar), float(mu), partial_slip, normal))
-    return _coefficients_a(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, partial_slip, normal)
+    return _coefficients_arrays(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, partial_slip, normal)
 
 
-def _coefficients_a(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, partial_slip, normal):
+def _coefficients_arrays(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, partial_slip, normal):
     """Array path of :func:`contact_coefficients` (the single functions composed)."""
     Rc = relative_radius(R1, R2)
     a = contact_radius(P, Rc, Estar)
