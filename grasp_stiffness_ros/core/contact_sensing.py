@@ -40,6 +40,12 @@ Outputs by status: ``'ok'``: everything finite. ``'no_contact'``: ``point`` and 
 (no load is transmitted, so no stiffness). ``'inconsistent'``, ``'sign_inverted'``,
 ``'bad_input'``: every float output is NaN. No function here raises for any float input
 (NaN, Inf, 0, 1e300); only a wrongly shaped argument raises.
+
+The module's ~600 lines are earned and kept together on purpose: it is one method written twice,
+a float twin (the 1 kHz path, where numpy's per-call overhead would exceed the whole budget) and a
+numpy twin, which must give the same numbers (``test/test_contact_sensing.py``) and follow the
+status rules above in the same order; split apart, every change to one twin would have to be
+mirrored in a file the reviewer does not have open.
 """
 from __future__ import annotations
 
