@@ -105,11 +105,11 @@ def main() -> int:
     for _ in range(1 + max(5, args.repeats // 2)):
         batch = GraspPipeline(config)
         t0 = time.perf_counter()
-        batch.update_batch(stamps, W)
+        batch.update_many(stamps, W)
         batch_runs.append(N / (time.perf_counter() - t0))
     first, batch_runs = batch_runs[0], batch_runs[1:]
     rate = statistics.median(batch_runs)
-    print(f'batch update_batch: median {rate:,.0f} samples/s over {N} samples '
+    print(f'batch update_many: median {rate:,.0f} samples/s over {N} samples '
           f'({", ".join(f"{r:,.0f}" for r in batch_runs)}); target >= 200,000')
     print(f'  first call in this process: {first:,.0f} samples/s (fresh result memory)')
     loop_rate = 1e6 / per_sample

@@ -4,7 +4,7 @@ Where ``analyze``'s time goes: its phases on the bench_analyze bag (not a benchm
 
 Runs read + :func:`bag.analyze.run_pipeline` ``--runs`` times in one process (each run's arrays
 released before the next) and prints, per run, the wall time of: reading and decoding,
-:meth:`MonitorCore.ingest_recording` (gate + grouping), :meth:`GraspPipeline.update_batch` and,
+:meth:`MonitorCore.ingest_recording` (gate + grouping), :meth:`GraspPipeline.update_many` and,
 inside it, the main thread's blocks (``_batch_block``) and the alerts (``_batch_alerts``).
 The first run also pays for first-touching fresh memory.
 
@@ -29,7 +29,7 @@ from grasp_stiffness_ros.bag.reader import read_wrenches  # noqa: E402
 from grasp_stiffness_ros.core import monitor, pipeline  # noqa: E402
 from grasp_stiffness_ros.core.config import load_config  # noqa: E402
 
-PHASES = ((monitor.MonitorCore, 'ingest_recording'), (pipeline.GraspPipeline, 'update_batch'),
+PHASES = ((monitor.MonitorCore, 'ingest_recording'), (pipeline.GraspPipeline, 'update_many'),
           (pipeline.GraspPipeline, '_batch_block'), (pipeline.GraspPipeline, '_batch_alerts'))
 
 

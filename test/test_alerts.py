@@ -33,7 +33,6 @@ def test_canonical_order_and_message():
 def test_vectorised_tracker_equals_sequential():
     import numpy as np
 
-    from grasp_stiffness_ros.core.alerts import track_batch
     rng = np.random.default_rng(2)
     for clear in (1, 2, 3, 7):
         for p_raise in (0.01, 0.1, 0.4):
@@ -48,13 +47,15 @@ def test_vectorised_tracker_equals_sequential():
                 t.step([keys[j] for j in range(k) if raised[i, j]],
                        [keys[j] for j in range(k) if released[i, j] and not raised[i, j]])
                 expected.append([key in t.active for key in keys])
-            got, final = track_batch(raised, released, clear)
+            batch = AlertTracker(['a', 'b', 'c'], clear_samples=clear)
+            got = batch.step_many(keys, raised, released)
             assert got.tolist() == expected
-            assert {keys[j]: int(final[j]) for j in range(k) if final[j] >= 0} == t.state()
+            assert batch.state() == t.state()
             # Continuing from a carried state equals one long run.
             half = n // 2
-            first, mid = track_batch(raised[:half], released[:half], clear)
-            second, _ = track_batch(raised[half:], released[half:], clear, initial_run=mid)
+            split = AlertTracker(['a', 'b', 'c'], clear_samples=clear)
+            first = split.step_many(keys, raised[:half], released[:half])
+            second = split.step_many(keys, raised[half:], released[half:])
             assert np.vstack([first, second]).tolist() == expected
 
 
@@ -62,7 +63,6 @@ def test_vectorised_tracker_from_any_carried_state():
     """A carried count at or beyond clear_samples (clear_samples lowered by reconfigure) too."""
     import numpy as np
 
-    from grasp_stiffness_ros.core.alerts import track_batch
     rng = np.random.default_rng(3)
     keys = [('unstable', ''), ('slip_risk', 'a'), ('stale', 'b'), ('bad_input', 'c'),
             ('stale', 'a'), ('hertz_validity', 'b')]
@@ -81,7 +81,18 @@ def test_vectorised_tracker_from_any_carried_state():
             t.step([keys[j] for j in range(k) if raised[i, j]],
                    [keys[j] for j in range(k) if released[i, j]])
             expected.append([key in t.active for key in keys])
-        got, final = track_batch(raised, released, clear, initial)
+        batch = AlertTracker(['a', 'b', 'c'], clear_samples=clear)
+        batch.set_state({keys[j]: int(initial[j]) for j in range(k) if initial[j] >= 0})
+        got = batch.step_many(keys, raised, released)
         assert got.shape == (n, k) and got.tolist() == expected
-        if n:
-            assert {keys[j]: int(final[j]) for j in range(k) if final[j] >= 0} == t.state()
+        assert batch.state() == t.state()
+
+
+def test_step_many_refuses_an_active_key_without_a_column():
+    import numpy as np
+    import pytest
+
+    t = AlertTracker(['a'], clear_samples=2)
+    t.step([('stale', 'a')], [])
+    with pytest.raises(ValueError, match='stale'):
+        t.step_many([('unstable', '')], np.zeros((3, 1), bool), np.ones((3, 1), bool))

@@ -158,7 +158,7 @@ def test_batch_path_equals_per_sample_path(model, geometric):
     states = [scalar.update(i, [None if np.isnan(W[i, j, 0]) else tuple(W[i, j])
                                 for j in range(3)], tuple(stale[i]), tuple(rejected[i]))
               for i in range(400)]
-    batch = GraspPipeline(cfg).update_batch(np.arange(400), W, stale, rejected)
+    batch = GraspPipeline(cfg).update_many(np.arange(400), W, stale, rejected)
     np.testing.assert_allclose(batch.index, [s.index for s in states], rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(batch.stiffness, np.stack([s.stiffness for s in states]),
                                rtol=1e-9, atol=1e-6)
@@ -213,7 +213,7 @@ def _per_sample(pipe, W, stale, rejected, rows):
 
 
 @pytest.mark.parametrize('model', ['soft_finger', 'paper'])
-def test_mixing_update_and_update_batch_equals_all_per_sample(model):
+def test_mixing_update_and_update_many_equals_all_per_sample(model):
     # The batch continues the per-sample state (alerts, contact counts, contact-frame memory)
     # and hands it back, whatever its internal block size.
     rng = np.random.default_rng(23)
@@ -231,7 +231,7 @@ def test_mixing_update_and_update_batch_equals_all_per_sample(model):
         if kind == 'one':
             got += [('state', s) for s in _per_sample(mixed, W, stale, rejected, range(lo, hi))]
         else:
-            got.append(('batch', mixed.update_batch(np.arange(lo, hi), W[lo:hi], stale[lo:hi],
+            got.append(('batch', mixed.update_many(np.arange(lo, hi), W[lo:hi], stale[lo:hi],
                                                     rejected[lo:hi], chunk_size=chunk)))
     # Every sample's alerts and level are exactly the per-sample ones.
     alerts, levels, index = [], [], []
@@ -272,7 +272,7 @@ def test_batch_chunk_boundaries_do_not_change_results(model, geometric):
     results = []
     for chunk in (n, 1, 7, 64):
         pipe = GraspPipeline(cfg)
-        r = pipe.update_batch(np.arange(n), W, stale, rejected, chunk_size=chunk)
+        r = pipe.update_many(np.arange(n), W, stale, rejected, chunk_size=chunk)
         results.append((r, pipe.tracker.state(), pipe._contact_run, pipe._previous_x))
     one, state, runs, previous = results[0]
     for r, s, c, p in results[1:]:
@@ -296,7 +296,7 @@ def test_eigenvalues_and_weakest_direction_of_both_paths():
                                                             characteristic_length=0.0))
         pipe = GraspPipeline(cfg)
         states = _per_sample(pipe, W, stale, np.zeros((60, 3), bool), range(60))
-        batch = GraspPipeline(cfg).update_batch(np.arange(60), W, stale)
+        batch = GraspPipeline(cfg).update_many(np.arange(60), W, stale)
         for i, s in enumerate(states):
             top = abs(s.eigenvalues).max()
             np.testing.assert_allclose(s.eigenvalues, np.linalg.eigvalsh(s.decomposed),
@@ -318,7 +318,7 @@ def test_gathered_wrenches_and_eager_raw_min_equal_the_plain_batch():
     n = 500
     W, stale = random_sample_wrenches(rng, n)
     cfg = config_from_parameters(paper_grasp_parameters(alert_clear_samples=3))
-    plain = GraspPipeline(cfg).update_batch(np.arange(n), W, stale, chunk_size=64)
+    plain = GraspPipeline(cfg).update_many(np.arange(n), W, stale, chunk_size=64)
     # per finger: the present rows, shuffled, and the index that finds them again
     per_finger, index = [], np.full((n, 3), -1)
     for j in range(3):
@@ -326,7 +326,7 @@ def test_gathered_wrenches_and_eager_raw_min_equal_the_plain_batch():
         order = rng.permutation(present.size)
         per_finger.append(W[present[order], j])
         index[present[order], j] = np.arange(present.size)
-    gathered = GraspPipeline(cfg).update_batch(np.arange(n), GatheredWrenches(per_finger, index),
+    gathered = GraspPipeline(cfg).update_many(np.arange(n), GatheredWrenches(per_finger, index),
                                                stale, chunk_size=64, raw_min_eigenvalue=True)
     assert gathered.raw_min is not None
     for name in ('stiffness', 'index', 'eigenvalues', 'status', 'point', 'frame_grasp',
@@ -347,7 +347,7 @@ def test_batch_in_a_forked_child_after_the_parent_used_it():
     rng = np.random.default_rng(5)
     W, stale = random_sample_wrenches(rng, 300)
     cfg = config_from_parameters(paper_grasp_parameters())
-    parent = GraspPipeline(cfg).update_batch(np.arange(300), W, stale, chunk_size=32)
+    parent = GraspPipeline(cfg).update_many(np.arange(300), W, stale, chunk_size=32)
     ctx = multiprocessing.get_context('fork')
     with ctx.Pool(1) as pool:
         child = pool.apply_async(_batch_index, (cfg, W, stale)).get(timeout=60)
@@ -355,7 +355,7 @@ def test_batch_in_a_forked_child_after_the_parent_used_it():
 
 
 def _batch_index(cfg, W, stale):
-    return GraspPipeline(cfg).update_batch(np.arange(len(W)), W, stale, chunk_size=32).index
+    return GraspPipeline(cfg).update_many(np.arange(len(W)), W, stale, chunk_size=32).index
 
 
 def test_finish_runs_the_jobs_the_worker_has_not_started_on_the_caller_thread():

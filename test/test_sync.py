@@ -145,8 +145,8 @@ def test_dropout_result_does_not_depend_on_delivery_bursts():
                [(s.stamp_ns, s.wrenches, s.stale) for s in reference]
 
 
-def _group_vs_push(streams, slop=SLOP, stale=STALE):
-    """group() on whole streams equals push() of every stamp (stamp order) then flush()."""
+def _push_many_vs_push(streams, slop=SLOP, stale=STALE):
+    """push_many() on whole streams equals push() of every stamp (stamp order) then flush()."""
     import numpy as np
     F = len(streams)
     live = StampSynchronizer(F, slop, stale)
@@ -156,7 +156,7 @@ def _group_vs_push(streams, slop=SLOP, stale=STALE):
         expected.extend(live.push(f, t, k) or [])
     expected.extend(live.flush())
     offline = StampSynchronizer(F, slop, stale)
-    got = offline.group([np.asarray(s, dtype=np.int64) for s in streams])
+    got = offline.push_many([np.asarray(s, dtype=np.int64) for s in streams])
     assert len(got) == len(expected)
     for i, s in enumerate(expected):
         assert int(got.stamp_ns[i]) == s.stamp_ns and int(got.reference_ns[i]) == s.reference_ns
@@ -166,12 +166,12 @@ def _group_vs_push(streams, slop=SLOP, stale=STALE):
     return len(expected)
 
 
-def test_group_equals_push_and_flush_on_aligned_streams():
+def test_push_many_equals_push_and_flush_on_aligned_streams():
     streams = [[1000 * MS + k * MS + f * 100_000 for k in range(5000)] for f in range(3)]
-    assert _group_vs_push(streams) == 5000
+    assert _push_many_vs_push(streams) == 5000
 
 
-def test_group_equals_push_and_flush_on_irregular_streams():
+def test_push_many_equals_push_and_flush_on_irregular_streams():
     """Jitter beyond the slop, dropouts, a finger ending early and one starting late."""
     rng = random.Random(11)
     for trial in range(30):
@@ -184,14 +184,14 @@ def test_group_equals_push_and_flush_on_irregular_streams():
             s = sorted({2000 * MS + (start + k) * MS + rng.randrange(0, jitter + 1)
                         for k in range(n) if rng.random() > rng.choice([0.0, 0.05, 0.5])})
             streams.append(s)
-        _group_vs_push(streams, stale=rng.choice([STALE, 5 * MS, 2 * MS]))
+        _push_many_vs_push(streams, stale=rng.choice([STALE, 5 * MS, 2 * MS]))
 
 
-def test_group_keeps_the_rule_state_for_later_pushes():
+def test_push_many_keeps_the_rule_state_for_later_pushes():
     import numpy as np
     streams = [[1000 * MS + k * MS + f * 100_000 for k in range(300)] for f in range(2)]
     sync = StampSynchronizer(2, SLOP, STALE)
-    sync.group([np.asarray(s) for s in streams])
+    sync.push_many([np.asarray(s) for s in streams])
     # a stamp older than the last emitted reference is out of order, as after push()+flush()
     assert sync.push(0, 1000 * MS + 200 * MS, None) is None
     assert sync.push(0, 1000 * MS + 300 * MS, None) == []

@@ -3,7 +3,7 @@
 
 The messages are gated and synchronised by :class:`core.monitor.MonitorCore` in recorded order,
 exactly as the node does live, and the samples are evaluated by the vectorised
-:meth:`core.pipeline.GraspPipeline.update_batch` (same numbers as the node's per-sample path).
+:meth:`core.pipeline.GraspPipeline.update_many` (same numbers as the node's per-sample path).
 Writes ``samples.csv``, ``summary.json``, ``results.mcap`` and ``index.png`` (DESIGN.md section 6).
 Exit status: 0 success, 1 the bag broke part-way (what came before is written), 2 bad arguments or
 parameters.
@@ -84,7 +84,7 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
     samples = rec.samples
     # Gathered block by block (no (N, F, 6) copy); lambda_min(K) is a samples.csv column,
     # computed here with the rest, not while writing.
-    result = core.pipeline.update_batch(
+    result = core.pipeline.update_many(
         samples.stamp_ns, GatheredWrenches(rec.corrected, samples.index), samples.stale,
         rec.rejected, raw_min_eigenvalue=True)
     core.samples = len(samples)

@@ -24,7 +24,7 @@ hertz_validity         WARN    a / min(R1, abs(R2)) > hertz_validity_ratio / bel
 """
 from __future__ import annotations
 
-from typing import Iterable
+from typing import Iterable, Sequence
 
 import numpy as np
 
@@ -90,6 +90,33 @@ class AlertTracker:
             self._sorted = tuple(sorted(active, key=self._order))
         return changed
 
+    def step_many(self, keys: Sequence[AlertKey], raised: np.ndarray, released: np.ndarray
+                  ) -> np.ndarray:
+        """
+        Advance N samples at once (:meth:`step` vectorised); return the active keys per sample.
+
+        Parameters
+        ----------
+        keys : sequence of K (kind, finger)
+            The key of each column; every currently active key must be among them.
+        raised, released : ndarray of bool, shape (N, K)
+            Raise and release conditions per sample (raising wins where both hold).
+
+        Returns
+        -------
+        ndarray of bool, shape (N, K)
+            Active after each sample. The tracker ends in the state N calls of :meth:`step`
+            leave (``test/test_alerts.py``).
+        """
+        state = self._active
+        missing = set(state).difference(keys)
+        if missing:
+            raise ValueError(f'step_many: active keys without a column: {sorted(missing)}')
+        initial = np.array([state.get(k, -1) for k in keys], dtype=int)
+        active, final = _track_many(raised, released, self.clear_samples, initial)
+        self.set_state({k: int(final[i]) for i, k in enumerate(keys) if final[i] >= 0})
+        return active
+
     def state(self) -> dict[AlertKey, int]:
         """Active keys with their current count of consecutive release samples."""
         return dict(self._active)
@@ -130,10 +157,10 @@ def alert_message(active: Iterable[AlertKey]) -> str:
     return '; '.join(f'{k}: {", ".join(fingers_of[k])}' if fingers_of[k] else k for k in parts)
 
 
-def track_batch(raised: np.ndarray, released: np.ndarray, clear_samples: int,
+def _track_many(raised: np.ndarray, released: np.ndarray, clear_samples: int,
                 initial_run: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """
-    Vectorised :class:`AlertTracker` over N samples and K alert keys.
+    Return :meth:`AlertTracker.step` over N samples and K alert keys, vectorised, state explicit.
 
     Same semantics as :meth:`AlertTracker.step`: a key is active from a raising sample until its
     release condition has held on ``clear_samples`` consecutive samples; a sample that neither

@@ -1,7 +1,7 @@
 """
 The batch path of :class:`~grasp_stiffness_ros.core.pipeline.GraspPipeline`: N samples at once.
 
-:meth:`BatchPath.update_batch` evaluates the per-sample path's formulas with numpy, in blocks of
+:meth:`BatchPath.update_many` evaluates the per-sample path's formulas with numpy, in blocks of
 :data:`eigen_worker.BATCH_CHUNK` samples, with the same operations, so the same numbers
 (``test/test_pipeline.py``); the offline analysis uses it. The eigenvalues of a block run on the
 eigen worker (:mod:`eigen_worker`) while the next block is assembled; the alerts follow, block
@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import contact_stiffness as cs
-from .alerts import AlertKey, track_batch
+from .alerts import AlertKey
 from .contact_frame import contact_frames, TANGENT_EPS
 from .contact_sensing import sense_contacts
 from .conventions import ALERT_KINDS, ALERT_LEVELS, STATUS_CODES, STATUS_MISSING, STATUS_STALE
@@ -59,7 +59,7 @@ class BatchPath:
     (``tracker``), consecutive in-contact counts and the contact-frame memory.
     """
 
-    def update_batch(self, stamps_ns: Sequence[int],
+    def update_many(self, stamps_ns: Sequence[int],
                      wrenches: NDArray[np.float64] | GatheredWrenches,
                      stale: NDArray[np.bool_] | None = None,
                      rejected: NDArray[np.bool_] | None = None, *,
@@ -291,22 +291,21 @@ class BatchPath:
                 raised_rows.append(per_kind[kind][0])
                 released_rows.append(per_kind[kind][1])
         keys = self._alert_keys()
-        state = self.tracker.state()
-        initial_run = np.array([state.get(k, -1) for k in keys])
-        active, final = track_batch(np.concatenate(raised_rows).T,
-                                    np.concatenate(released_rows).T, clear, initial_run)
-        self.tracker.set_state({k: int(final[i]) for i, k in enumerate(keys) if final[i] >= 0})
+        before = set(self.tracker.active)
+        was = np.array([k in before for k in keys])
+        active = self.tracker.step_many(keys, np.concatenate(raised_rows).T,
+                                        np.concatenate(released_rows).T)
         self._contact_run = [int(v) for v in run_after[:, -1]]
         # Only keys active at some point (or before) matter for the level and the changes.
         level, changed = r.level[rows], r.alerts_changed[rows]
-        for i in np.flatnonzero(active.any(axis=0) | (initial_run >= 0)):
+        for i in np.flatnonzero(active.any(axis=0) | was):
             on = active[:, i]
             np.maximum(level, np.where(on, np.int8(ALERT_LEVELS[keys[i][0]]), np.int8(0)),
                        out=level)
-            changed[0] |= on[0] != (initial_run[i] >= 0)
+            changed[0] |= on[0] != was[i]
             changed[1:] |= on[1:] != on[:-1]
         # One tuple per run of samples with the same active set.
-        current: tuple[AlertKey, ...] = tuple(k for k in keys if state.get(k, -1) >= 0)
+        current: tuple[AlertKey, ...] = tuple(k for k in keys if k in before)
         bounds = np.flatnonzero(changed).tolist() + [N]
         alerts = r.alerts
         alerts += [current] * bounds[0]

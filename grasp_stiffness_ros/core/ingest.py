@@ -89,7 +89,7 @@ class FingerGate:
             self._collect_tare(wrench)
         return None
 
-    def admit_batch(self, stamps: np.ndarray, frame_ok: np.ndarray, wrenches: np.ndarray
+    def admit_many(self, stamps: np.ndarray, frame_ok: np.ndarray, wrenches: np.ndarray
                     ) -> tuple[np.ndarray, np.ndarray]:
         """
         :meth:`admit` then :meth:`correct` for many messages of this finger, in arrival order.

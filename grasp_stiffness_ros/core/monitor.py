@@ -155,7 +155,7 @@ class MonitorCore:
         its finger, which equals "newer than the last accepted one"). When no finger ever
         falls silent for ``stale_timeout`` while others publish, the streaming synchronizer
         waits for every finger before each sample, so grouping the whole recording at once
-        with the same rule (:meth:`StampSynchronizer.group`) gives the same samples;
+        with the same rule (:meth:`StampSynchronizer.push_many`) gives the same samples;
         otherwise the messages are pushed one by one exactly as live.
         """
         F = len(self.names)
@@ -168,7 +168,7 @@ class MonitorCore:
             sel = order_finger == j
             pos[order_index[sel]] = np.flatnonzero(sel)
             position.append(pos)
-            ok, w = self.gates[j].admit_batch(np.asarray(stamps[j], dtype=np.int64),
+            ok, w = self.gates[j].admit_many(np.asarray(stamps[j], dtype=np.int64),
                                               np.asarray(frame_ok[j], dtype=bool),
                                               np.asarray(wrenches[j], dtype=float))
             for reason, count in self.gates[j].last_batch_rejections.items():
@@ -204,7 +204,7 @@ class MonitorCore:
         acc_index = [np.flatnonzero(accepted[j]) for j in range(F)]
         acc_position = [position[j][accepted[j]] for j in range(F)]
         if self._never_silent(acc_stamps, acc_position):
-            grouped = self.sync.group(acc_stamps)
+            grouped = self.sync.push_many(acc_stamps)
             index = np.full_like(grouped.index, -1)
             for j in range(F):
                 have = grouped.index[:, j] >= 0

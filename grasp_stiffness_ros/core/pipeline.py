@@ -12,7 +12,7 @@ For one synchronised sample (one corrected wrench per finger, or none):
 
 :meth:`GraspPipeline.update` is the scalar fast path the node runs at 1 kHz; it evaluates the
 per-finger parts and K (from its closed-form blocks) in pure Python floats, and only the
-eigenvalues with LAPACK. Its batch twin :meth:`GraspPipeline.update_batch` (:mod:`batch`)
+eigenvalues with LAPACK. Its batch twin :meth:`GraspPipeline.update_many` (:mod:`batch`)
 evaluates N samples at once with numpy, with the same formulas, so the same numbers
 (``test/test_pipeline.py``); the offline analysis uses it. The per-finger constants and the
 results are the types of :mod:`state`.

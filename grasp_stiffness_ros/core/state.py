@@ -193,7 +193,7 @@ class BatchResult:
     alerts: list[tuple[AlertKey, ...]]
     alerts_changed: NDArray[np.bool_]
     raw_is_index: bool = False
-    #: lambda_min(K), filled with the batch (``update_batch(raw_min_eigenvalue=True)``) or
+    #: lambda_min(K), filled with the batch (``update_many(raw_min_eigenvalue=True)``) or
     #: on the first read of :attr:`raw_min_eigenvalue`
     raw_min: NDArray[np.float64] | None = None
 
@@ -230,7 +230,7 @@ class BatchResult:
 class GatheredWrenches:
     """
     (N, F, 6) wrenches gathered block by block from per-finger arrays (for
-    :meth:`GraspPipeline.update_batch`), so the whole (N, F, 6) array is never built.
+    :meth:`GraspPipeline.update_many`), so the whole (N, F, 6) array is never built.
 
     Parameters
     ----------
@@ -238,7 +238,7 @@ class GatheredWrenches:
         Each finger's wrenches.
     index : ndarray int (N, F)
         Row of each sample's wrench in its finger's array, -1 when the finger is absent
-        (the gathered row is NaN, as update_batch expects).
+        (the gathered row is NaN, as update_many expects).
     """
 
     def __init__(self, per_finger: Sequence[NDArray[np.float64]], index: NDArray[np.int64]):

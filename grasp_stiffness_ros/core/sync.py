@@ -54,7 +54,7 @@ class Sample(NamedTuple):
 @dataclass(frozen=True)
 class SampleArrays:
     """
-    Many samples as arrays (what :meth:`StampSynchronizer.group` returns), N samples, F fingers.
+    Many samples as arrays (what :meth:`StampSynchronizer.push_many` returns), N samples, F fingers.
 
     Attributes
     ----------
@@ -189,10 +189,10 @@ class StampSynchronizer:
         """Emit every sample still waiting (end of a recording)."""
         return self._drain(final=True)
 
-    def group(self, stamps: Sequence[np.ndarray]) -> SampleArrays:
+    def push_many(self, stamps: Sequence[np.ndarray]) -> SampleArrays:
         """
-        Group whole recordings at once: the samples of :meth:`push` of every stamp then
-        :meth:`flush`, when no finger falls silent while others publish (offline use).
+        Push whole recordings at once, then flush: the samples of :meth:`push` of every stamp
+        then :meth:`flush`, when no finger falls silent while others publish (offline use).
 
         ``stamps`` holds each finger's stamps, strictly increasing and newer than its previous
         ones (the caller has gated them); the queues must be empty. The samples'
@@ -204,7 +204,7 @@ class StampSynchronizer:
         few stamps concerned.
         """
         if self.pending():
-            raise RuntimeError('group() needs empty queues')
+            raise RuntimeError('push_many() needs empty queues')
         F = self._count
         s = [np.asarray(a, dtype=np.int64) for a in stamps]
         sizes = [len(a) for a in s]
