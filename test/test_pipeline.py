@@ -232,7 +232,7 @@ def test_mixing_update_and_update_many_equals_all_per_sample(model):
             got += [('state', s) for s in _per_sample(mixed, W, stale, rejected, range(lo, hi))]
         else:
             got.append(('batch', mixed.update_many(np.arange(lo, hi), W[lo:hi], stale[lo:hi],
-                                                    rejected[lo:hi], chunk_size=chunk)))
+                                                   rejected[lo:hi], chunk_size=chunk)))
     # Every sample's alerts and level are exactly the per-sample ones.
     alerts, levels, index = [], [], []
     for kind, item in got:
@@ -327,7 +327,7 @@ def test_gathered_wrenches_and_eager_raw_min_equal_the_plain_batch():
         per_finger.append(W[present[order], j])
         index[present[order], j] = np.arange(present.size)
     gathered = GraspPipeline(cfg).update_many(np.arange(n), GatheredWrenches(per_finger, index),
-                                               stale, chunk_size=64, raw_min_eigenvalue=True)
+                                              stale, chunk_size=64, raw_min_eigenvalue=True)
     assert gathered.raw_min is not None
     for name in ('stiffness', 'index', 'eigenvalues', 'status', 'point', 'frame_grasp',
                  'level', 'raw_min_eigenvalue'):

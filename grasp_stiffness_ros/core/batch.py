@@ -60,11 +60,11 @@ class BatchPath:
     """
 
     def update_many(self, stamps_ns: Sequence[int],
-                     wrenches: NDArray[np.float64] | GatheredWrenches,
-                     stale: NDArray[np.bool_] | None = None,
-                     rejected: NDArray[np.bool_] | None = None, *,
-                     chunk_size: int = BATCH_CHUNK,
-                     raw_min_eigenvalue: bool = False) -> BatchResult:
+                    wrenches: NDArray[np.float64] | GatheredWrenches,
+                    stale: NDArray[np.bool_] | None = None,
+                    rejected: NDArray[np.bool_] | None = None, *,
+                    chunk_size: int = BATCH_CHUNK,
+                    raw_min_eigenvalue: bool = False) -> BatchResult:
         """
         Evaluate N samples at once; same numbers as N calls of :meth:`update`.
 
@@ -131,8 +131,9 @@ class BatchPath:
     def _batch_block(self, r: BatchResult, rows: slice, w: NDArray[np.float64],
                      carry: list) -> NDArray[np.float64]:
         """
-        Fill ``r[rows]`` but the eigenvalues and the alerts from the wrenches ``w`` of those
-        samples; return the (n, 6, 6) matrices whose eigenvalues are the index
+        Fill ``r[rows]`` but the eigenvalues and the alerts from those samples' wrenches ``w``.
+
+        Return the (n, 6, 6) matrices whose eigenvalues are the index
         (:meth:`BatchResult.fill_eigenvalues`, which may run on another thread).
         """
         cfg = self.config
@@ -236,8 +237,7 @@ class BatchPath:
     def _batch_alerts(self, r: BatchResult, rows: slice,
                       rejected: NDArray[np.bool_] | None) -> None:
         """
-        The alert logic of :meth:`_conditions` and :class:`AlertTracker`, vectorised, for
-        ``r[rows]``.
+        Evaluate the alerts of ``r[rows]`` (:meth:`_conditions` and the tracker, vectorised).
 
         Continues from (and updates) the pipeline's alert and contact state, so consecutive
         blocks, batches and per-sample updates can be mixed.

@@ -90,7 +90,7 @@ class FingerGate:
         return None
 
     def admit_many(self, stamps: np.ndarray, frame_ok: np.ndarray, wrenches: np.ndarray
-                    ) -> tuple[np.ndarray, np.ndarray]:
+                   ) -> tuple[np.ndarray, np.ndarray]:
         """
         :meth:`admit` then :meth:`correct` for many messages of this finger, in arrival order.
 

@@ -169,8 +169,8 @@ class MonitorCore:
             pos[order_index[sel]] = np.flatnonzero(sel)
             position.append(pos)
             ok, w = self.gates[j].admit_many(np.asarray(stamps[j], dtype=np.int64),
-                                              np.asarray(frame_ok[j], dtype=bool),
-                                              np.asarray(wrenches[j], dtype=float))
+                                             np.asarray(frame_ok[j], dtype=bool),
+                                             np.asarray(wrenches[j], dtype=float))
             for reason, count in self.gates[j].last_batch_rejections.items():
                 if count:
                     self._count(j, reason, count)

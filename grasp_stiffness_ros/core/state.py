@@ -229,8 +229,9 @@ class BatchResult:
 
 class GatheredWrenches:
     """
-    (N, F, 6) wrenches gathered block by block from per-finger arrays (for
-    :meth:`GraspPipeline.update_many`), so the whole (N, F, 6) array is never built.
+    Wrenches (N, F, 6) gathered block by block from per-finger arrays.
+
+    For :meth:`GraspPipeline.update_many`: the whole (N, F, 6) array is never built.
 
     Parameters
     ----------
