@@ -225,7 +225,7 @@ class BatchPath:
         return K if cfg.index == 'raw' else K * outer
 
     def _alert_keys(self) -> list[AlertKey]:
-        """Every alert key in canonical order (kind order of DESIGN.md, then fingers)."""
+        """Every alert key in canonical order (kind order of :data:`ALERT_KINDS`, then fingers)."""
         keys: list[AlertKey] = []
         for kind in ALERT_KINDS:
             if kind in ('unstable', 'not_positive_definite'):

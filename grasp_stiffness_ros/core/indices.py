@@ -37,7 +37,7 @@ def scaling_outer(L: ArrayLike) -> NDArray[np.float64]:
     """
     Return the elementwise factor ``s s^T`` with ``S K S = K * (s s^T)``, ``s = diag(S)``.
 
-    ``S = diag(I3, I3 / L)`` (CONTACT_MECHANICS.md section 4.6). The per-sample path caches it
+    ``S = diag(I3, I3 / L)`` (docs/contact_mechanics.md §4.6). The per-sample path caches it
     per L; :func:`scaled_stiffness` applies it.
 
     Parameters
@@ -73,7 +73,7 @@ def rms_contact_distance(sum_sq, count):
     Return the RMS distance ``sqrt(sum |p_i|^2 / n)`` of n contact points from the grasp origin.
 
     The characteristic length L when none is configured (``characteristic_length: 0.0``; one of
-    the choices of CONTACT_MECHANICS.md section 4.6), 1.0 m without a contact. A Python int
+    the choices of docs/contact_mechanics.md §4.6), 1.0 m without a contact. A Python int
     ``count`` (one sample) takes a float path; arrays (one entry per sample) broadcast.
 
     Parameters
