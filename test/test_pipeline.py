@@ -158,7 +158,7 @@ def test_batch_path_equals_per_sample_path(model, geometric):
     states = [scalar.update(i, [None if np.isnan(W[i, j, 0]) else tuple(W[i, j])
                                 for j in range(3)], tuple(stale[i]), tuple(rejected[i]))
               for i in range(400)]
-    batch = GraspPipeline(cfg).update_batch(np.arange(400), W, stale, rejected)
+    batch = GraspPipeline(cfg).update_many(np.arange(400), W, stale, rejected)
     np.testing.assert_allclose(batch.index, [s.index for s in states], rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(batch.stiffness, np.stack([s.stiffness for s in states]),
                                rtol=1e-9, atol=1e-6)
@@ -213,7 +213,7 @@ def _per_sample(pipe, W, stale, rejected, rows):
 
 
 @pytest.mark.parametrize('model', ['soft_finger', 'paper'])
-def test_mixing_update_and_update_batch_equals_all_per_sample(model):
+def test_mixing_update_and_update_many_equals_all_per_sample(model):
     # The batch continues the per-sample state (alerts, contact counts, contact-frame memory)
     # and hands it back, whatever its internal block size.
     rng = np.random.default_rng(23)
@@ -231,8 +231,8 @@ def test_mixing_update_and_update_batch_equals_all_per_sample(model):
         if kind == 'one':
             got += [('state', s) for s in _per_sample(mixed, W, stale, rejected, range(lo, hi))]
         else:
-            got.append(('batch', mixed.update_batch(np.arange(lo, hi), W[lo:hi], stale[lo:hi],
-                                                    rejected[lo:hi], chunk_size=chunk)))
+            got.append(('batch', mixed.update_many(np.arange(lo, hi), W[lo:hi], stale[lo:hi],
+                                                   rejected[lo:hi], chunk_size=chunk)))
     # Every sample's alerts and level are exactly the per-sample ones.
     alerts, levels, index = [], [], []
     for kind, item in got:
@@ -272,7 +272,7 @@ def test_batch_chunk_boundaries_do_not_change_results(model, geometric):
     results = []
     for chunk in (n, 1, 7, 64):
         pipe = GraspPipeline(cfg)
-        r = pipe.update_batch(np.arange(n), W, stale, rejected, chunk_size=chunk)
+        r = pipe.update_many(np.arange(n), W, stale, rejected, chunk_size=chunk)
         results.append((r, pipe.tracker.state(), pipe._contact_run, pipe._previous_x))
     one, state, runs, previous = results[0]
     for r, s, c, p in results[1:]:
@@ -296,7 +296,7 @@ def test_eigenvalues_and_weakest_direction_of_both_paths():
                                                             characteristic_length=0.0))
         pipe = GraspPipeline(cfg)
         states = _per_sample(pipe, W, stale, np.zeros((60, 3), bool), range(60))
-        batch = GraspPipeline(cfg).update_batch(np.arange(60), W, stale)
+        batch = GraspPipeline(cfg).update_many(np.arange(60), W, stale)
         for i, s in enumerate(states):
             top = abs(s.eigenvalues).max()
             np.testing.assert_allclose(s.eigenvalues, np.linalg.eigvalsh(s.decomposed),
@@ -313,12 +313,12 @@ def test_eigenvalues_and_weakest_direction_of_both_paths():
 
 def test_gathered_wrenches_and_eager_raw_min_equal_the_plain_batch():
     """GatheredWrenches (per-finger arrays + index) and raw_min_eigenvalue=True change nothing."""
-    from grasp_stiffness_ros.core.pipeline import GatheredWrenches
+    from grasp_stiffness_ros.core.state import GatheredWrenches
     rng = np.random.default_rng(31)
     n = 500
     W, stale = random_sample_wrenches(rng, n)
     cfg = config_from_parameters(paper_grasp_parameters(alert_clear_samples=3))
-    plain = GraspPipeline(cfg).update_batch(np.arange(n), W, stale, chunk_size=64)
+    plain = GraspPipeline(cfg).update_many(np.arange(n), W, stale, chunk_size=64)
     # per finger: the present rows, shuffled, and the index that finds them again
     per_finger, index = [], np.full((n, 3), -1)
     for j in range(3):
@@ -326,8 +326,8 @@ def test_gathered_wrenches_and_eager_raw_min_equal_the_plain_batch():
         order = rng.permutation(present.size)
         per_finger.append(W[present[order], j])
         index[present[order], j] = np.arange(present.size)
-    gathered = GraspPipeline(cfg).update_batch(np.arange(n), GatheredWrenches(per_finger, index),
-                                               stale, chunk_size=64, raw_min_eigenvalue=True)
+    gathered = GraspPipeline(cfg).update_many(np.arange(n), GatheredWrenches(per_finger, index),
+                                              stale, chunk_size=64, raw_min_eigenvalue=True)
     assert gathered.raw_min is not None
     for name in ('stiffness', 'index', 'eigenvalues', 'status', 'point', 'frame_grasp',
                  'level', 'raw_min_eigenvalue'):
@@ -347,7 +347,7 @@ def test_batch_in_a_forked_child_after_the_parent_used_it():
     rng = np.random.default_rng(5)
     W, stale = random_sample_wrenches(rng, 300)
     cfg = config_from_parameters(paper_grasp_parameters())
-    parent = GraspPipeline(cfg).update_batch(np.arange(300), W, stale, chunk_size=32)
+    parent = GraspPipeline(cfg).update_many(np.arange(300), W, stale, chunk_size=32)
     ctx = multiprocessing.get_context('fork')
     with ctx.Pool(1) as pool:
         child = pool.apply_async(_batch_index, (cfg, W, stale)).get(timeout=60)
@@ -355,7 +355,7 @@ def test_batch_in_a_forked_child_after_the_parent_used_it():
 
 
 def _batch_index(cfg, W, stale):
-    return GraspPipeline(cfg).update_batch(np.arange(len(W)), W, stale, chunk_size=32).index
+    return GraspPipeline(cfg).update_many(np.arange(len(W)), W, stale, chunk_size=32).index
 
 
 def test_finish_runs_the_jobs_the_worker_has_not_started_on_the_caller_thread():
@@ -364,7 +364,7 @@ def test_finish_runs_the_jobs_the_worker_has_not_started_on_the_caller_thread():
     from functools import partial
     import threading
 
-    from grasp_stiffness_ros.core.pipeline import _finish
+    from grasp_stiffness_ros.core.eigen_worker import finish
     started, release = threading.Event(), threading.Event()
     ran: list[tuple[int, str]] = []
 
@@ -382,7 +382,7 @@ def test_finish_runs_the_jobs_the_worker_has_not_started_on_the_caller_thread():
     with ThreadPoolExecutor(1, thread_name_prefix='worker') as pool:
         jobs = [(pool.submit(job, k), partial(taken_back, k)) for k in range(5)]
         assert started.wait(10)
-        _finish(jobs)
+        finish(jobs)
     caller = threading.current_thread().name
     assert sorted(k for k, _ in ran) == [0, 1, 2, 3, 4]
     assert ran[:4] == [(4, caller), (3, caller), (2, caller), (1, caller)]
@@ -390,7 +390,7 @@ def test_finish_runs_the_jobs_the_worker_has_not_started_on_the_caller_thread():
 
 
 def test_put_writes_columns_in_row_major_order_and_refuses_a_copy():
-    from grasp_stiffness_ros.core.pipeline import _put
+    from grasp_stiffness_ros.core.batch import _put
     out = np.zeros((4, 2, 3, 3))
     columns = [np.arange(4) * 10 + k for k in range(9)]
     _put(out[:, 1], columns)        # a strided view, as r.frame_grasp[rows, j]
@@ -401,10 +401,10 @@ def test_put_writes_columns_in_row_major_order_and_refuses_a_copy():
 
 
 def test_in_blocks_covers_every_row_once():
-    from grasp_stiffness_ros.core.pipeline import _in_blocks
+    from grasp_stiffness_ros.core.eigen_worker import in_blocks
     hits = np.zeros(10, int)
 
     def job(rows):
         hits[rows] += 1
-    _in_blocks(10, job, size=3)
+    in_blocks(10, job, size=3)
     np.testing.assert_array_equal(hits, 1)

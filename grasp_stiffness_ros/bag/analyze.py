@@ -3,7 +3,7 @@
 
 The messages are gated and synchronised by :class:`core.monitor.MonitorCore` in recorded order,
 exactly as the node does live, and the samples are evaluated by the vectorised
-:meth:`core.pipeline.GraspPipeline.update_batch` (same numbers as the node's per-sample path).
+:meth:`core.pipeline.GraspPipeline.update_many` (same numbers as the node's per-sample path).
 Writes ``samples.csv``, ``summary.json``, ``results.mcap`` and ``index.png`` (DESIGN.md section 6).
 Exit status: 0 success, 1 the bag broke part-way (what came before is written), 2 bad arguments or
 parameters.
@@ -22,11 +22,11 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..core.config import GraspConfig
-from ..core.conventions import ALERT_LEVELS, NS_PER_S
+from ..core.conventions import ALERT_LEVELS, FINGER_STATUS_NAMES, NS_PER_S
 from ..core.errors import GraspConfigError
 from ..core.monitor import MonitorCore
 from ..core.param_file import load_config
-from ..core.pipeline import BatchResult, FINGER_STATUS_NAMES, GatheredWrenches
+from ..core.state import BatchResult, GatheredWrenches
 from .errors import BagError, BagTruncatedError
 from .reader import read_wrenches
 
@@ -85,7 +85,7 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
     samples = rec.samples
     # Gathered block by block (no (N, F, 6) copy); lambda_min(K) is a samples.csv column,
     # computed here with the rest, not while writing.
-    result = core.pipeline.update_batch(
+    result = core.pipeline.update_many(
         samples.stamp_ns, GatheredWrenches(rec.corrected, samples.index), samples.stale,
         rec.rejected, raw_min_eigenvalue=True)
     core.samples = len(samples)

@@ -12,6 +12,12 @@ Conventions of the whole package, stated once.
   vectors, never from the paper's eq. (18) Euler angles.
 - The grasp stiffness is assembled about the origin of ``grasp_frame`` (the nominal object centre of
   mass): ``K = sum_i Ad_i K_c,i Ad_i^T`` with ``Ad = [[R, 0], [[p]x R, R]]`` (paper eq. 10, 19, A-31).
+- Scalar/batch twins are named by one rule: a function on one item is singular, its batch twin
+  plural (``sense_contact``/``sense_contacts``, ``contact_frame``/``contact_frames``, as
+  pytransform3d names them); a method on one item ``name`` has the batch twin ``name_many``
+  (``GraspPipeline.update``/``update_many``, ``FingerGate.admit``/``admit_many``,
+  ``AlertTracker.step``/``step_many``, ``StampSynchronizer.push``/``push_many``). A twin gives
+  the numbers of repeated calls of the one-item form.
 """
 from __future__ import annotations
 
@@ -53,5 +59,14 @@ STATUS_CODES: Final[dict[str, int]] = {
     'ok': 0, 'no_contact': 1, 'inconsistent': 2, 'sign_inverted': 3, 'bad_input': 4,
 }
 STATUS_NAMES: Final[tuple[str, ...]] = tuple(STATUS_CODES)
+#: Finger statuses besides the sensing ones: silent for ``stale_timeout``, or no wrench of the
+#: finger in the sample's window.
+STALE: Final[str] = 'stale'
+MISSING: Final[str] = 'missing'
+#: Their codes in the batch path's per-finger ``status`` arrays, after the sensing ones.
+STATUS_STALE: Final[int] = 5
+STATUS_MISSING: Final[int] = 6
+#: The name of every finger status code (index = code).
+FINGER_STATUS_NAMES: Final[tuple[str, ...]] = STATUS_NAMES + (STALE, MISSING)
 
 NS_PER_S: Final[int] = 1_000_000_000

@@ -12,365 +12,32 @@ For one synchronised sample (one corrected wrench per finger, or none):
 
 :meth:`GraspPipeline.update` is the scalar fast path the node runs at 1 kHz; it evaluates the
 per-finger parts and K (from its closed-form blocks) in pure Python floats, and only the
-eigenvalues with LAPACK. :meth:`GraspPipeline.update_batch` evaluates N samples at once with numpy,
-in blocks of :data:`BATCH_CHUNK` samples, with the same formulas, so the same numbers
-(``test/test_pipeline.py``); the offline analysis uses it.
+eigenvalues with LAPACK. Its batch twin :meth:`GraspPipeline.update_many` (:mod:`batch`)
+evaluates N samples at once with numpy, with the same formulas, so the same numbers
+(``test/test_pipeline.py``); the offline analysis uses it. The per-finger constants and the
+results are the types of :mod:`state`.
 """
 from __future__ import annotations
 
-from concurrent.futures import Future, ThreadPoolExecutor
-from dataclasses import dataclass
-from functools import cached_property, partial
 import math
 from operator import add
-import os
-import threading
-from typing import Callable, Sequence
+from typing import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg.lapack import dsyevd
 
 from . import contact_stiffness as cs
-from .alerts import alert_level, alert_message, AlertKey, AlertTracker, track_batch
-from .config import FingerConfig, GraspConfig
-from .contact_frame import contact_frame, contact_frames
-from .contact_sensing import sense_contact, sense_contacts
-from .conventions import ALERT_KINDS, ALERT_LEVELS, Level, STATUS_CODES, STATUS_NAMES
-from .fingertip import Fingertip
+from .alerts import alert_level, AlertKey, AlertTracker
+from .batch import BatchPath
+from .config import GraspConfig
+from .contact_frame import contact_frame, TANGENT_EPS
+from .contact_sensing import sense_contact
+from .conventions import Level, MISSING, STALE
 from .geometric_stiffness import geometric_stiffness
 from .grasp_stiffness import cross3, full_entries, paper_terms, soft_finger_terms
-from .indices import grasp_area, invariant_pair, positive_definite, PD_RTOL
-
-_NAN3 = (math.nan, math.nan, math.nan)
-#: |f_t| below this (N) leaves the contact x axis to the continuity fallback.
-TANGENT_EPS = 1e-6
-#: Extra finger statuses besides the sensing ones.
-STALE = 'stale'
-MISSING = 'missing'
-#: Samples per block of :meth:`GraspPipeline.update_batch` (its temporaries stay in cache).
-BATCH_CHUNK = 4096
-
-
-@dataclass(frozen=True)
-class FingerModel:
-    """Per-finger constants derived from the configuration (materials, geometry, pose)."""
-
-    name: str
-    fingertip: Fingertip
-    sphere_radius: float  # > 0 for a spherical tip (R1 constant), 0.0 for an ellipsoid
-    object_radius: float
-    contact_modulus: float
-    tangential_compliance: float
-    torsional_modulus: float
-    rotation: tuple[tuple[float, float, float], ...]  # sensor -> grasp, rows
-    position: tuple[float, float, float]
-    facing: tuple[float, float, float]
-    half_angle: float
-
-    @classmethod
-    def from_config(cls, finger: FingerConfig, config: GraspConfig) -> 'FingerModel':
-        """Derive the constants of one finger."""
-        tip = finger.fingertip_material
-        obj = config.object_material
-        radii = tuple(float(r) for r in finger.fingertip_radii)
-        sphere = radii[0] if radii[0] == radii[1] == radii[2] else 0.0
-        R = np.asarray(finger.sensor_rotation, dtype=float)
-        return cls(
-            name=finger.name,
-            fingertip=Fingertip(np.asarray(finger.fingertip_center, dtype=float),
-                                np.asarray(radii, dtype=float)),
-            sphere_radius=sphere,
-            object_radius=float(finger.object_radius),
-            contact_modulus=cs.contact_modulus(tip.youngs_modulus, tip.poisson_ratio,
-                                               obj.youngs_modulus, obj.poisson_ratio),
-            tangential_compliance=cs.tangential_compliance(
-                tip.shear_modulus, tip.poisson_ratio, obj.shear_modulus, obj.poisson_ratio),
-            torsional_modulus=cs.torsional_modulus(tip.shear_modulus, obj.shear_modulus),
-            rotation=tuple(tuple(float(v) for v in row) for row in R),
-            position=tuple(float(v) for v in finger.sensor_position),
-            facing=tuple(float(v) for v in finger.facing),
-            half_angle=float(finger.half_angle),
-        )
-
-    def fingertip_radius(self, point: Sequence[float]) -> float:
-        """R1 at a sensed point: the sphere radius, or the ellipsoid's geometric-mean radius."""
-        if self.sphere_radius > 0.0:
-            return self.sphere_radius
-        return float(self.fingertip.mean_radius_of_curvature(np.asarray(point, dtype=float)))
-
-
-@dataclass(slots=True)
-class FingerState:
-    """
-    One finger's reading at a sample.
-
-    Geometry (``point``, ``normal``, ``tangential``) is in the finger's sensor frame and NaN when
-    the finger is not in contact; ``point_grasp`` and ``frame_grasp`` (columns x, y, z) are in the
-    grasp frame. Forces in N, torsion in N*m (signed about the outward normal), stiffness in N/m
-    and N*m/rad.
-    """
-
-    name: str
-    status: str
-    in_contact: bool
-    stale: bool
-    point: tuple[float, float, float] = _NAN3
-    normal: tuple[float, float, float] = _NAN3
-    normal_force: float = 0.0
-    tangential: tuple[float, float, float] = _NAN3
-    tangential_force: float = math.nan
-    torsion: float = math.nan
-    friction_use: float = math.nan
-    contact_radius: float = math.nan
-    hertz_ratio: float = math.nan
-    normal_stiffness: float = 0.0
-    tangential_stiffness: float = 0.0
-    torsional_stiffness: float = 0.0
-    point_grasp: tuple[float, float, float] = _NAN3
-    frame_grasp: tuple[tuple[float, float, float], ...] | None = None
-
-
-@dataclass
-class GraspState:
-    """
-    Everything computed for one sample.
-
-    ``index`` is the configured index (scaled N/m or raw SI); ``eigenvalues`` (ascending, 6) and
-    ``weakest`` (unit eigenvector of the smallest) belong to ``decomposed``, the matrix that index
-    decomposes (``S K S``, or ``K`` itself for the raw index). ``stiffness`` is K in SI, about the
-    grasp-frame origin.
-    """
-
-    stamp_ns: int
-    fingers: list[FingerState]
-    stiffness: NDArray[np.float64]
-    index: float
-    eigenvalues: NDArray[np.float64]
-    decomposed: NDArray[np.float64]
-    positive_definite: bool
-    characteristic_length: float
-    alerts: tuple[AlertKey, ...] = ()
-    alerts_changed: bool = False
-    level: Level = Level.OK
-    raw_is_index: bool = False
-
-    @cached_property
-    def weakest(self) -> NDArray[np.float64]:
-        """Unit eigenvector of the smallest eigenvalue, largest-magnitude component positive."""
-        # On demand: the node reads it for markers and diagnostics only, far below 1 kHz.
-        return _canonical_sign(np.linalg.eigh(self.decomposed)[1][:, 0])
-
-    @cached_property
-    def raw_min_eigenvalue(self) -> float:
-        """lambda_min(K) in SI units (the paper's index)."""
-        if self.raw_is_index:
-            return self.index
-        return float(np.linalg.eigvalsh(self.stiffness)[0])
-
-    @cached_property
-    def invariant_pair(self) -> tuple[float, float]:
-        """(k_trans N/m, k_rot N*m/rad), independent of the reference point."""
-        kt, kr = invariant_pair(self.stiffness)
-        return float(kt), float(kr)
-
-    @cached_property
-    def grasp_area(self) -> float:
-        """Area of the polygon of the in-contact contact points, m^2 (index of [28])."""
-        pts = [f.point_grasp for f in self.fingers if f.in_contact]
-        return grasp_area(np.asarray(pts, dtype=float).reshape(-1, 3))
-
-    @property
-    def message(self) -> str:
-        """Alert message naming every active kind with its fingers ('' when OK)."""
-        return alert_message(self.alerts)
-
-
-@dataclass
-class BatchResult:
-    """
-    Arrays for N samples and F fingers (same meaning as :class:`GraspState` fields).
-
-    Per-finger arrays have shape (N, F) or (N, F, 3); ``status`` holds
-    :data:`conventions.STATUS_CODES` plus 5 = stale and 6 = missing.
-    """
-
-    stamp_ns: NDArray[np.int64]
-    stiffness: NDArray[np.float64]
-    index: NDArray[np.float64]
-    eigenvalues: NDArray[np.float64]
-    positive_definite: NDArray[np.bool_]
-    characteristic_length: NDArray[np.float64]
-    status: NDArray[np.int8]
-    in_contact: NDArray[np.bool_]
-    stale: NDArray[np.bool_]
-    point: NDArray[np.float64]
-    normal: NDArray[np.float64]
-    normal_force: NDArray[np.float64]
-    tangential_force: NDArray[np.float64]
-    torsion: NDArray[np.float64]
-    friction_use: NDArray[np.float64]
-    hertz_ratio: NDArray[np.float64]
-    point_grasp: NDArray[np.float64]
-    frame_grasp: NDArray[np.float64]
-    level: NDArray[np.int8]
-    alerts: list[tuple[AlertKey, ...]]
-    alerts_changed: NDArray[np.bool_]
-    raw_is_index: bool = False
-    #: lambda_min(K), filled with the batch (``update_batch(raw_min_eigenvalue=True)``) or
-    #: on the first read of :attr:`raw_min_eigenvalue`
-    raw_min: NDArray[np.float64] | None = None
-
-    @cached_property
-    def raw_min_eigenvalue(self) -> NDArray[np.float64]:
-        """(N,) lambda_min(K) in SI (on demand, as :attr:`GraspState.raw_min_eigenvalue`)."""
-        if self.raw_is_index:
-            return self.index
-        if self.raw_min is None:
-            self.raw_min = np.empty(len(self.index))
-            _in_blocks(len(self.index), partial(_decompose_raw, self))
-        return self.raw_min
-
-    @cached_property
-    def weakest(self) -> NDArray[np.float64]:
-        """(N, 6) unit eigenvectors of the smallest eigenvalues (as :attr:`GraspState.weakest`)."""
-        M = self.stiffness
-        if not self.raw_is_index:
-            M = M * _scaling(self.characteristic_length)
-        return _canonical_sign(np.linalg.eigh(M)[1][..., 0])
-
-
-_POOL: ThreadPoolExecutor | None = None
-_POOL_PID = 0
-_POOL_LOCK = threading.Lock()
-
-
-def _eigen_worker() -> ThreadPoolExecutor | None:
-    """
-    One background thread for the batch path's eigenvalue blocks, or None on a single core.
-
-    numpy's ``eigvalsh`` releases the GIL while LAPACK runs, so a block of 4096 matrices
-    (a few ms) is decomposed on the second core while this thread assembles the next block.
-    """
-    global _POOL, _POOL_PID
-    if (os.cpu_count() or 1) < 2:
-        return None
-    with _POOL_LOCK:
-        # A forked child inherits the pool but not its thread: it gets its own.
-        if _POOL is None or _POOL_PID != os.getpid():
-            _POOL = ThreadPoolExecutor(max_workers=1, thread_name_prefix='grasp_eigvalsh')
-            _POOL_PID = os.getpid()
-        return _POOL
-
-
-def _in_blocks(n: int, job: Callable[[slice], None], size: int = BATCH_CHUNK) -> None:
-    """Run ``job(rows)`` over blocks of ``range(n)``: the eigen worker from the first block,
-    this thread from the last (:func:`_finish`)."""
-    blocks = [slice(start, min(n, start + size)) for start in range(0, n, size)]
-    pool = _eigen_worker() if len(blocks) > 1 else None
-    if pool is None:
-        for rows in blocks:
-            job(rows)
-        return
-    _finish([(pool.submit(job, rows), partial(job, rows)) for rows in blocks])
-
-
-def _put(dest: NDArray[np.float64], columns: Sequence) -> None:
-    """
-    Write the (n,) ``columns`` into the trailing axes of ``dest`` (n, ...), row-major order.
-
-    Column by column: stacking them and writing the transpose into place was ~4x slower
-    (ad-hoc micro-benchmark, 4096 samples).
-    """
-    flat = dest.reshape(dest.shape[0], -1)
-    if not np.may_share_memory(flat, dest):  # a copy: the writes would be lost
-        raise ValueError('_put needs trailing axes that flatten without a copy')
-    for k, column in enumerate(columns):
-        flat[:, k] = column
-
-
-STATUS_STALE = 5
-STATUS_MISSING = 6
-FINGER_STATUS_NAMES = STATUS_NAMES + (STALE, MISSING)
-
-
-def _rotate(R: tuple[tuple[float, float, float], ...], v: Sequence) -> tuple:
-    """``R v`` for floats or arrays of components (both paths use the same operations)."""
-    r0, r1, r2 = R
-    return (r0[0] * v[0] + r0[1] * v[1] + r0[2] * v[2],
-            r1[0] * v[0] + r1[1] * v[1] + r1[2] * v[2],
-            r2[0] * v[0] + r2[1] * v[1] + r2[2] * v[2])
-
-
-def _scaling(L) -> NDArray[np.float64]:
-    """Elementwise factor ``s s^T`` turning K into S K S, S = diag(I, I/L) (L float or (N,))."""
-    L = np.asarray(L, dtype=float)
-    s = np.ones(L.shape + (6,))
-    s[..., 3:] = (1.0 / L)[..., None]
-    return s[..., :, None] * s[..., None, :]
-
-
-def _canonical_sign(v: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Flip eigenvectors (..., 6) so their largest-magnitude component is positive."""
-    idx = np.argmax(np.abs(v), axis=-1)
-    s = np.sign(np.take_along_axis(v, idx[..., None], axis=-1))
-    s[s == 0] = 1.0
-    return v * s
-
-
-def _decompose(r: BatchResult, rows: slice, M: NDArray[np.float64]) -> None:
-    """Eigenvalues (ascending) of the (n, 6, 6) ``M`` into ``r[rows]``: index and PD flag."""
-    eig = np.linalg.eigvalsh(M)
-    r.eigenvalues[rows] = eig
-    r.index[rows] = eig[:, 0]
-    r.positive_definite[rows] = positive_definite(eig)
-
-
-def _decompose_raw(r: BatchResult, rows: slice) -> None:
-    """lambda_min(K) of the stored ``r.stiffness[rows]`` into ``r.raw_min[rows]``."""
-    r.raw_min[rows] = np.linalg.eigvalsh(r.stiffness[rows])[:, 0]
-
-
-def _finish(jobs: list[tuple[Future, Callable[[], None]]]) -> None:
-    """
-    Wait for the worker's jobs, running those it has not started yet on this thread, last
-    first: the worker takes them from the front, so both cores finish at about the same time.
-    """
-    for future, job in reversed(jobs):
-        if future.cancel():
-            job()
-    for future, _ in jobs:
-        if not future.cancelled():
-            future.result()
-
-
-class GatheredWrenches:
-    """
-    (N, F, 6) wrenches gathered block by block from per-finger arrays (for
-    :meth:`GraspPipeline.update_batch`), so the whole (N, F, 6) array is never built.
-
-    Parameters
-    ----------
-    per_finger : sequence of F ndarray (n_j, 6)
-        Each finger's wrenches.
-    index : ndarray int (N, F)
-        Row of each sample's wrench in its finger's array, -1 when the finger is absent
-        (the gathered row is NaN, as update_batch expects).
-    """
-
-    def __init__(self, per_finger: Sequence[NDArray[np.float64]], index: NDArray[np.int64]):
-        self.per_finger = [np.asarray(w, dtype=float).reshape(-1, 6) for w in per_finger]
-        self.index = np.asarray(index, dtype=np.int64)
-        self.shape = self.index.shape + (6,)
-
-    def __getitem__(self, rows: slice) -> NDArray[np.float64]:
-        idx = self.index[rows]
-        out = np.full(idx.shape + (6,), np.nan)
-        for j, w in enumerate(self.per_finger):
-            have = idx[:, j] >= 0
-            out[have, j] = w[idx[have, j]]
-        return out
-
+from .indices import PD_RTOL, rms_contact_distance, scaling_outer
+from .state import FingerModel, FingerState, GraspState
 
 _UNSTABLE: AlertKey = ('unstable', '')
 _NOT_PD: AlertKey = ('not_positive_definite', '')
@@ -378,7 +45,7 @@ _ABSENT = (STALE, MISSING)
 _BAD_STATUSES = ('bad_input', 'inconsistent')
 
 
-class GraspPipeline:
+class GraspPipeline(BatchPath):
     """
     Contact sensing -> contact stiffness -> grasp stiffness -> index -> alerts, per sample.
 
@@ -421,7 +88,6 @@ class GraspPipeline:
              fm.tangential_compliance, fm.torsional_modulus) + sum(fm.rotation, ())
             + fm.position for fm in self.fingers]
 
-    # ------------------------------------------------------------------ per-sample fast path
     def update(self, stamp_ns: int, wrenches: Sequence[Sequence[float] | None],
                stale: Sequence[bool] | None = None,
                rejected: Sequence[bool] | None = None) -> GraspState:
@@ -505,7 +171,9 @@ class GraspPipeline:
                 K = K + self._geometric(contacts)
         L = cfg.characteristic_length
         if L <= 0.0:
-            L = self._length([c.point_grasp for c in contacts])
+            L = rms_contact_distance(sum(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]
+                                         for p in (c.point_grasp for c in contacts)),
+                                     len(contacts))
         raw = cfg.index == 'raw'
         M = K if raw else K * self._scale_outer(L)
         # np.linalg.eigvalsh (the batch path's) is LAPACK dsyevd on the lower triangle; called
@@ -533,21 +201,12 @@ class GraspPipeline:
                                          fm.fingertip_radius(st.point), fm.object_radius)
         return total
 
-    def _length(self, points: Sequence[Sequence[float]]) -> float:
-        L = self.config.characteristic_length
-        if L > 0.0:
-            return L
-        if not points:
-            return 1.0
-        return math.sqrt(sum(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] for p in points)
-                         / len(points))
-
     def _scale_outer(self, L: float) -> NDArray[np.float64]:
-        """:func:`_scaling`, cached per L."""
+        """:func:`indices.scaling_outer`, cached per L."""
         cached = self._scale_cache
         if cached is not None and cached[0] == L:
             return cached[1]
-        outer = _scaling(L)
+        outer = scaling_outer(L)
         self._scale_cache = (L, outer)
         return outer
 
@@ -607,259 +266,3 @@ class GraspPipeline:
             elif status == 'ok':
                 released.append(sign_key)
         return raised, released
-
-    # ------------------------------------------------------------------ batch path
-    def update_batch(self, stamps_ns: Sequence[int],
-                     wrenches: NDArray[np.float64] | GatheredWrenches,
-                     stale: NDArray[np.bool_] | None = None,
-                     rejected: NDArray[np.bool_] | None = None, *,
-                     chunk_size: int = BATCH_CHUNK,
-                     raw_min_eigenvalue: bool = False) -> BatchResult:
-        """
-        Evaluate N samples at once; same numbers as N calls of :meth:`update`.
-
-        Continues from (and updates) the pipeline's state — alerts, contact counts and the
-        contact-frame memory — so batches and per-sample updates can be mixed.
-
-        Parameters
-        ----------
-        stamps_ns : array-like of int, shape (N,)
-        wrenches : ndarray, shape (N, F, 6), or GatheredWrenches
-            Corrected wrenches; a row of NaN marks an absent finger (stale or missing).
-        stale : ndarray of bool, shape (N, F), optional
-        rejected : ndarray of bool, shape (N, F), optional
-        chunk_size : int, optional
-            Samples evaluated together (a speed setting; the results do not depend on it).
-        raw_min_eigenvalue : bool, optional
-            Compute :attr:`BatchResult.raw_min_eigenvalue` with the batch (else on demand).
-        """
-        cfg = self.config
-        if not isinstance(wrenches, GatheredWrenches):
-            wrenches = np.asarray(wrenches, dtype=float)
-        N, F = wrenches.shape[:2]
-        stale = np.zeros((N, F), bool) if stale is None else np.asarray(stale, bool)
-
-        def per_finger(*shape, dtype=float):
-            return np.empty((N, F) + shape, dtype)
-
-        r = BatchResult(
-            stamp_ns=np.asarray(stamps_ns, dtype=np.int64), stiffness=np.empty((N, 6, 6)),
-            index=np.empty(N), eigenvalues=np.empty((N, 6)),
-            positive_definite=np.empty(N, bool), characteristic_length=np.empty(N),
-            status=per_finger(dtype=np.int8), in_contact=per_finger(dtype=bool), stale=stale,
-            point=per_finger(3), normal=per_finger(3), normal_force=per_finger(),
-            tangential_force=per_finger(), torsion=per_finger(), friction_use=per_finger(),
-            hertz_ratio=per_finger(), point_grasp=per_finger(3), frame_grasp=per_finger(3, 3),
-            level=np.zeros(N, np.int8), alerts=[], alerts_changed=np.zeros(N, bool),
-            raw_is_index=cfg.index == 'raw')
-        if raw_min_eigenvalue and not r.raw_is_index:
-            r.raw_min = np.empty(N)
-        # Contact-frame memory: the batch carries contact_frames' own last direction from
-        # block to block; self._previous_x keeps what the per-sample path would hold.
-        carry = list(self._previous_x)
-        rejected = None if rejected is None else np.asarray(rejected, dtype=bool)
-        step = max(1, int(chunk_size))
-        blocks = [slice(start, min(N, start + step)) for start in range(0, N, step)]
-        pool = _eigen_worker() if N > step else None
-        jobs: list[tuple[Future, Callable[[], None]]] = []
-        for rows in blocks:
-            M = self._batch_block(r, rows, wrenches[rows], carry)
-            block_jobs = [partial(_decompose, r, rows, M)]
-            if r.raw_min is not None:
-                block_jobs.append(partial(_decompose_raw, r, rows))
-            for job in block_jobs:
-                if pool is None:
-                    job()
-                else:
-                    jobs.append((pool.submit(job), job))
-        _finish(jobs)
-        # The alerts need the index: block after block, carrying their state.
-        for rows in blocks:
-            self._batch_alerts(r, rows, None if rejected is None else rejected[rows])
-        return r
-
-    def _batch_block(self, r: BatchResult, rows: slice, w: NDArray[np.float64],
-                     carry: list) -> NDArray[np.float64]:
-        """
-        Fill ``r[rows]`` but the eigenvalues and the alerts from the wrenches ``w`` of those
-        samples; return the (n, 6, 6) matrices whose eigenvalues are the index (:func:`_decompose`,
-        which may run on another thread).
-        """
-        cfg = self.config
-        n = w.shape[0]
-        paper = cfg.model == 'paper'
-        L_fixed = cfg.characteristic_length
-        terms = None
-        geometric = np.zeros((n, 6, 6)) if cfg.geometric_stiffness else None
-        d2 = count = 0.0  # sum of |p|^2 over the contacts, and their number
-        for j, fm in enumerate(self.fingers):
-            est = sense_contacts(w[:, j, :3], w[:, j, 3:], fm.fingertip,
-                                 min_force=cfg.min_contact_force, facing=fm.facing,
-                                 half_angle=fm.half_angle, max_force=cfg.max_force,
-                                 max_torque=cfg.max_torque)
-            status = est.status
-            # Absent (all-NaN) rows are among the 'bad_input' ones.
-            bad = np.flatnonzero(status == STATUS_CODES['bad_input'])
-            if bad.size:
-                absent = bad[np.isnan(w[bad, j]).all(axis=1)]
-                status[absent] = np.where(r.stale[rows][absent, j], STATUS_STALE, STATUS_MISSING)
-            ok = status == STATUS_CODES['ok']
-            r.status[rows, j] = status
-            r.in_contact[rows, j] = ok
-            P = est.normal_force
-            r.normal_force[rows, j] = np.where(np.isnan(P), 0.0, P)
-            point, normal, ft = est.point, est.normal, est.tangential_force  # NaN unless ok...
-            ft[~ok] = np.nan  # ... but for the zero tangential force of 'no_contact'
-            tau = np.where(ok, est.torsion, np.nan)
-            fx, fy, fz = ft.T
-            Q = np.sqrt(fx * fx + fy * fy + fz * fz)
-            if fm.sphere_radius > 0.0:
-                R1 = fm.sphere_radius
-            else:
-                R1 = np.asarray(fm.fingertip.mean_radius_of_curvature(point), dtype=float)
-            a, kn, kt, ktau, use, hertz = cs.contact_coefficients(
-                P, Q, tau, R1, fm.object_radius, fm.contact_modulus, fm.tangential_compliance,
-                fm.torsional_modulus, cfg.friction_coefficient, partial_slip=cfg.partial_slip,
-                normal=cfg.normal_stiffness)
-            frames, carry[j] = contact_frames(normal, ft, eps=TANGENT_EPS, previous_x=carry[j],
-                                              return_last=True)
-            moving = np.flatnonzero(ok & (Q > TANGENT_EPS))
-            if moving.size:
-                i = moving[-1]
-                q = float(Q[i])
-                self._previous_x[j] = (float(fx[i]) / q, float(fy[i]) / q, float(fz[i]) / q)
-            rot = fm.rotation
-            xg = _rotate(rot, frames[:, :, 0].T)
-            zg = _rotate(rot, frames[:, :, 2].T)
-            yg = cross3(zg, xg)
-            c = _rotate(rot, point.T)
-            pos = fm.position
-            pg = (pos[0] + c[0], pos[1] + c[1], pos[2] + c[2])
-            r.tangential_force[rows, j] = Q
-            r.torsion[rows, j] = tau
-            r.hertz_ratio[rows, j] = np.where(ok, hertz, np.nan)
-            r.friction_use[rows, j] = np.where(ok, use, np.nan)
-            r.point[rows, j] = point
-            r.normal[rows, j] = normal
-            _put(r.point_grasp[rows, j], pg)
-            # [sample, component, column]
-            _put(r.frame_grasp[rows, j], [v[i] for i in range(3) for v in (xg, yg, zg)])
-            # Fingers out of contact add exact zeros (the per-sample path skips them).
-            kn, kt, ktau = (np.where(ok, v, 0.0) for v in (kn, kt, ktau))
-            p = tuple(np.where(ok, v, 0.0) for v in pg)
-            z = tuple(np.where(ok, v, 0.0) for v in zg)
-            if paper:
-                t = paper_terms(kn, kt, ktau, p, tuple(np.where(ok, v, 0.0) for v in xg), z)
-            else:
-                t = soft_finger_terms(kn, kt, ktau, p, z)
-            terms = t if terms is None else tuple(map(add, terms, t))
-            if L_fixed <= 0.0:
-                d2 = d2 + (p[0] * p[0] + p[1] * p[1] + p[2] * p[2])
-                count = count + ok
-            if geometric is not None and ok.any():
-                geometric[ok] += geometric_stiffness(
-                    P[ok], np.stack(zg, axis=-1)[ok], np.stack(pg, axis=-1)[ok],
-                    R1 if np.ndim(R1) == 0 else R1[ok], fm.object_radius)
-        if L_fixed > 0.0:
-            L = np.full(n, L_fixed)
-            outer = self._scale_outer(L_fixed)
-        else:
-            L = np.where(count > 0, np.sqrt(d2 / np.maximum(count, 1)), 1.0)
-            outer = _scaling(L)
-        r.characteristic_length[rows] = L
-        K = r.stiffness[rows]
-        _put(K, full_entries(terms))
-        if geometric is not None:
-            K += geometric
-        return K if cfg.index == 'raw' else K * outer
-
-    def _alert_keys(self) -> list[AlertKey]:
-        """Every alert key in canonical order (kind order of DESIGN.md, then fingers)."""
-        keys: list[AlertKey] = []
-        for kind in ALERT_KINDS:
-            if kind in ('unstable', 'not_positive_definite'):
-                keys.append((kind, ''))
-            else:
-                keys.extend((kind, name) for name in self.names)
-        return keys
-
-    def _batch_alerts(self, r: BatchResult, rows: slice,
-                      rejected: NDArray[np.bool_] | None) -> None:
-        """
-        The alert logic of :meth:`_conditions` and :class:`AlertTracker`, vectorised, for
-        ``r[rows]``.
-
-        Continues from (and updates) the pipeline's alert and contact state, so consecutive
-        blocks, batches and per-sample updates can be mixed.
-        """
-        cfg = self.config
-        h = cfg.alert_hysteresis
-        # Per-finger arrays as (F, N): each finger's samples contiguous for the scans.
-        ic = np.ascontiguousarray(r.in_contact[rows].T)
-        st = np.ascontiguousarray(r.status[rows].T)
-        stale = r.stale[rows].T
-        F, N = ic.shape
-        valid = (st != STATUS_STALE) & (st != STATUS_MISSING)
-        n_contact = ic.sum(axis=0)
-        any_contact = n_contact > 0
-        others = (n_contact - ic) > 0
-        # Consecutive in-contact samples before each sample (stale/missing keep the count).
-        clear = self.tracker.clear_samples
-        counted = np.cumsum(valid & ic, axis=1)
-        last_reset = np.maximum.accumulate(np.where(valid & ~ic, np.arange(N), -1), axis=1)
-        initial = np.asarray(self._contact_run)
-        base = np.where(last_reset >= 0,
-                        np.take_along_axis(counted, np.maximum(last_reset, 0), axis=1),
-                        -initial[:, None])
-        run_after = counted - base
-        established = np.hstack([initial[:, None], run_after[:, :-1]]) >= clear
-        # NaN (not in contact) compares False, as in the per-sample path.
-        use, hz = r.friction_use[rows].T, r.hertz_ratio[rows].T
-        ratio, hvr = cfg.slip_warning_ratio, cfg.hertz_validity_ratio
-        bad = (st == STATUS_CODES['bad_input']) | (st == STATUS_CODES['inconsistent'])
-        if rejected is not None:
-            bad = bad | rejected.T
-        per_kind = {
-            'slip_risk': (ic & (use > ratio), ~ic | (use < ratio * (1.0 - h))),
-            'contact_lost': (~ic & valid & established & others, ic | (valid & ~any_contact)),
-            'stale': (stale, ~stale),
-            'bad_input': (bad, ~bad),
-            'sign_inverted': (st == STATUS_CODES['sign_inverted'], st == STATUS_CODES['ok']),
-            'hertz_validity': (ic & (hz > hvr), ~ic | (hz < hvr * (1.0 - h))),
-        }
-        thr = cfg.stability_threshold
-        index, pd = r.index[rows], r.positive_definite[rows]
-        raised_rows, released_rows = [], []
-        for kind in ALERT_KINDS:
-            if kind == 'unstable':
-                raised_rows.append((index < thr)[None])
-                released_rows.append((index > thr * (1.0 + h))[None])
-            elif kind == 'not_positive_definite':
-                raised_rows.append(~pd[None])
-                released_rows.append(pd[None])
-            else:
-                raised_rows.append(per_kind[kind][0])
-                released_rows.append(per_kind[kind][1])
-        keys = self._alert_keys()
-        state = self.tracker.state()
-        initial_run = np.array([state.get(k, -1) for k in keys])
-        active, final = track_batch(np.concatenate(raised_rows).T,
-                                    np.concatenate(released_rows).T, clear, initial_run)
-        self.tracker.set_state({k: int(final[i]) for i, k in enumerate(keys) if final[i] >= 0})
-        self._contact_run = [int(v) for v in run_after[:, -1]]
-        # Only keys active at some point (or before) matter for the level and the changes.
-        level, changed = r.level[rows], r.alerts_changed[rows]
-        for i in np.flatnonzero(active.any(axis=0) | (initial_run >= 0)):
-            on = active[:, i]
-            np.maximum(level, np.where(on, np.int8(ALERT_LEVELS[keys[i][0]]), np.int8(0)),
-                       out=level)
-            changed[0] |= on[0] != (initial_run[i] >= 0)
-            changed[1:] |= on[1:] != on[:-1]
-        # One tuple per run of samples with the same active set.
-        current: tuple[AlertKey, ...] = tuple(k for k in keys if state.get(k, -1) >= 0)
-        bounds = np.flatnonzero(changed).tolist() + [N]
-        alerts = r.alerts
-        alerts += [current] * bounds[0]
-        for start, stop in zip(bounds, bounds[1:]):
-            current = tuple(k for k, on in zip(keys, active[start].tolist()) if on)
-            alerts += [current] * (stop - start)

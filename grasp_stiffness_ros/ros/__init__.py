@@ -7,5 +7,5 @@ core's spec), :mod:`.diagnostics` (``/diagnostics`` as diagnostic_updater builds
 :mod:`.replay` (``grasp-stiffness replay``: publish a bag's serialized messages, timed) and
 :mod:`.demo` (``grasp-stiffness demo``). Nothing numeric is computed here: every number comes
 from :class:`~grasp_stiffness_ros.core.monitor.MonitorCore` and
-:class:`~grasp_stiffness_ros.core.pipeline.GraspState`.
+:class:`~grasp_stiffness_ros.core.state.GraspState`.
 """

@@ -4,7 +4,7 @@ Conversions between ROS messages and the plain values of the core.
 Everything here is a change of representation only: stamps <-> integer nanoseconds, a
 ``WrenchStamped`` -> ``(stamp_ns, frame_id, 6-tuple)``, :class:`~..core.conventions.Level` <->
 the 1-byte ``bytes`` rclpy uses for ``DiagnosticStatus.level``, and a
-:class:`~..core.pipeline.GraspState` -> the node's output messages. The hot path
+:class:`~..core.state.GraspState` -> the node's output messages. The hot path
 (:func:`wrench_from_cdr`, :func:`index_message`) uses plain Python, no numpy.
 """
 from __future__ import annotations
@@ -21,7 +21,7 @@ from std_msgs.msg import Float64, Float64MultiArray, MultiArrayDimension
 
 from ..cdr import float64_cdr, pose_array_cdr_values, wrench_stamped_from_cdr
 from ..core.conventions import Level, NS_PER_S
-from ..core.pipeline import GraspState
+from ..core.state import GraspState
 
 __all__ = [
     'stamp_to_ns', 'ns_to_stamp', 'wrench_from_msg', 'wrench_from_cdr', 'level_to_byte',

@@ -6,7 +6,7 @@ publishes: a ``diagnostic_msgs/DiagnosticArray`` with ``header.stamp`` = now, on
 ``DiagnosticStatus`` per task named ``'<node_name>: <task>'``, ``hardware_id`` set (``'none'``
 when there is no device id) and string ``KeyValue`` pairs. The tasks are ``grasp`` (the grasp as
 a whole) and ``finger <f>`` (one per finger). Every number comes from
-:class:`~..core.monitor.MonitorCore` and the last :class:`~..core.pipeline.GraspState`; the only
+:class:`~..core.monitor.MonitorCore` and the last :class:`~..core.state.GraspState`; the only
 thing measured here is the message rate per finger, over the last diagnostics period on the
 node's clock (as diagnostic_updater's ``FrequencyStatus`` does).
 """
@@ -24,7 +24,7 @@ from ..core.alerts import alert_level, alert_message, AlertKey
 from ..core.config import GraspConfig
 from ..core.conventions import ALERT_KINDS, Level, NS_PER_S, REJECT_REASONS
 from ..core.monitor import MonitorCore
-from ..core.pipeline import GraspState
+from ..core.state import GraspState
 
 __all__ = ['RateMeter', 'merge_alerts', 'finger_alerts', 'grasp_status', 'finger_status',
            'diagnostic_array', 'diagnostic_array_cdr', 'rejected_pairs']
