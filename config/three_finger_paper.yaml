@@ -68,7 +68,7 @@
       shear_modulus: 0.0               # Pa; custom only, 0.0 = E / (2 (1 + nu))
     contacts:
       f1:                              # t = pi/2: contact at (0.04, 0, 0)
-        wrench_topic: /f1/wrench
+        wrench_topic: f1/wrench
         frame_id: ''                   # expected header.frame_id; '' = not checked
         wrench_sign: 1.0               # the driver reports the wrench on the fingertip
         sensor_position: [0.05, 0.0, 0.0]                  # m, fingertip centre in grasp_frame
@@ -83,7 +83,7 @@
         fingertip_facing: [0.0, 0.0, 0.0]                  # automatic: +z here
         fingertip_half_angle: 1.5707963267948966           # rad (pi/2)
       f2:                              # t = 7 pi/6: contact at (-0.02, 0, 0.034641)
-        wrench_topic: /f2/wrench
+        wrench_topic: f2/wrench
         frame_id: ''
         wrench_sign: 1.0
         sensor_position: [-0.025, 0.0, 0.04330127018922193]
@@ -98,7 +98,7 @@
         fingertip_facing: [0.0, 0.0, 0.0]
         fingertip_half_angle: 1.5707963267948966
       f3:                              # t = 11 pi/6: contact at (-0.02, 0, -0.034641)
-        wrench_topic: /f3/wrench
+        wrench_topic: f3/wrench
         frame_id: ''
         wrench_sign: 1.0
         sensor_position: [-0.025, 0.0, -0.04330127018922193]

@@ -63,7 +63,7 @@
       shear_modulus: 0.0               # Pa; custom only, 0.0 = E / (2 (1 + nu))
     contacts:
       left:                            # contact at (0, 0.03, 0)
-        wrench_topic: /left/wrench
+        wrench_topic: left/wrench
         frame_id: ''                   # expected header.frame_id; '' = not checked
         wrench_sign: 1.0               # the driver reports the wrench on the fingertip
         sensor_position: [0.0, 0.06, 0.0]                  # m, sensor origin in grasp_frame
@@ -78,7 +78,7 @@
         fingertip_facing: [0.0, 0.0, 0.0]                  # automatic: +z here
         fingertip_half_angle: 1.5707963267948966           # rad (pi/2)
       right:                           # contact at (0, -0.03, 0)
-        wrench_topic: /right/wrench
+        wrench_topic: right/wrench
         frame_id: ''
         wrench_sign: 1.0
         sensor_position: [0.0, -0.06, 0.0]

@@ -915,7 +915,7 @@ def test_three_finger_paper_config_is_the_papers_grasp():
     d, r1 = 0.04, 0.01
     for c, t in zip(cfg.contacts, (math.pi / 2, 7 * math.pi / 6, 11 * math.pi / 6)):
         u = np.array([math.sin(t), 0.0, -math.cos(t)])
-        assert c.wrench_topic == f'/{c.name}/wrench' and c.wrench_sign == 1.0
+        assert c.wrench_topic == f'{c.name}/wrench' and c.wrench_sign == 1.0
         assert c.fingertip_material is MATERIALS['rubber']
         np.testing.assert_array_equal(c.fingertip_radii, [r1] * 3)
         np.testing.assert_array_equal(c.fingertip_center, [0.0, 0.0, 0.0])
