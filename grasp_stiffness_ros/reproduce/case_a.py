@@ -30,14 +30,12 @@ from pathlib import Path
 
 import numpy as np
 
-from grasp_stiffness_ros.core.geometric_stiffness import geometric_stiffness
-from grasp_stiffness_ros.core.indices import (
-    invariant_pair, PD_RTOL, positive_definite, scaled_stiffness)
-from grasp_stiffness_ros.reproduce.common import (
-    assemble, CHARACTERISTIC_LENGTH, CONTACT_DISTANCE, contact_coefficients, ContactPair,
+from .common import (
+    assemble, CHARACTERISTIC_LENGTH, contact_coefficients, CONTACT_DISTANCE, ContactPair,
     FINGERTIP_RADIUS, great_circle_contacts, printed_tolerance, pyplot, radius_label,
-    save_figure, spectra,
-    spectrum_error, SYMMETRIC_ANGLES)
+    save_figure, spectra, spectrum_error, SYMMETRIC_ANGLES)
+from ..core.geometric_stiffness import geometric_stiffness
+from ..core.indices import invariant_pair, PD_RTOL, positive_definite, scaled_stiffness
 
 #: Local curvatures of Fig. 11: name -> signed object radius R2 (m).
 CURVATURES = (('convex', 0.040), ('flat', math.inf), ('concave', -0.040))
@@ -66,6 +64,7 @@ def closed_form_spectrum(kn, kt, ktau, model: str, *, d: float = CONTACT_DISTANC
     kn, kt, ktau : array_like, shape [n]
         Contact coefficients (N/m, N/m, N m/rad), equal for the three contacts.
     model : {'soft_finger', 'paper'}
+        Contact stiffness model (``paper`` = eq. 20 literally, one tangent axis).
     d : float
         Contact distance, m.
     L : float, optional
@@ -75,6 +74,7 @@ def closed_form_spectrum(kn, kt, ktau, model: str, *, d: float = CONTACT_DISTANC
     -------
     ndarray, shape [n, 6]
         Ascending eigenvalues.
+
     """
     kn, kt, ktau = (np.asarray(v, dtype=float) for v in (kn, kt, ktau))
     rot = 1.0 if L is None else 1.0 / (L * L)
@@ -102,7 +102,9 @@ def symmetric_grasp(P, R2: float, model: str, kind: str, *,
     R2 : float
         Signed local object radius, m.
     model : {'soft_finger', 'paper'}
+        Contact stiffness model (``paper`` = eq. 20 literally, one tangent axis).
     kind : {'tangent', 'secant'}
+        Normal stiffness: tangent ``2 a E*`` or the paper's eq. (39) secant.
     pair : ContactPair, optional
         Materials (default rubber on aluminium).
 
@@ -111,6 +113,7 @@ def symmetric_grasp(P, R2: float, model: str, kind: str, *,
     dict
         ``K`` [n, 6, 6], ``raw`` and ``scaled`` eigenvalues [n, 6], closed forms of both, the
         contact coefficients.
+
     """
     pair = pair or ContactPair.of('rubber', 'aluminium')
     c = contact_coefficients(P, R2, pair, kind=kind)
@@ -126,18 +129,14 @@ def symmetric_grasp(P, R2: float, model: str, kind: str, *,
 
 
 def compute(forces=FORCES) -> dict:
-    """
-    Fig. 12 data: ``{curvature: {model: {kind: symmetric_grasp(...)}}}``.
-    """
+    """Fig. 12 data: ``{curvature: {model: {kind: symmetric_grasp(...)}}}``."""
     return {name: {model: {kind: symmetric_grasp(forces, R2, model, kind) for kind in KINDS}
                    for model in MODELS}
             for name, R2 in CURVATURES}
 
 
 def describe_mode(vector) -> str:
-    """
-    Name an eigenvector of K: translation or rotation, along y (grasp-plane normal) or in-plane.
-    """
+    """Name an eigenvector of K: translation or rotation, along y (plane normal) or in-plane."""
     v = np.asarray(vector, dtype=float)
     t, r = v[:3], v[3:]
     part, word = (t, 'translation along') if np.linalg.norm(t) >= np.linalg.norm(r) else (
@@ -148,18 +147,14 @@ def describe_mode(vector) -> str:
 
 
 def _ordered(data: dict, model: str, kind: str, index: str, loaded) -> bool:
-    """
-    Concave > flat > convex at every loaded force (Fig. 12 ordering).
-    """
+    """Concave > flat > convex at every loaded force (Fig. 12 ordering)."""
     cc, fl, cv = (data[name][model][kind][index][loaded, 0]
                   for name in ('concave', 'flat', 'convex'))
     return bool(np.all(cc > fl) and np.all(fl > cv))
 
 
 def _growing(data: dict, model: str, kind: str, index: str) -> bool:
-    """
-    lambda_min strictly increasing with the contact force for every curvature.
-    """
+    """lambda_min strictly increasing with the contact force for every curvature."""
     return all(bool(np.all(np.diff(data[name][model][kind][index][:, 0]) > 0.0))
                for name, _ in CURVATURES)
 
@@ -193,8 +188,9 @@ def reference_shift(P: float = 5.0, shift: float = 0.020) -> dict:
 
 def unit_dependence(K) -> dict:
     """
-    The raw lambda_min depends on the unit system (CONTACT_MECHANICS.md 4.6, pitfall 3).
+    Compare the raw lambda_min and its mode in SI and in mm units.
 
+    The raw lambda_min depends on the unit system (docs/contact_mechanics.md §4.6, pitfall 3).
     In SI (m, rad) the weakest mode of the symmetric grasp is a rotation (N m/rad); in mm the
     same K (N/mm, N, N mm/rad) = 1e-3 S K S with L = 1 mm has a translational weakest mode.
     """
@@ -248,6 +244,7 @@ def euler_eq18_check() -> dict:
     dict
         Per contact the angle between the rebuilt and the true normal and the rotation error of
         the rebuilt frame, degrees.
+
     """
     def rz(a):
         c, s = math.cos(a), math.sin(a)
@@ -274,9 +271,7 @@ def euler_eq18_check() -> dict:
 
 
 def summarise(data: dict, forces=FORCES) -> dict:
-    """
-    The JSON-able Case A summary (DESIGN.md section 6 key ``case_a``).
-    """
+    """Summarise Case A as JSON-able values (docs/design.md §6 key ``case_a``)."""
     P = np.asarray(forces, dtype=float)
     loaded = P > 0.0
     i5 = int(np.argmin(np.abs(P - 5.0)))
@@ -353,9 +348,7 @@ def summarise(data: dict, forces=FORCES) -> dict:
 
 
 def plot_configurations(out_dir: Path) -> str:
-    """
-    Fig. 11 analogue: the symmetric grasp with convex, flat and concave local contact surfaces.
-    """
+    """Fig. 11 analogue: the symmetric grasp with convex, flat and concave local contacts."""
     plt = pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.9))
     R, p = great_circle_contacts(SYMMETRIC_ANGLES)
@@ -394,9 +387,7 @@ def plot_configurations(out_dir: Path) -> str:
 
 
 def plot_eigenvalues(data: dict, out_dir: Path, forces=FORCES) -> str:
-    """
-    Fig. 12 analogue: lambda_min against the contact force for the three curvatures.
-    """
+    """Fig. 12 analogue: lambda_min against the contact force for the three curvatures."""
     plt = pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
     colours = {'convex': 'tab:blue', 'flat': 'tab:gray', 'concave': 'tab:red'}
@@ -419,7 +410,7 @@ def plot_eigenvalues(data: dict, out_dir: Path, forces=FORCES) -> str:
     axes[0].set_ylabel('$\\lambda_{min}$ [N m/rad] (a rotation mode)')
     axes[1].set_title('soft finger: scaled $\\lambda_{min}(SKS)$, L = 40 mm', fontsize=10)
     axes[1].set_ylabel('$\\lambda_{min}$ [N/m]')
-    axes[2].set_title("paper eq. (20) literally: $\\lambda_{min} \\equiv 0$ (y translation)",
+    axes[2].set_title('paper eq. (20) literally: $\\lambda_{min} \\equiv 0$ (y translation)',
                       fontsize=10)
     axes[2].set_ylabel('eigenvalue [SI]')
     for ax in axes:
@@ -433,9 +424,7 @@ def plot_eigenvalues(data: dict, out_dir: Path, forces=FORCES) -> str:
 
 
 def run(out_dir: Path | None = None) -> dict:
-    """
-    Reproduce Case A (paper section V, Fig. 11-12); write the plots into ``out_dir`` if given.
-    """
+    """Reproduce Case A (paper section V, Fig. 11-12); write the plots into ``out_dir``."""
     data = compute()
     summary = summarise(data)
     if out_dir is not None:

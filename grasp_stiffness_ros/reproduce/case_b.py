@@ -39,11 +39,11 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from grasp_stiffness_ros.core.indices import grasp_area, PD_RTOL
-from grasp_stiffness_ros.reproduce.common import (
-    assemble, CHARACTERISTIC_LENGTH, CONTACT_DISTANCE, contact_coefficients, ContactPair,
+from .common import (
+    assemble, CHARACTERISTIC_LENGTH, contact_coefficients, CONTACT_DISTANCE, ContactPair,
     FINGERTIP_RADIUS, FRICTION, great_circle_contacts, pyplot, save_figure, spectra,
     SYMMETRIC_ANGLES)
+from ..core.indices import grasp_area, PD_RTOL
 
 GROUPS = 6
 RANDOM_PER_GROUP = 30
@@ -75,6 +75,7 @@ def draw_configurations(seed: int = 0, groups: int = GROUPS,
     -------
     ndarray, shape [groups, per_group + 1, 3]
         Angles in [0, 2 pi), rad, sorted within each configuration.
+
     """
     rng = np.random.default_rng(seed)
     random = np.sort(rng.uniform(0.0, 2.0 * np.pi, size=(groups, per_group, 3)), axis=-1)
@@ -85,17 +86,22 @@ def draw_configurations(seed: int = 0, groups: int = GROUPS,
 def fingertips_overlap(theta, *, d: float = CONTACT_DISTANCE,
                        R1: float = FINGERTIP_RADIUS) -> np.ndarray:
     """
-    True where two spherical fingertips (centres at d + R1 from the centre) intersect.
+    Flag the grasps where two spherical fingertips (centres at d + R1 from the centre) meet.
 
     Parameters
     ----------
     theta : array_like, shape [..., F]
         Contact angles, rad.
+    d : float
+        Contact distance, m.
+    R1 : float
+        Fingertip radius, m.
 
     Returns
     -------
     ndarray of bool, shape [...]
         Some pair of fingertip centres is closer than 2 R1.
+
     """
     t = np.asarray(theta, dtype=float)
     overlap = np.zeros(t.shape[:-1], dtype=bool)
@@ -160,6 +166,7 @@ def equilibrium_forces(theta, *, total: float = 3.0 * CONTACT_FORCE, mu: float =
         ``P`` [n, 3] and ``Q`` [n, 3] (N; NaN where not held), ``friction_use`` [n] (least
         max_i |Q_i|/(mu P_i); inf where no equilibrium within the friction cone exists) and
         ``held`` [n] bool.
+
     """
     t = np.asarray(theta, dtype=float).reshape(-1, 3)
     n = t.shape[0]
@@ -212,13 +219,16 @@ def equilibrium_forces(theta, *, total: float = 3.0 * CONTACT_FORCE, mu: float =
 
 def evaluate(theta, *, model: str = 'soft_finger', forces: dict | None = None) -> dict:
     """
-    Indices of great-circle grasps: area [28], raw and scaled lambda_min (eq. 19-20, 60).
+    Compute the indices of great-circle grasps: area [28], raw and scaled lambda_min.
+
+    The scaled index is eq. (19-20) with the characteristic length of eq. (60).
 
     Parameters
     ----------
     theta : array_like, shape [..., 3]
         Contact angles, rad.
     model : {'soft_finger', 'paper'}
+        Contact stiffness model (``paper`` = eq. 20 literally, one tangent axis).
     forces : dict, optional
         ``P`` and ``Q`` arrays [..., 3] from :func:`equilibrium_forces` (Mindlin partial slip
         applied to kt); default equal normal forces of :data:`CONTACT_FORCE` with Q = 0.
@@ -228,6 +238,7 @@ def evaluate(theta, *, model: str = 'soft_finger', forces: dict | None = None) -
     dict of ndarray, shape [...]
         ``area`` (m^2), ``raw`` (SI) and ``scaled`` (N/m) lambda_min, ``raw_max`` and
         ``scaled_max`` (largest eigenvalues).
+
     """
     t = np.asarray(theta, dtype=float)
     pair = ContactPair.of('rubber', 'aluminium')
@@ -273,9 +284,7 @@ def correlations(area, index, index_max) -> dict:
 
 
 def _variant(theta, keep, values: dict, index: str, angles: bool = False) -> dict:
-    """
-    Per-group correlations of one variant (configurations where ``keep``).
-    """
+    """Per-group correlations of one variant (configurations where ``keep``)."""
     groups = []
     for g in range(theta.shape[0]):
         mask = keep[g]
@@ -293,9 +302,7 @@ def _variant(theta, keep, values: dict, index: str, angles: bool = False) -> dic
 
 
 def _collect(groups: list[dict], index: str) -> dict:
-    """
-    Group list plus the across-group extremes.
-    """
+    """Group list plus the across-group extremes."""
     rho = [g['spearman'] for g in groups]
     tau = [g['kendall'] for g in groups]
     defined = all(r is not None for r in rho + tau)
@@ -352,7 +359,7 @@ def compute(seed: int = 0, variants=VARIANTS) -> dict:
 
 def summarise(result: dict, seed: int) -> dict:
     """
-    The JSON-able Case B summary (DESIGN.md section 6 key ``case_b``).
+    Summarise Case B as JSON-able values (docs/design.md §6 key ``case_b``).
 
     The default variant (equal forces, soft finger, scaled index) sits at the top level, so the
     DESIGN keys are ``case_b.groups[i].spearman`` etc.; the others are nested by name.
@@ -433,9 +440,7 @@ def plot_configurations(result: dict, out_dir: Path) -> str:
 
 
 def plot_groups(summary: dict, out_dir: Path) -> str:
-    """
-    Fig. 14 analogue: normalised area and normalised lambda_min per configuration, 6 groups.
-    """
+    """Fig. 14 analogue: normalised area and normalised lambda_min per configuration, 6 groups."""
     plt = pyplot()
     fig, axes = plt.subplots(2, 3, figsize=(14, 6.4), sharey=True)
     for ax, (g, group) in zip(axes.flat, enumerate(summary['groups'])):
@@ -459,8 +464,10 @@ def plot_groups(summary: dict, out_dir: Path) -> str:
 
 def plot_variants(result: dict, summary: dict, out_dir: Path) -> str:
     """
-    Area against lambda_min, all groups pooled, for the equal-force, equilibrium and no-overlap
-    variants (Fig. 14 as a scatter; CONTACT_MECHANICS.md section 6 item 12).
+    Plot area against lambda_min, all groups pooled, one panel per variant.
+
+    The variants are equal forces, equilibrium and no overlap (Fig. 14 as a scatter;
+    docs/contact_mechanics.md §6 item 12).
     """
     plt = pyplot()
     names = [v for v in ('equal_forces', 'equilibrium', 'no_overlap', 'equilibrium_no_overlap')
@@ -486,9 +493,7 @@ def plot_variants(result: dict, summary: dict, out_dir: Path) -> str:
 
 
 def run(out_dir: Path | None = None, seed: int = 0) -> dict:
-    """
-    Reproduce Case B (paper section V, Fig. 13-14); write the plots into ``out_dir`` if given.
-    """
+    """Reproduce Case B (paper section V, Fig. 13-14); write the plots into ``out_dir``."""
     result = compute(seed)
     summary = summarise(result, seed)
     if out_dir is not None:

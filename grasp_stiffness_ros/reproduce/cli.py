@@ -40,9 +40,7 @@ _NUMBER_LIST = re.compile(r'\[\s*((?:(?:-?[0-9.eE+-]+|null|true|false),?\s*)+)\]
 
 
 def add_reproduce_arguments(parser: argparse.ArgumentParser) -> None:
-    """
-    Add the ``reproduce`` arguments (DESIGN.md section 6) to ``parser``.
-    """
+    """Add the ``reproduce`` arguments (DESIGN.md section 6) to ``parser``."""
     parser.add_argument('experiment', choices=tuple(EXPERIMENTS) + ('all',),
                         help='fig9 (section IV), case-a (Fig. 11-12), case-b (Fig. 13-14) '
                              'or all')
@@ -53,9 +51,7 @@ def add_reproduce_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _runner(name: str) -> Callable[[Path, int], dict]:
-    """
-    The ``run`` function of one experiment, imported on demand.
-    """
+    """Import the ``run`` function of one experiment on demand and return it."""
     if name == 'fig9':
         from grasp_stiffness_ros.reproduce import fig9
         return lambda out, seed: fig9.run(out)
@@ -67,17 +63,13 @@ def _runner(name: str) -> Callable[[Path, int], dict]:
 
 
 def dumps(summary: dict) -> str:
-    """
-    Indented JSON of a summary, NaN/inf as null, lists of numbers kept on one line.
-    """
+    """Indented JSON of a summary, NaN/inf as null, lists of numbers kept on one line."""
     text = json.dumps(json_safe(summary), indent=1, allow_nan=False)
     return _NUMBER_LIST.sub(lambda m: '[' + re.sub(r'\s+', ' ', m.group(1).strip()) + ']', text)
 
 
 def _load(path: Path) -> dict:
-    """
-    The existing summary (to be updated), or an empty one.
-    """
+    """Load the existing summary (to be updated), or return an empty one."""
     try:
         data = json.loads(path.read_text())
     except (OSError, ValueError):
@@ -94,9 +86,7 @@ def _flag(value) -> str:
 
 
 def format_table(summary: dict) -> str:
-    """
-    A short plain-text table of the headline numbers of a summary.
-    """
+    """Format the headline numbers of a summary as a short plain-text table."""
     lines = []
     fig9 = summary.get('fig9')
     if fig9:
@@ -137,9 +127,7 @@ def format_table(summary: dict) -> str:
 
 
 def run_reproduce(args: argparse.Namespace) -> int:
-    """
-    Run the chosen experiments, write DIR/summary.json and the plots, print the table.
-    """
+    """Run the chosen experiments, write DIR/summary.json and the plots, print the table."""
     out = Path(args.out)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -165,9 +153,7 @@ def run_reproduce(args: argparse.Namespace) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """
-    Stand-alone entry: ``python -m grasp_stiffness_ros.reproduce.cli all --out DIR``.
-    """
+    """Stand-alone entry: ``python -m grasp_stiffness_ros.reproduce.cli all --out DIR``."""
     parser = argparse.ArgumentParser(prog='grasp-stiffness reproduce',
                                      description="reproduce the paper's experiments")
     add_reproduce_arguments(parser)

@@ -31,10 +31,10 @@ from typing import Any
 
 import numpy as np
 
-from grasp_stiffness_ros.core import contact_stiffness as cs
-from grasp_stiffness_ros.core.grasp_stiffness import contact_stiffness_matrix, grasp_stiffness
-from grasp_stiffness_ros.core.indices import scaled_stiffness
-from grasp_stiffness_ros.core.materials import get_material, Material
+from ..core import contact_stiffness as cs
+from ..core.grasp_stiffness import contact_stiffness_matrix, grasp_stiffness
+from ..core.indices import scaled_stiffness
+from ..core.materials import get_material, Material
 
 #: Fingertip radius R1 (Table I), m.
 FINGERTIP_RADIUS = 0.010
@@ -66,6 +66,7 @@ class ContactPair:
         Mindlin compliance S = (2 - nu1)/G1 + (2 - nu2)/G2 (eq. 48), 1/Pa.
     gstar : float
         Torsional modulus G* = 1/(1/G1 + 1/G2) (eq. 59), Pa.
+
     """
 
     fingertip: Material
@@ -76,9 +77,7 @@ class ContactPair:
 
     @classmethod
     def of(cls, fingertip: str = 'rubber', obj: str = 'aluminium') -> ContactPair:
-        """
-        Build the pair from two library names (Table I: rubber, polyethylene, aluminium).
-        """
+        """Build the pair from two library names (Table I: rubber, polyethylene, aluminium)."""
         tip = get_material(fingertip)
         other = get_material(obj)
         return cls(
@@ -121,6 +120,7 @@ def contact_coefficients(P, R2, pair: ContactPair, *, kind: str = 'tangent',
     -------
     dict
         ``Rc`` (m), ``a`` (m), ``kn`` (N/m), ``kt`` (N/m), ``ktau`` (N m/rad), arrays [...].
+
     """
     P = np.asarray(P, dtype=float)
     Rc = cs.relative_radius(R1, R2)
@@ -158,6 +158,7 @@ def great_circle_contacts(theta, d: float = CONTACT_DISTANCE) -> tuple[np.ndarra
         Contact frames in the object frame (columns x, y, z), proper rotations.
     p : ndarray, shape [..., F, 3]
         Contact points, m.
+
     """
     t = np.asarray(theta, dtype=float)
     s, c = np.sin(t), np.cos(t)
@@ -191,6 +192,7 @@ def assemble(theta, kn, kt, ktau, model: str, *, d: float = CONTACT_DISTANCE,
     -------
     ndarray, shape [..., 6, 6]
         K in SI units.
+
     """
     R, p = great_circle_contacts(theta, d)
     p = p - np.asarray(reference, dtype=float)
@@ -212,6 +214,7 @@ def spectra(K, L: float = CHARACTERISTIC_LENGTH) -> tuple[np.ndarray, np.ndarray
     Returns
     -------
     raw, scaled : ndarray, shape [..., 6]
+
     """
     K = np.asarray(K, dtype=float)
     return np.linalg.eigvalsh(K), np.linalg.eigvalsh(scaled_stiffness(K, L))
@@ -228,10 +231,14 @@ def spectrum_error(numeric, closed) -> float:
     Parameters
     ----------
     numeric, closed : array_like, shape [..., 6]
+        Eigenvalues computed numerically and the closed-form spectrum, any order.
 
     Returns
     -------
     float
+        Largest relative deviation; inf where an all-zero closed form meets a nonzero numeric
+        spectrum, 0 for empty input.
+
     """
     num = np.sort(np.asarray(numeric, dtype=float), axis=-1)
     ref = np.sort(np.asarray(closed, dtype=float), axis=-1)
@@ -245,24 +252,22 @@ def spectrum_error(numeric, closed) -> float:
 
 def printed_tolerance(printed: str) -> float:
     """
-    Half a unit in the last digit of a printed decimal (``'5406'`` -> 0.5): its rounding bound.
+    Return the rounding bound of a printed decimal: half a unit in its last digit.
+
+    ``'5406'`` -> 0.5, ``'0.25'`` -> 0.005.
     """
     return 0.5 * 10.0 ** Decimal(printed).as_tuple().exponent * (1.0 + 1e-9)
 
 
 def radius_label(R2: float) -> str:
-    """
-    Signed radius in mm as a summary key: ``'+40'``, ``'-20'``, ``'inf'``.
-    """
+    """Signed radius in mm as a summary key: ``'+40'``, ``'-20'``, ``'inf'``."""
     if math.isinf(R2):
         return 'inf'
     return f'{R2 * 1e3:+.0f}'
 
 
 def json_safe(value: Any) -> Any:
-    """
-    Convert numpy values to JSON types; NaN and infinities become ``None`` (JSON has no NaN).
-    """
+    """Convert numpy values to JSON types; NaN and infinities become ``None`` (JSON has no NaN)."""
     if isinstance(value, dict):
         return {str(k): json_safe(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
@@ -280,9 +285,7 @@ def json_safe(value: Any) -> Any:
 
 
 def pyplot():
-    """
-    Return ``matplotlib.pyplot`` on the non-interactive Agg backend.
-    """
+    """Return ``matplotlib.pyplot`` on the non-interactive Agg backend."""
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt

@@ -29,9 +29,9 @@ from pathlib import Path
 
 import numpy as np
 
-from grasp_stiffness_ros.core import contact_stiffness as cs
-from grasp_stiffness_ros.reproduce.common import (
+from .common import (
     ContactPair, FINGERTIP_RADIUS, printed_tolerance, pyplot, radius_label, save_figure)
+from ..core import contact_stiffness as cs
 
 MATERIALS = ('rubber', 'polyethylene', 'aluminium')
 #: Signed radius ratios R2 / R1 (paper Fig. 8-9; inf = flat object).
@@ -71,9 +71,7 @@ CHECK_KTAU_1N = {'rubber': '0.007968', 'polyethylene': '0.007971', 'aluminium': 
 
 
 def _check(name: str, computed: float, printed: str, **where) -> dict:
-    """
-    One check of a printed value: ok when ``computed`` rounds to it.
-    """
+    """One check of a printed value: ok when ``computed`` rounds to it."""
     expected = float(printed)
     tol = printed_tolerance(printed)
     return dict(where, quantity=name, expected=expected, computed=computed, tolerance=tol,
@@ -82,8 +80,9 @@ def _check(name: str, computed: float, printed: str, **where) -> dict:
 
 def coefficients(obj: str, R2: float, forces=FORCES, *, R1: float = FINGERTIP_RADIUS) -> dict:
     """
-    Fig. 9 curves of one object: a (eq. 37), kn secant (eq. 39) and tangent, kt0 (eq. 48), ktau0
-    (eq. 59) against the normal force P.
+    Compute the Fig. 9 curves of one object against the normal force P.
+
+    The curves are a (eq. 37), kn secant (eq. 39) and tangent, kt0 (eq. 48) and ktau0 (eq. 59).
 
     Parameters
     ----------
@@ -101,6 +100,7 @@ def coefficients(obj: str, R2: float, forces=FORCES, *, R1: float = FINGERTIP_RA
     dict of ndarray, shape [n]
         ``Rc``, ``a``, ``delta``, ``kn_secant``, ``kn_tangent`` (N/m), ``kt0`` (N/m), ``ktau0``
         (N m/rad).
+
     """
     pair = ContactPair.of('rubber', obj)
     P = np.asarray(forces, dtype=float)
@@ -118,9 +118,7 @@ def coefficients(obj: str, R2: float, forces=FORCES, *, R1: float = FINGERTIP_RA
 
 
 def compute(forces=FORCES) -> dict:
-    """
-    All Fig. 9 curves: ``{material: {ratio label: coefficients}}`` (paper Fig. 9).
-    """
+    """All Fig. 9 curves: ``{material: {ratio label: coefficients}}`` (paper Fig. 9)."""
     return {obj: {_ratio_label(r): coefficients(obj, r * FINGERTIP_RADIUS, forces)
                   for r in RATIOS} for obj in MATERIALS}
 
@@ -130,9 +128,7 @@ def _ratio_label(ratio: float) -> str:
 
 
 def check_values() -> list[dict]:
-    """
-    Recompute the printed table of CONTACT_MECHANICS.md section 1.7 (Fig. 9 analogue).
-    """
+    """Recompute the printed table of CONTACT_MECHANICS.md section 1.7 (Fig. 9 analogue)."""
     rows = []
     for obj, R2_mm, P, printed in CHECK_TABLE:
         c = coefficients(obj, R2_mm * 1e-3, np.array([P]))
@@ -195,9 +191,7 @@ def _strictly_increasing(values: np.ndarray) -> bool:
 
 
 def paper_claims(curves: dict, forces=FORCES) -> dict:
-    """
-    The qualitative statements of paper section IV, tested on the Fig. 9 curves.
-    """
+    """Test the qualitative statements of paper section IV on the Fig. 9 curves."""
     loaded = np.asarray(forces) > 0.0
     labels = [_ratio_label(r) for r in RATIOS]
     negative = [lab for lab, r in zip(labels, RATIOS) if r < 0.0]
@@ -236,7 +230,9 @@ def paper_claims(curves: dict, forces=FORCES) -> dict:
 
 def plot(curves: dict, out_dir: Path, forces=FORCES) -> str:
     """
-    Draw the Fig. 9 analogue: four panels (kn secant eq. 39, kn tangent, kt0 eq. 48, ktau0 eq. 59).
+    Draw the Fig. 9 analogue in four panels.
+
+    The panels: kn secant (eq. 39), kn tangent, kt0 (eq. 48) and ktau0 (eq. 59).
     """
     plt = pyplot()
     fig, axes = plt.subplots(1, 4, figsize=(16, 4.4))
@@ -276,9 +272,7 @@ def plot(curves: dict, out_dir: Path, forces=FORCES) -> str:
 
 
 def summarise(curves: dict, forces=FORCES) -> dict:
-    """
-    The JSON-able Fig. 9 summary: endpoints, check values, findings.
-    """
+    """Summarise Fig. 9 as JSON-able values: endpoints, check values, findings."""
     P = np.asarray(forces, dtype=float)
     at_max = {}
     for m in MATERIALS:
@@ -316,9 +310,7 @@ def summarise(curves: dict, forces=FORCES) -> dict:
 
 
 def run(out_dir: Path | None = None) -> dict:
-    """
-    Reproduce Fig. 9 (paper section IV); write ``fig9.png`` into ``out_dir`` when given.
-    """
+    """Reproduce Fig. 9 (paper section IV); write ``fig9.png`` into ``out_dir`` when given."""
     curves = compute()
     summary = summarise(curves)
     if out_dir is not None:

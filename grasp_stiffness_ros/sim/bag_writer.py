@@ -31,7 +31,7 @@ from .params import PARAMS_FILE, params_yaml
 from .sensor import Recording
 from .topics import (
     contact_topic, EVENTS_TOPIC, EXTERNAL_TOPIC, FLOAT_TYPE, normal_force_topic, POINT_TYPE,
-    STRING_TYPE, topic_list, topic_types, torsion_topic, WRENCH_TYPE, wrench_topic,
+    STRING_TYPE, topic_list, topic_types, torsion_topic, wrench_topic, WRENCH_TYPE,
 )
 
 
@@ -107,7 +107,6 @@ def bag_messages(rec: Recording, typestore: Any) -> list[tuple[str, str, int, An
     return [(topic, mtype, log, msg) for log, _, _, topic, mtype, msg in out]
 
 
-
 def _reliable_qos() -> Any:
     """Return the offered QoS of every connection: reliable, volatile, keep_last 10."""
     from rosbags.interfaces import (
@@ -161,4 +160,3 @@ def write_bag(rec: Recording, out_dir: str | Path) -> Path:
             writer.write(conns[topic], log_ns, ts.serialize_cdr(msg, mtype))
     (out / PARAMS_FILE).write_text(params_yaml(sc), encoding='utf-8')
     return out
-

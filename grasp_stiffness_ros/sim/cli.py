@@ -71,7 +71,6 @@ def simulate(scenario_name: str, out_dir: str | Path, *, seed: int = 0, noise: b
     return write_bag(record(sc, seed=seed, noise=noise), out)
 
 
-
 def add_simulate_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
     """
     Add the ``simulate`` arguments to a (sub)parser.

@@ -108,7 +108,6 @@ class FingerGeometry:
     fingertip_radius: float
 
 
-
 def finger_geometry(scenario: Scenario, finger: FingerSpec) -> FingerGeometry:
     """
     Compute a finger's static contact geometry.
@@ -373,5 +372,3 @@ def ground_truth(scenario: Scenario) -> GroundTruth:
         force_on_object=forces, normal_force=normal, tangential_force=tangential,
         torsion=torsion, sensor_wrench=sensor_wrench, contact_radius=a, hertz_ratio=ratio,
         friction_use=use, in_contact=in_contact, index=index, positive_definite=positive)
-
-

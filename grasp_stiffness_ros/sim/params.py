@@ -97,4 +97,3 @@ def params_yaml(scenario: Scenario | str) -> str:
             f'# Written by `grasp-stiffness simulate {sc.name}` (DESIGN.md section 4 layout).\n')
     return head + yaml.safe_dump(_params_document(sc), default_flow_style=None, sort_keys=False,
                                  width=99)
-

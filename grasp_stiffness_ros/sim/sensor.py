@@ -219,4 +219,3 @@ def record(scenario: Scenario | str, *, seed: int = 0, noise: bool = True) -> Re
     events.sort(key=lambda e: (e['start_ns'], e['kind'], e['finger']))
     return Recording(truth=truth, wrenches=tuple(records), bias=biases, events=tuple(events),
                      seed=seed, noise=noise)
-

@@ -334,7 +334,7 @@ class Scenario:
 
     @property
     def n_ticks(self) -> int:
-        """Number of 1 kHz ticks."""
+        """Return the number of 1 kHz ticks."""
         return int(round(self.duration_s * self.rate_hz))
 
     def finger(self, name: str) -> FingerSpec:
@@ -432,4 +432,3 @@ def mount_finger(name: str, direction: Vec3, object_radius: float, *, up: Vec3,
         fingertip_material=material, squeeze=squeeze, tangential_share=tangential_share,
         wrench_sign=wrench_sign, phase_offset_ns=phase_offset_ns,
         transport_delay_ns=transport_delay_ns)
-

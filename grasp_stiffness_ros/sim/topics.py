@@ -94,4 +94,3 @@ def topic_types(sc: Scenario) -> dict[str, str]:
         types[normal_force_topic(f)] = FLOAT_TYPE
         types[torsion_topic(f)] = FLOAT_TYPE
     return types
-
