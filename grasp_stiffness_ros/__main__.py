@@ -11,7 +11,7 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""``python -m grasp_stiffness_ros``: the ``grasp-stiffness`` command (``monitor`` runs the node)."""
+"""``python -m grasp_stiffness_ros``: the ``grasp-stiffness`` command (``monitor``: the node)."""
 import sys
 
 from .cli import main

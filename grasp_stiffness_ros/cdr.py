@@ -88,6 +88,7 @@ class WrenchBatch:
     ok : ndarray of bool, shape (k,)
         False for a message this decoder cannot read (other encapsulation, bad length, invalid
         string); its other fields are zero and ``frame_index`` is -1.
+
     """
 
     stamp_ns: NDArray[np.int64]
@@ -171,6 +172,7 @@ def decode_wrench_stamped(buffer: bytes | bytearray | memoryview | NDArray[np.ui
     ------
     ValueError
         If a payload extends past the end of ``buffer``.
+
     """
     u8 = np.frombuffer(buffer, dtype=np.uint8)
     offs = np.asarray(offsets, dtype=np.int64)
@@ -245,6 +247,7 @@ def wrench_stamped_from_cdr(data: bytes | memoryview
         ``stamp_ns = sec * 10**9 + nanosec``; ``wrench`` the 6 floats ``[f; m]`` as stored.
         None when this decoder cannot read the payload (other encapsulation, bad lengths,
         invalid string): the caller then uses a full deserialiser, which decodes it or raises.
+
     """
     size = len(data)
     if size < _HEAD + 1 + _WRENCH_BYTES or data[0] != 0:
@@ -331,6 +334,7 @@ def decode_wrench_stamped_messages(payloads: Sequence[bytes | memoryview]) -> Wr
     -------
     WrenchBatch
         The decoded fields, in the order of ``payloads``.
+
     """
     lengths = np.fromiter((len(p) for p in payloads), dtype=np.int64, count=len(payloads))
     offsets = np.zeros(len(payloads), dtype=np.int64)
@@ -411,6 +415,7 @@ def float64_multiarray_cdr(data: ArrayLike, dims: Sequence[tuple[str, int, int]]
         The layout's ``MultiArrayDimension`` entries.
     data_offset : int
         ``layout.data_offset``.
+
     """
     flat = np.ascontiguousarray(data, dtype='<f8').reshape(-1)
     key = (tuple((str(a), int(b), int(c)) for a, b, c in dims), int(data_offset), flat.size)
@@ -445,6 +450,7 @@ def pose_array_cdr(stamp_ns: int, frame_id: str, positions: ArrayLike,
         Pose positions.
     quaternions : array_like, shape (F, 4)
         Pose orientations ``(x, y, z, w)``.
+
     """
     pos = np.asarray(positions, dtype=np.float64).reshape(-1, 3)
     quat = np.asarray(quaternions, dtype=np.float64).reshape(-1, 4)

@@ -42,7 +42,7 @@ SUBCOMMANDS = {
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The top-level parser with one sub-parser per subcommand."""
+    """Build the top-level parser with one sub-parser per subcommand."""
     parser = argparse.ArgumentParser(
         prog='grasp-stiffness',
         description='Grasp stability from fingertip F/T sensors: offline tools and the node.')

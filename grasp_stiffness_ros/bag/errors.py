@@ -40,6 +40,7 @@ class BagError(Exception):
     where : str, optional
         Where in the bag it happened, e.g. ``'chunk at byte offset 123456'`` or
         ``'message 5012 of /f1/wrench'``.
+
     """
 
     def __init__(self, path: str | Path, problem: str, *, topic: str | None = None,

@@ -93,6 +93,7 @@ def format_kwargs(fmt: str) -> dict[str, str]:
     ------
     FleetArgumentError
         Unknown format, or a format other than ``csv`` while analyze has no format parameter.
+
     """
     if fmt not in FORMATS:
         raise FleetArgumentError(f'unknown format {fmt!r} (expected one of {", ".join(FORMATS)})')
@@ -204,6 +205,7 @@ def analyze_one(bag: str | Path, params: str | Path | None, out_dir: str | Path,
     dict
         ``{column: value}`` for :data:`FLEET_COLUMNS`; status ``ok``, ``partial`` (analyze
         status 1) or ``failed`` (any exception, or any other status), with the message.
+
     """
     bag, out = Path(bag), Path(out_dir)
     name = out.name
@@ -348,6 +350,7 @@ def analyze_many(inputs: Sequence[str | Path], out: str | Path, *,
     ------
     FleetArgumentError
         No bags, ``jobs < 1``, an unsupported format, or ``out`` cannot be created.
+
     """
     if not inputs:
         raise FleetArgumentError('no bags given')

@@ -190,6 +190,7 @@ class McapFile:
     ------
     BagError
         If the file cannot be opened or is not MCAP at all.
+
     """
 
     def __init__(self, path: Path) -> None:
@@ -342,6 +343,7 @@ class McapFile:
         ------
         ChunkError
             If the chunk cannot be decompressed, fails its CRC, or its records are malformed.
+
         """
         return self.locate(chunk, self.decompress(chunk))
 
@@ -356,6 +358,7 @@ class McapFile:
         ------
         ChunkError
             If the chunk cannot be decompressed or fails its size or CRC check.
+
         """
         return _decompress(chunk, self._mm[chunk.data_start:chunk.data_start + chunk.data_length])
 
@@ -367,6 +370,7 @@ class McapFile:
         ------
         ChunkError
             If its records are malformed.
+
         """
         located = self._from_index(chunk, raw) if chunk.indexes else None
         if located is None:
@@ -515,6 +519,7 @@ class McapFile:
             First and last log time (None without messages).
         error : ChunkError or None
             The first chunk that could not be read (the inventory stops there).
+
         """
         counts: dict[int, int] = {}
         start: int | None = None

@@ -118,6 +118,7 @@ def envelope(t_ns: np.ndarray, y: np.ndarray, columns: int, *, t0_ns: int | None
     EnvelopeArrays
         ``t_ns = t0 + i * width`` and per-column min / max (NaN for a column without finite
         samples).
+
     """
     t = np.asarray(t_ns, np.int64)
     y = np.asarray(y, float)
@@ -278,6 +279,9 @@ def plot_index(path: str | Path, index: EnvelopeArrays, force: EnvelopeArrays,
     first_ns, last_ns : int, optional
         Stamps of the first and last sample (time zero and the axis end); default the
         envelope's first column and last column start.
+    title : str
+        Figure title.
+
     """
     from matplotlib.collections import PolyCollection
     from matplotlib.figure import Figure

@@ -25,6 +25,7 @@ Examples
 >>> records = read_wrenches('bags/pinch', ['/f1/wrench', '/f2/wrench'])   # doctest: +SKIP
 >>> f1 = records['/f1/wrench']; f1.wrench.shape                            # doctest: +SKIP
 (20000, 6)
+
 """
 from __future__ import annotations
 
@@ -56,6 +57,7 @@ def normalize_msgtype(msgtype: str) -> str:
     --------
     >>> normalize_msgtype('geometry_msgs/WrenchStamped')
     'geometry_msgs/msg/WrenchStamped'
+
     """
     parts = msgtype.split('/')
     if len(parts) == 2:
@@ -93,6 +95,7 @@ class BagSource:
     ------
     BagError
         If the path does not exist or is no readable bag.
+
     """
 
     def __init__(self, path: str | Path) -> None:
@@ -201,7 +204,7 @@ class BagSource:
     # -- metadata ---------------------------------------------------------------------------
     @property
     def fast_capable(self) -> bool:
-        """True when the storage can be read directly (MCAP without rosbag2 file compression)."""
+        """Tell whether the storage can be read directly (MCAP, no rosbag2 file compression)."""
         return self.storage == 'mcap' and self.compression_mode in ('', 'none')
 
     @property
@@ -232,6 +235,7 @@ class BagSource:
         ------
         BagTopicError
             Naming the first missing or mistyped topic and listing the bag's topics.
+
         """
         for topic in topics:
             if topic not in self._topics:
@@ -266,6 +270,7 @@ class BagSource:
         ------
         BagError
             If the bytes do not decode as ``msgtype``.
+
         """
         try:
             return self.typestore.deserialize_cdr(raw, normalize_msgtype(msgtype))
@@ -290,6 +295,7 @@ class BagSource:
             If a requested topic is not in the bag.
         BagTruncatedError
             After the last readable message, when the bag breaks part-way.
+
         """
         wanted = set(self._topics if topics is None else topics)
         self.check_topics(wanted)
@@ -359,6 +365,7 @@ def read_wrenches(path: str | Path, topics: Sequence[str], *, start_ns: int | No
         The bag cannot be opened at all.
     ValueError
         For an unknown engine, no topics, or both forms of a time bound.
+
     """
     if engine not in ('auto', 'fast', 'rosbags'):
         raise ValueError(f"engine must be 'auto', 'fast' or 'rosbags', not {engine!r}")

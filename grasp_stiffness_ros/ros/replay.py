@@ -53,6 +53,7 @@ def message_class(msgtype: str) -> Any:
     ------
     ImportError
         If the message package is not installed.
+
     """
     msgtype = normalize_msgtype(msgtype)
     try:
@@ -159,6 +160,7 @@ def replay(bag: str | Path, *, rate: float = 1.0, loop: bool = False, clock: boo
         count).
     ValueError
         For a rate or depth out of range.
+
     """
     if not rate > 0:
         raise ValueError(f'rate must be > 0, got {rate}')
