@@ -199,7 +199,7 @@ def test_read_only_parameters_are_the_structural_ones():
 
 def test_spec_types_and_extension_defaults():
     by_name = {p.name: p for p in GLOBAL_PARAMETERS}
-    assert by_name['alert_clear_samples'].type == 'integer'
+    assert by_name['alert_clear_samples'].param_type == 'integer'
     assert by_name['alert_clear_samples'].default == 20
     assert by_name['marker_rate'].maximum == 30.0
     fingers = {p.name: p for p in FINGER_PARAMETERS}
@@ -913,11 +913,11 @@ def test_example_configs_set_every_parameter_in_ros_compatible_form(path):
     raw = _raw_ros_parameters(path)
     for name, value in raw.items():
         spec = parameter_spec(name)
-        if spec.type == 'double':
+        if spec.param_type == 'double':
             assert type(value) is float, name
-        elif spec.type == 'double_array':
+        elif spec.param_type == 'double_array':
             assert all(type(v) is float for v in value), name
-        elif spec.type == 'integer':
+        elif spec.param_type == 'integer':
             assert type(value) is int, name
 
 
@@ -1018,7 +1018,7 @@ def test_parameter_table_markdown():
         cells = [c for c in row.replace('\\|', '').split('|')][1:-1]
         assert len(cells) == 6, row
         assert spec.name in cells[0]
-        assert cells[1].strip() == spec.type
+        assert cells[1].strip() == spec.param_type
         assert cells[4].strip() == ('yes' if spec.read_only else 'no')
     assert '`contacts.<finger>.fingertip_radii`' in table
     assert '(paper: `secant`)' in table

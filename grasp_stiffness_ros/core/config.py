@@ -40,9 +40,9 @@ from typing import Final
 
 import numpy as np
 
-from grasp_stiffness_ros.core.errors import GraspConfigError
-from grasp_stiffness_ros.core.materials import custom_material, get_material, Material
-from grasp_stiffness_ros.core.parameters import (
+from .errors import GraspConfigError
+from .materials import custom_material, get_material, Material
+from .parameters import (
     coerce_value, FINGER_BY_NAME, FINGER_PARAMETERS, format_value, GLOBAL_BY_NAME,
     GLOBAL_PARAMETERS, parameter_spec, ParamSpec)
 
@@ -103,6 +103,7 @@ class FingerConfig:
         Allowed angle between a contact normal and ``facing`` [rad].
     facing_auto : bool
         True when ``facing`` was computed from the pose (``fingertip_facing: [0, 0, 0]``).
+
     """
 
     name: str
@@ -182,6 +183,7 @@ class GraspConfig:
         ------
         KeyError
             If the finger is not configured.
+
         """
         for contact in self.contacts:
             if contact.name == name:
@@ -206,6 +208,7 @@ class GraspConfig:
         ------
         GraspConfigError
             If a change is invalid or alters a read-only (structural) parameter.
+
         """
         for name, value in changes.items():
             spec = parameter_spec(name) if isinstance(name, str) else None
@@ -354,6 +357,7 @@ def config_from_parameters(values: Mapping[str, object]) -> GraspConfig:
         lengths, out-of-range values, unknown choices or materials, a missing
         ``contacts.<finger>`` block or ``sensor_position``, duplicate fingers, a non-unit
         quaternion, a conforming concave contact, ``stale_timeout <= sync_slop``, ...
+
     """
     given: dict[str, object] = {}
     ignored: dict[str, str] = {}
@@ -462,6 +466,7 @@ def ignored_warning(ignored: Mapping[str, str]) -> str:
     -------
     str
         One line naming every ignored parameter and why, '' when there is none.
+
     """
     if not ignored:
         return ''

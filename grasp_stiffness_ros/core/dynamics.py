@@ -86,6 +86,7 @@ def inertia_matrix(inertia: ArrayLike) -> NDArray[np.float64]:
     -------
     numpy.ndarray, shape (..., 3, 3)
         The symmetric inertia tensor, kg m^2.
+
     """
     v = np.asarray(inertia, dtype=float)
     if v.shape[-1] != 6:
@@ -116,6 +117,7 @@ def spatial_inertia(mass: ArrayLike, inertia: ArrayLike,
     -------
     numpy.ndarray, shape (..., 6, 6)
         Symmetric positive definite for a physical body; units kg, kg m, kg m^2.
+
     """
     m = np.asarray(mass, dtype=float)
     Io = inertia_matrix(inertia)
@@ -167,6 +169,7 @@ def natural_frequencies(K: ArrayLike, M: ArrayLike) -> NaturalModes:
     ------
     numpy.linalg.LinAlgError
         If M is not positive definite.
+
     """
     K = np.asarray(K, dtype=float)
     M = np.asarray(M, dtype=float)
@@ -204,6 +207,7 @@ def lowest_natural_frequency(K: ArrayLike, M: ArrayLike
         Hz (a float for a single pair of matrices).
     mode : numpy.ndarray, shape (..., 6)
         Unit twist ``[translation; rotation]`` of the lowest mode, largest component positive.
+
     """
     modes = natural_frequencies(K, M)
     f = modes.frequency[..., 0]

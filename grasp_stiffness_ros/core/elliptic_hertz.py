@@ -157,6 +157,7 @@ def relative_curvatures(R1_major, R1_minor, R2):
     -------
     A, B : float or numpy.ndarray, broadcast shape
         Relative curvatures, 1/m.
+
     """
     if all(isinstance(v, (int, float)) for v in (R1_major, R1_minor, R2)):
         lo, hi = (R1_major, R1_minor) if R1_major >= R1_minor else (R1_minor, R1_major)
@@ -207,6 +208,7 @@ def eccentricity(ratio: ArrayLike) -> NDArray[np.float64]:
     -------
     numpy.ndarray, shape (...)
         ``e`` in [0, 1).
+
     """
     r = np.asarray(ratio, dtype=float)
     r = np.where(r < 1.0, 1.0 / r, r)
@@ -289,6 +291,7 @@ def elliptic_contact_float(P: float, A: float, B: float, Estar: float
     -------
     tuple of float
         The :class:`EllipticContact` fields ``(a, b, e, delta, kn, K, D)``.
+
     """
     if not (A > 0.0 and B > 0.0 and Estar > 0.0) or not P > 0.0:
         if P <= 0.0 and A > 0.0 and B > 0.0:
@@ -327,6 +330,7 @@ def elliptic_contact(P, A, B, Estar) -> EllipticContact:
     EllipticContact
         ``(a m, b m, e, delta m, kn N/m, K, D)``; floats for float arguments, else arrays of the
         broadcast shape.
+
     """
     if all(isinstance(v, (int, float)) for v in (P, A, B, Estar)):
         return EllipticContact._make(elliptic_contact_float(float(P), float(A), float(B),
@@ -371,6 +375,7 @@ def mindlin_tangential_stiffness(a, K, D, G1, nu1, G2, nu2):
     -------
     kt_major, kt_minor : float or numpy.ndarray, broadcast shape
         Stiffness for a force along the major axis a and along the minor axis b, N/m.
+
     """
     cx = ((1.0 - nu1) * K + nu1 * D) / G1 + ((1.0 - nu2) * K + nu2 * D) / G2
     cy = (K - nu1 * D) / G1 + (K - nu2 * D) / G2
@@ -396,6 +401,7 @@ def torsional_stiffness_equivalent(a, b, Gstar):
     -------
     float or numpy.ndarray
         ``ktau0``, N m/rad.
+
     """
     ab = a * b
     return (16.0 / 3.0) * Gstar * ab * (ab ** 0.5)
@@ -421,6 +427,7 @@ def circular_approximation_ratio(R1_major, R1_minor, R2):
     -------
     float
         The ratio (dimensionless; < 1: the approximation is too soft).
+
     """
     A, B = relative_curvatures(float(R1_major), float(R1_minor), float(R2))
     Rc = 1.0 / (1.0 / math.sqrt(R1_major * R1_minor) + 1.0 / R2)
@@ -498,6 +505,7 @@ def torsional_stiffness_elliptic(a, b, G1, nu1, G2, nu2):
     -------
     float or numpy.ndarray, broadcast shape
         ``ktau0``, N m/rad.
+
     """
     args = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a, b, G1, nu1, G2, nu2)))
     out = np.empty(args[0].shape)

@@ -89,6 +89,7 @@ def tangent_basis(normals: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.f
     -------
     t1, t2 : numpy.ndarray, shape (..., 3)
         Unit tangents.
+
     """
     n = np.asarray(normals, dtype=float)
     axis = np.eye(3)[np.argmin(np.abs(n), axis=-1)]
@@ -131,6 +132,7 @@ def primitive_wrenches(points: ArrayLike, normals: ArrayLike, mu: ArrayLike, *,
     -------
     numpy.ndarray, shape (F * (num_edges [+ 2]), 6)
         Wrenches ``[f (N); m / L (N)]`` per unit normal force.
+
     """
     p = np.asarray(points, dtype=float).reshape(-1, 3)
     n = np.asarray(normals, dtype=float).reshape(-1, 3)
@@ -178,6 +180,7 @@ def epsilon_of_wrenches(wrenches: ArrayLike) -> float:
     -------
     float
         epsilon, in the units of the wrench coordinates (N per N of normal force), >= 0.
+
     """
     w = np.asarray(wrenches, dtype=float)
     if w.shape[0] < 7 or not np.all(np.isfinite(w)):
@@ -203,6 +206,7 @@ def ferrari_canny(points: ArrayLike, normals: ArrayLike, mu: ArrayLike, *,
     float
         epsilon (dimensionless: N of resisted wrench per N of total normal force; torques in
         units of L), 0 when the grasp is not force closure.
+
     """
     if np.asarray(points).reshape(-1, 3).shape[0] < 2:
         return 0.0
@@ -237,6 +241,7 @@ def ferrari_canny_many(points: ArrayLike, normals: ArrayLike, mu: ArrayLike,
     -------
     numpy.ndarray, shape (N,)
         epsilon per sample.
+
     """
     p = np.asarray(points, dtype=float)
     n = np.asarray(normals, dtype=float)

@@ -51,6 +51,7 @@ def _vector3(value: Any, name: str) -> tuple[float, float, float]:
     ------
     ValueError
         If ``value`` is not three finite numbers.
+
     """
     try:
         arr = np.asarray(value, dtype=float)
@@ -86,6 +87,7 @@ class Fingertip:
     Both fields are stored as tuples of three Python floats (hashable, immutable); use
     :attr:`center_array` / :attr:`radii_array` for read-only numpy views. The surface is the
     quadric of paper eq. (7)-(8) (Bicchi, Salisbury & Brock 1993, IJRR 12(3)).
+
     """
 
     center: tuple[float, float, float]
@@ -99,6 +101,7 @@ class Fingertip:
         ------
         ValueError
             On a non-finite centre or a radius that is not finite and > 0.
+
         """
         center = _vector3(self.center, 'center')
         radii = _vector3(self.radii, 'radii')
@@ -134,6 +137,7 @@ class Fingertip:
         -------
         Fingertip
             The sphere as an ellipsoid with three equal semi-axes.
+
         """
         r = float(radius)
         return cls(center, (r, r, r))
@@ -147,6 +151,7 @@ class Fingertip:
         -------
         numpy.ndarray, shape (3,)
             Centre ``o`` in the sensor frame [m].
+
         """
         return self._center_array
 
@@ -159,6 +164,7 @@ class Fingertip:
         -------
         numpy.ndarray, shape (3,)
             Semi-axes along the sensor axes [m].
+
         """
         return self._radii_array
 
@@ -171,6 +177,7 @@ class Fingertip:
         -------
         bool
             True for a sphere.
+
         """
         return self.radii[0] == self.radii[1] == self.radii[2]
 
@@ -183,6 +190,7 @@ class Fingertip:
         -------
         float
             ``max(radii)`` [m].
+
         """
         return max(self.radii)
 
@@ -202,6 +210,7 @@ class Fingertip:
         -------
         numpy.ndarray, shape (...) or float
             ``S(x)`` (dimensionless).
+
         """
         u = (np.asarray(x, dtype=float) - self.center_array) / self.radii_array
         return np.sum(u * u, axis=-1) - 1.0
@@ -223,6 +232,7 @@ class Fingertip:
         -------
         numpy.ndarray, shape (..., 3)
             Unit outward normals (dimensionless).
+
         """
         g = (np.asarray(x, dtype=float) - self.center_array) / self.radii_array ** 2
         with np.errstate(invalid='ignore', divide='ignore'):
@@ -241,6 +251,7 @@ class Fingertip:
         -------
         numpy.ndarray, shape (..., 3)
             ``d = (x - o) / sqrt(S(x) + 1)``, with ``d^T A^2 d = 1`` [m].
+
         """
         d = np.asarray(x, dtype=float) - self.center_array
         u = d / self.radii_array
@@ -265,6 +276,7 @@ class Fingertip:
         -------
         numpy.ndarray, shape (...) or float
             Gaussian curvature ``1/(R_1 R_2)`` [1/m^2].
+
         """
         d = self._on_surface(x)
         r = self.radii_array
@@ -289,6 +301,7 @@ class Fingertip:
         -------
         numpy.ndarray, shape (..., 2)
             Principal radii ``(R_min, R_max)`` in ascending order [m].
+
         """
         d = self._on_surface(x)
         w = 1.0 / self.radii_array ** 2
@@ -318,6 +331,7 @@ class Fingertip:
         -------
         numpy.ndarray, shape (...) or float
             ``sqrt(R_1 R_2)`` [m].
+
         """
         d = self._on_surface(x)
         r = self.radii_array
@@ -334,6 +348,7 @@ class Fingertip:
         -------
         float
             ``max(radii)^2 / min(radii)`` [m].
+
         """
         return max(self.radii) ** 2 / min(self.radii)
 
@@ -353,6 +368,7 @@ class Fingertip:
         -------
         numpy.ndarray, shape (..., 3)
             Surface points in the sensor frame [m]; NaN for a zero direction.
+
         """
         v = np.asarray(n, dtype=float) * self.radii_array
         with np.errstate(invalid='ignore', divide='ignore'):
@@ -375,6 +391,7 @@ class Fingertip:
         -------
         numpy.ndarray, shape (..., 3)
             Surface points in the sensor frame [m]; NaN for a zero direction.
+
         """
         u = np.asarray(u, dtype=float)
         with np.errstate(invalid='ignore', divide='ignore'):

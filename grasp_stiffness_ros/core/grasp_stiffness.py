@@ -11,23 +11,25 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""
+r"""
 Contact stiffness matrices and the grasp stiffness matrix.
 
-Paper eq. (19), (60), (A-31): parallel contacts add, ``K = sum_i Ad_i K_c,i Ad_i^T`` about the grasp
-frame origin, with ``Ad = [[R, 0], [[p]x R, R]]`` (eq. 10). Each contact stiffness is diagonal in its
-contact frame, so every contact is a set of independent springs along unit screws: a translation
-spring along axis ``u`` through point ``p`` has the unit wrench screw ``g = [u; p x u]`` (the column
-``Ad e_j``), a torsion spring about ``u`` has ``g = [0; u]``. Hence
+Paper eq. (19), (60), (A-31): parallel contacts add, ``K = sum_i Ad_i K_c,i Ad_i^T`` about the
+grasp frame origin, with ``Ad = [[R, 0], [[p]x R, R]]`` (eq. 10). Each contact stiffness is
+diagonal in its contact frame, so every contact is a set of independent springs along unit
+screws: a translation spring along axis ``u`` through point ``p`` has the unit wrench screw
+``g = [u; p x u]`` (the column ``Ad e_j``), a torsion spring about ``u`` has ``g = [0; u]``.
+Hence
 
-.. math:: K = \\sum_j k_j g_j g_j^T = W \\, \\mathrm{diag}(k) \\, W^T.
+.. math:: K = \sum_j k_j g_j g_j^T = W \, \mathrm{diag}(k) \, W^T.
 
 The hot paths evaluate each contact's 21 independent entries from these closed forms
 (:func:`soft_finger_terms`, :func:`paper_terms`), for floats (per sample) or arrays (batch);
 :func:`grasp_stiffness` is the literal 6x6 congruence they are tested against. The two contact
 models (DESIGN.md section 3):
 
-* ``soft_finger`` (default): ``K_c = diag(kt, kt, kn, 0, 0, ktau)``, isotropic tangential stiffness.
+* ``soft_finger`` (default): ``K_c = diag(kt, kt, kn, 0, 0, ktau)``, isotropic tangential
+  stiffness.
 * ``paper``: eq. (20) literally, ``K_c = J diag(kn, kt, ktau) J^T`` with one tangent axis (x). It
   makes every planar grasp singular (CONTACT_MECHANICS.md section 4.2).
 """
@@ -42,6 +44,7 @@ from numpy.typing import ArrayLike, NDArray
 from .spatial import adjoint, transform_stiffness
 
 MODELS = ('soft_finger', 'paper')
+
 
 def contact_stiffness_matrix(kn: ArrayLike, kt: ArrayLike, ktau: ArrayLike,
                              model: str = 'soft_finger') -> NDArray[np.float64]:
@@ -61,6 +64,7 @@ def contact_stiffness_matrix(kn: ArrayLike, kt: ArrayLike, ktau: ArrayLike,
     -------
     K_c : ndarray, shape (..., 6, 6)
         Maps a contact-frame twist [translation; rotation] to a wrench [f; m].
+
     """
     kn, kt, ktau = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (kn, kt, ktau)))
     Kc = np.zeros(kn.shape + (6, 6))
@@ -70,7 +74,7 @@ def contact_stiffness_matrix(kn: ArrayLike, kt: ArrayLike, ktau: ArrayLike,
     elif model == 'paper':
         Kc[..., 0, 0] = kt
     else:
-        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+        raise ValueError(f'model must be one of {MODELS}, got {model!r}')
     Kc[..., 2, 2] = kn
     Kc[..., 5, 5] = ktau
     return Kc
@@ -94,13 +98,14 @@ def grasp_stiffness(R_contacts: ArrayLike, p_contacts: ArrayLike,
     -------
     K : ndarray, shape (..., 6, 6)
         Grasp stiffness, blocks N/m, N/rad, N and N*m/rad.
+
     """
     Ad = adjoint(np.asarray(R_contacts, dtype=float), np.asarray(p_contacts, dtype=float))
     return transform_stiffness(Ad, np.asarray(Kc, dtype=float)).sum(axis=-3)
 
 
 def cross3(a: Sequence, b: Sequence) -> tuple:
-    """``a x b`` for 3-sequences of floats or of arrays (both hot paths)."""
+    """Return ``a x b`` for 3-sequences of floats or of arrays (both hot paths)."""
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 

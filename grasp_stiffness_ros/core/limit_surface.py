@@ -153,6 +153,7 @@ def surface_point(s: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64
     -------
     u_f, u_m : numpy.ndarray, shape (n,)
         ``|f_t| / (mu P)`` and ``|tau| / ((3 pi/16) mu P a)`` at gross slip (dimensionless).
+
     """
     s = np.atleast_1d(np.asarray(s, dtype=float))
     inside = s < 1.0
@@ -234,6 +235,7 @@ def friction_use(u_f: float, u_m: float) -> float:
     float
         Friction use (dimensionless, >= 0; 1 at gross slip). Interpolation error <=
         :data:`INTERPOLATION_ERROR` relative.
+
     """
     x = abs(u_f)
     y = abs(u_m)
@@ -263,6 +265,7 @@ def friction_use_many(u_f: ArrayLike, u_m: ArrayLike) -> NDArray[np.float64]:
     -------
     numpy.ndarray, broadcast shape
         Friction use (dimensionless).
+
     """
     x = np.abs(np.asarray(u_f, dtype=float))
     y = np.abs(np.asarray(u_m, dtype=float))
@@ -301,6 +304,7 @@ def combined_friction_use(Q, Mz, mu, P, a):
     -------
     float or numpy.ndarray, broadcast shape
         Friction use (dimensionless; 1 at gross slip).
+
     """
     args = (Q, Mz, mu, P, a)
     if all(isinstance(v, (int, float)) for v in args):

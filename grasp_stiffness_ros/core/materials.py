@@ -58,6 +58,7 @@ class Material:
         Shear modulus G [Pa], > 0.
     source : str
         Where the numbers come from.
+
     """
 
     name: str
@@ -92,6 +93,7 @@ def isotropic_shear_modulus(youngs_modulus: float, poisson_ratio: float) -> floa
     -------
     float
         ``G = E / (2 (1 + nu))`` [Pa].
+
     """
     return youngs_modulus / (2.0 * (1.0 + poisson_ratio))
 
@@ -113,6 +115,7 @@ def youngs_modulus_from_shore_a(hardness: float) -> float:
     -------
     float
         E [Pa].
+
     """
     if not 0.0 < hardness < 100.0:
         raise ValueError(f'Shore A hardness must be in (0, 100) (got {hardness!r})')
@@ -225,6 +228,7 @@ def material_names() -> tuple[str, ...]:
     -------
     tuple of str
         The keys of :data:`MATERIALS` in library order (aliases not included).
+
     """
     return tuple(MATERIALS)
 
@@ -248,6 +252,7 @@ def get_material(name: str, *, parameter: str = 'material') -> Material:
     ------
     GraspConfigError
         If the name is unknown; the message lists the known names.
+
     """
     if not isinstance(name, str):
         raise GraspConfigError(parameter, f'must be a material name string (got {name!r})')
@@ -294,6 +299,7 @@ def custom_material(
     ------
     GraspConfigError
         Naming e.g. ``object.youngs_modulus`` when a value is out of range or not a number.
+
     """
     e = _number(youngs_modulus, f'{parameter_prefix}youngs_modulus')
     nu = _number(poisson_ratio, f'{parameter_prefix}poisson_ratio')

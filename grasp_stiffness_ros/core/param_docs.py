@@ -33,6 +33,7 @@ def parameter_table_markdown() -> str:
     str
         Columns name, type, default, unit, read-only, description (with constraints and the
         ``model: paper`` default); finger parameters appear as ``contacts.<finger>.<name>``.
+
     """
     lines = ['| name | type | default | unit | read-only | description |',
              '|---|---|---|---|---|---|']
@@ -47,6 +48,6 @@ def parameter_table_markdown() -> str:
         if constraint:
             description += f' [{constraint}]'
         lines.append(
-            f'| `{_cell(name)}` | {spec.type} | {_cell(default)} | {_cell(spec.unit)} | '
+            f'| `{_cell(name)}` | {spec.param_type} | {_cell(default)} | {_cell(spec.unit)} | '
             f"{'yes' if spec.read_only else 'no'} | {_cell(description)} |")
     return '\n'.join(lines) + '\n'

@@ -30,8 +30,8 @@ from typing import Final
 
 import yaml
 
-from grasp_stiffness_ros.core.config import config_from_parameters, GraspConfig, ignored_warning
-from grasp_stiffness_ros.core.errors import GraspConfigError
+from .config import config_from_parameters, GraspConfig, ignored_warning
+from .errors import GraspConfigError
 
 __all__ = ['RosSafeLoader', 'flatten_parameters', 'load_parameters', 'load_config']
 
@@ -101,6 +101,7 @@ def flatten_parameters(tree: Mapping[str, object], prefix: str = '') -> dict[str
     ------
     GraspConfigError
         For a key that is not a non-empty string.
+
     """
     flat: dict[str, object] = {}
     for key, value in tree.items():
@@ -171,6 +172,7 @@ def load_parameters(path: str | os.PathLike, node_name: str = 'grasp_monitor') -
     ------
     GraspConfigError
         Named after the file, for an unreadable file, invalid YAML or a wrong layout.
+
     """
     where = os.fspath(path)
     try:
@@ -230,6 +232,7 @@ def load_config(path: str | os.PathLike, node_name: str = 'grasp_monitor') -> Gr
     GraspConfigError
         Named after the parameter (the file is mentioned in the problem), or after the file for
         layout errors.
+
     """
     params = load_parameters(path, node_name)
     try:

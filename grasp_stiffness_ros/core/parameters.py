@@ -53,7 +53,7 @@ from typing import Final, Mapping
 
 import numpy as np
 
-from grasp_stiffness_ros.core.errors import GraspConfigError
+from .errors import GraspConfigError
 
 __all__ = [
     'PARAM_TYPES', 'MODELS', 'ParamSpec', 'GLOBAL_PARAMETERS', 'OBJECT_PARAMETERS',
@@ -82,7 +82,7 @@ class ParamSpec:
     name : str
         Full name for a global parameter (``'object.material'``), name relative to
         ``contacts.<finger>.`` for a finger parameter (``'fingertip_radii'``).
-    type : str
+    param_type : str
         One of :data:`PARAM_TYPES`.
     default : object
         Default value (arrays as tuples). In a finger parameter the string ``'{finger}'`` is
@@ -109,10 +109,11 @@ class ParamSpec:
         Accept +-inf (``object_radius: .inf`` is a flat surface). NaN is never accepted.
     required : bool
         No default: the parameter must be given (``sensor_position``).
+
     """
 
     name: str
-    type: str
+    param_type: str
     default: object
     description: str
     unit: str = ''
@@ -128,8 +129,8 @@ class ParamSpec:
     required: bool = False
 
     def __post_init__(self) -> None:
-        if self.type not in PARAM_TYPES:
-            raise ValueError(f'{self.name}: unknown parameter type {self.type!r}')
+        if self.param_type not in PARAM_TYPES:
+            raise ValueError(f'{self.name}: unknown parameter type {self.param_type!r}')
         if (self.default is None) != self.required:
             raise ValueError(f'{self.name}: default None if and only if required')
 
@@ -148,6 +149,7 @@ class ParamSpec:
         -------
         object
             The default (``None`` for a required parameter).
+
         """
         value = self.default
         if model == 'paper' and self.paper_default is not None:
@@ -169,6 +171,7 @@ class ParamSpec:
         -------
         str
             ``name`` or ``contacts.<finger>.<name>``.
+
         """
         return self.name if finger is None else f'contacts.{finger}.{self.name}'
 
@@ -180,6 +183,7 @@ class ParamSpec:
         -------
         str
             E.g. ``'> 0'``, ``'in (0, 30]'``, ``'one of: tangent, secant'``; '' if unconstrained.
+
         """
         parts = []
         if self.choices is not None:
@@ -188,7 +192,7 @@ class ParamSpec:
             parts.append(f'length {self.length}')
         bound = bound_text(self)
         if bound:
-            parts.append(('each ' if self.type == 'double_array' else '') + bound)
+            parts.append(('each ' if self.param_type == 'double_array' else '') + bound)
         return '; '.join(parts)
 
 
@@ -390,6 +394,7 @@ def defaults_for_model(model: str) -> dict[str, object]:
     ------
     GraspConfigError
         If ``model`` is unknown.
+
     """
     model = coerce_value(GLOBAL_BY_NAME['model'], model, 'model')
     return {p.name: p.default_for(model) for p in GLOBAL_PARAMETERS}
@@ -408,6 +413,7 @@ def finger_parameters(finger: str) -> tuple[ParamSpec, ...]:
     -------
     tuple of ParamSpec
         ``contacts.<finger>.<name>`` specs, ``'{finger}'`` resolved in defaults.
+
     """
     out = []
     for spec in FINGER_PARAMETERS:
@@ -430,6 +436,7 @@ def finger_defaults(finger: str) -> dict[str, object]:
     dict
         ``contacts.<finger>.<name>`` -> default; required parameters (``sensor_position``) are
         left out.
+
     """
     return {spec.full_name(finger): spec.default_for(finger=finger)
             for spec in FINGER_PARAMETERS if not spec.required}
@@ -448,6 +455,7 @@ def parameter_spec(name: str) -> ParamSpec | None:
     -------
     ParamSpec or None
         The spec (the relative finger spec for ``contacts.*`` names), ``None`` if unknown.
+
     """
     if name in GLOBAL_BY_NAME:
         return GLOBAL_BY_NAME[name]
@@ -524,8 +532,9 @@ def coerce_value(spec: ParamSpec, value: object, name: str) -> object:
     ------
     GraspConfigError
         Naming the parameter: wrong type or length, NaN, out of bounds, not one of the choices.
+
     """
-    kind = spec.type
+    kind = spec.param_type
     if kind == 'double':
         x = _coerce_double(spec, value, name)
         if spec.choices is not None and x not in spec.choices:

@@ -97,6 +97,7 @@ def index_std_from_gradient(gradient: ArrayLike, sigma: ArrayLike) -> float:
     -------
     float
         Standard deviation of the index.
+
     """
     g = np.asarray(gradient, dtype=float)
     s = np.broadcast_to(np.asarray(sigma, dtype=float), g.shape)
@@ -137,6 +138,7 @@ def index_std(finger_stiffness: Callable[[int, NDArray[np.float64]], ArrayLike],
     -------
     IndexUncertainty
         ``std`` (index unit), ``gradient`` (F, 6) and variance ``share`` (F, 6).
+
     """
     w = np.atleast_2d(np.asarray(wrenches, dtype=float))
     F = w.shape[0]

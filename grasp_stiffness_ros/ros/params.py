@@ -111,17 +111,17 @@ def descriptor_for(spec: ParamSpec, name: str) -> ParameterDescriptor:
     """
     description = spec.description + (f' [{spec.unit}]' if spec.unit else '')
     descriptor = ParameterDescriptor(
-        name=name, type=_ROS_TYPES[spec.type], description=description,
+        name=name, type=_ROS_TYPES[spec.param_type], description=description,
         additional_constraints=spec.constraint_text(), read_only=spec.read_only,
         dynamic_typing=True)
     if spec.minimum is None and spec.maximum is None:
         return descriptor
-    if spec.type == 'double' and spec.choices is None:
+    if spec.param_type == 'double' and spec.choices is None:
         lo = -math.inf if spec.minimum is None else float(spec.minimum)
         hi = math.inf if spec.maximum is None else float(spec.maximum)
         descriptor.floating_point_range = [FloatingPointRange(from_value=lo, to_value=hi,
                                                               step=0.0)]
-    elif spec.type == 'integer':
+    elif spec.param_type == 'integer':
         lo = -_INT64_MAX - 1 if spec.minimum is None else int(math.ceil(spec.minimum))
         hi = _INT64_MAX if spec.maximum is None else int(math.floor(spec.maximum))
         descriptor.integer_range = [IntegerRange(from_value=lo, to_value=hi, step=1)]
@@ -138,9 +138,9 @@ def coerce_parameter(parameter: Parameter) -> Parameter:
     if spec is None:
         return parameter
     kind = parameter.type_
-    if spec.type == 'double' and kind == Parameter.Type.INTEGER:
+    if spec.param_type == 'double' and kind == Parameter.Type.INTEGER:
         return Parameter(parameter.name, Parameter.Type.DOUBLE, float(parameter.value))
-    if spec.type == 'double_array' and kind == Parameter.Type.INTEGER_ARRAY:
+    if spec.param_type == 'double_array' and kind == Parameter.Type.INTEGER_ARRAY:
         return Parameter(parameter.name, Parameter.Type.DOUBLE_ARRAY,
                          [float(v) for v in parameter.value])
     return parameter
@@ -300,10 +300,10 @@ def _fix_value(name: str, value: object) -> tuple[object, bool]:
         ints = [_is_int(v) for v in value]
         floats = [isinstance(v, float) for v in value]
         mixed = any(ints) and any(floats) and all(i or f for i, f in zip(ints, floats))
-        if mixed or (spec is not None and spec.type == 'double_array' and all(ints)):
+        if mixed or (spec is not None and spec.param_type == 'double_array' and all(ints)):
             return [float(v) for v in value], True
         return value, False
-    if spec is not None and spec.type == 'double' and _is_int(value):
+    if spec is not None and spec.param_type == 'double' and _is_int(value):
         return float(value), True
     return value, False
 
