@@ -34,7 +34,7 @@ import tempfile
 
 ROOT = Path(__file__).resolve().parents[1]
 
-CHILD = r'''
+CHILD = r"""
 import sys, time
 sys.path.insert(0, sys.argv[1])
 import grasp_stiffness_ros
@@ -54,7 +54,7 @@ for _ in range(3):
     computes.append(time.perf_counter() - t1)
     del records, result, core
 print(min(reads[1:]), min(computes[1:]))
-'''
+"""
 
 
 def main() -> int:

@@ -41,8 +41,6 @@ import sys
 import tempfile
 import time
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / 'benchmarks'))
@@ -52,6 +50,7 @@ from bench_read import _payloads  # noqa: E402
 from grasp_stiffness_ros.bag import analyze as an  # noqa: E402
 from grasp_stiffness_ros.bag.reader import read_wrenches  # noqa: E402
 from grasp_stiffness_ros.core.param_file import load_config  # noqa: E402
+import numpy as np  # noqa: E402
 
 SOURCE = ROOT / 'bags' / 'three_finger_hold'
 TOPICS = ('/f1/wrench', '/f2/wrench', '/f3/wrench')
@@ -144,8 +143,8 @@ def main() -> int:
             t0 = time.perf_counter()
             fn(out / name, analysis)
             timings[name] = time.perf_counter() - t0
-        print('output writing (separate): ' + ', '.join(f'{k} {v:.2f} s'
-                                                      for k, v in timings.items()))
+        print('output writing (separate): '
+              + ', '.join(f'{k} {v:.2f} s' for k, v in timings.items()))
         base_times = []
         for _ in range(args.baseline_runs):
             t0 = time.perf_counter()

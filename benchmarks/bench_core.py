@@ -31,8 +31,6 @@ import statistics
 import sys
 import time
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / 'test'))
@@ -41,6 +39,7 @@ from grasp_stiffness_ros.core.grasp_stiffness import (  # noqa: E402
     contact_stiffness_matrix, grasp_stiffness)
 from grasp_stiffness_ros.core.param_file import load_config  # noqa: E402
 from grasp_stiffness_ros.core.pipeline import GraspPipeline  # noqa: E402
+import numpy as np  # noqa: E402
 
 
 def sample_wrenches(config, P, rng):
@@ -62,7 +61,7 @@ def sample_wrenches(config, P, rng):
 
 
 def baseline_update(config, wrench_list, pipeline):
-    """The textbook route for the same sample: per-contact adjoints and 6x6 congruences."""
+    """Return eigh(K) of the same sample the textbook way: per-contact adjoints and congruences."""
     # Reuse the package's sensing results so only the assembly + eigen route differs.
     state = pipeline.update(0, wrench_list)
     R = np.array([np.array(f.frame_grasp) for f in state.fingers])

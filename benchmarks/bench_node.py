@@ -776,7 +776,7 @@ def main() -> int:
     parser.add_argument('--runs', default='node/reliable,relay/reliable,node/sensor,relay/sensor',
                         help='comma-separated subset of the four runs')
     parser.add_argument('--dump', metavar='DIR',
-                        help='save each run\'s per-sample listener records (.npy) in DIR')
+                        help="save each run's per-sample listener records (.npy) in DIR")
     parser.add_argument('--listener-executor', choices=('events', 'single'), default='events',
                         help="the listener's executor: rclpy.experimental.EventsExecutor "
                         '(default: a third of the CPU, callback times only) or '
