@@ -14,9 +14,8 @@
 """Test helpers: forward models of fingertip wrenches, written independently of the solver."""
 from __future__ import annotations
 
-import numpy as np
-
 from grasp_stiffness_ros.core.fingertip import Fingertip
+import numpy as np
 
 
 def facing_contact(finger):
@@ -28,9 +27,11 @@ def facing_contact(finger):
 
 def squeeze_wrench(finger, P, tangential=(0.0, 0.0, 0.0), torsion=0.0):
     """
-    The wrench [f; m] the object applies on the fingertip (sensor frame, moment about the sensor
-    origin) for normal force P, a tangential force (projected on the tangent plane) and a
-    torsion about the outward normal: f = -P n + f_t, m = c x f + tau n.
+    Return the wrench [f; m] the object applies on the fingertip, in the sensor frame.
+
+    The moment is about the sensor origin; the load is the normal force P, a tangential force
+    (projected on the tangent plane) and a torsion about the outward normal:
+    f = -P n + f_t, m = c x f + tau n.
     """
     c, n = facing_contact(finger)
     ft = np.asarray(tangential, dtype=float)

@@ -129,6 +129,7 @@ class Harness:
         QoS of the helper's wrench publishers.
     reliable_inputs : bool
         Override the node's input QoS to reliable with a deep queue (and deepen its outputs).
+
     """
 
     def __init__(self, params: dict[str, object] | None = None, params_file: Path | None = None,

@@ -19,13 +19,6 @@ import hashlib
 import math
 from pathlib import Path
 
-from hypothesis import given, settings
-from hypothesis import strategies as st
-import numpy as np
-import pytest
-from scipy.spatial.transform import Rotation
-import yaml
-
 from grasp_stiffness_ros.core.config import (
     config_from_parameters, FingerConfig, GraspConfig, ignored_warning)
 from grasp_stiffness_ros.core.errors import GraspConfigError
@@ -35,6 +28,12 @@ from grasp_stiffness_ros.core.param_file import flatten_parameters, load_config,
 from grasp_stiffness_ros.core.parameters import (
     defaults_for_model, finger_defaults, FINGER_PARAMETERS, finger_parameters, GLOBAL_PARAMETERS,
     OBJECT_PARAMETERS, parameter_spec, ParamSpec)
+from hypothesis import given, settings
+from hypothesis import strategies as st
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+import yaml
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -297,7 +296,7 @@ def test_same_named_fields_hold_the_resolved_parameter_values():
 # --- integer literals and YAML number forms ------------------------------------------------
 
 def test_integer_literals_are_accepted_for_doubles(tmp_path):
-    path = write(tmp_path, '''
+    path = write(tmp_path, """
 /**:
   ros__parameters:
     fingers: [f1]
@@ -310,7 +309,7 @@ def test_integer_literals_are_accepted_for_doubles(tmp_path):
         fingertip_radii: [0.01, 0.01, 0.01]
         wrench_sign: -1
         object_radius: 1
-''')
+""")
     cfg = load_config(path)
     assert cfg.stability_threshold == 1000.0 and type(cfg.stability_threshold) is float
     assert type(cfg.friction_coefficient) is float
@@ -321,7 +320,7 @@ def test_integer_literals_are_accepted_for_doubles(tmp_path):
 
 
 def test_yaml_exponents_and_infinities_read_as_ros_reads_them(tmp_path):
-    path = write(tmp_path, '''
+    path = write(tmp_path, """
 /**:
   ros__parameters:
     fingers: [f1, f2]
@@ -330,7 +329,7 @@ def test_yaml_exponents_and_infinities_read_as_ros_reads_them(tmp_path):
     contacts:
       f1: {sensor_position: [0.0, 0.05, 0.0], object_radius: .inf}
       f2: {sensor_position: [0.0, -0.05, 0.0], object_radius: -.inf}
-''')
+""")
     cfg = load_config(path)
     assert cfg.object_material.youngs_modulus == 2.5e6
     assert cfg.object_material.shear_modulus == 8.3e5
@@ -539,7 +538,7 @@ def test_a_misspelt_required_parameter_is_named_in_the_error():
         in str(err)
     values['contacts.f2.fingertip_material'] = 'silicone'
     err = raises_naming('contacts.f2.sensor_position', values)
-    assert "(ignored contacts.f2.sensor_pos: unknown finger parameter" in str(err)
+    assert '(ignored contacts.f2.sensor_pos: unknown finger parameter' in str(err)
     values = minimal(**{'contacts.f3.object_radius': 0.04})
     del values['contacts.f3.sensor_position']
     assert 'ignored' not in str(raises_naming('contacts.f3.sensor_position', values))
@@ -763,12 +762,12 @@ def test_parameters_round_trip_and_runtime_changes():
 
 # --- YAML files -----------------------------------------------------------------------------
 
-BODY = '''
+BODY = """
     fingers: [f1]
     contacts:
       f1:
         sensor_position: [0.0, 0.05, 0.0]
-'''
+"""
 
 
 @pytest.mark.parametrize('key', ['/**', 'grasp_monitor', '/grasp_monitor', 'my_monitor'])
@@ -784,7 +783,7 @@ def test_yaml_namespaced_node_key(tmp_path):
 
 
 def test_yaml_several_blocks_merge_wildcard_and_this_node(tmp_path):
-    path = write(tmp_path, f'''
+    path = write(tmp_path, f"""
 /**:
   ros__parameters:{BODY}
     stability_threshold: 1.0
@@ -794,7 +793,7 @@ grasp_monitor:
 other_node:
   ros__parameters:
     stability_threshold: 3.0
-''')
+""")
     assert load_config(path).stability_threshold == 2.0
     params = load_parameters(path, node_name='other_node')
     assert params['stability_threshold'] == 3.0
@@ -1015,7 +1014,7 @@ def test_parameter_table_markdown():
     rows = lines[2:]
     assert len(rows) == len(GLOBAL_PARAMETERS) + len(FINGER_PARAMETERS)
     for row, spec in zip(rows, list(GLOBAL_PARAMETERS) + list(FINGER_PARAMETERS)):
-        cells = [c for c in row.replace('\\|', '').split('|')][1:-1]
+        cells = row.replace('\\|', '').split('|')[1:-1]
         assert len(cells) == 6, row
         assert spec.name in cells[0]
         assert cells[1].strip() == spec.param_type

@@ -18,7 +18,7 @@ import textwrap
 
 
 def test_core_imports_without_ros():
-    code = textwrap.dedent('''
+    code = textwrap.dedent("""
         import builtins, importlib, pkgutil, sys
         blocked = ('rclpy', 'geometry_msgs', 'std_msgs', 'diagnostic_msgs',
                    'visualization_msgs', 'std_srvs', 'rosidl_runtime_py', 'rosbags', 'mcap')
@@ -34,7 +34,7 @@ def test_core_imports_without_ros():
             importlib.import_module('grasp_stiffness_ros.core.' + name)
         assert not [m for m in sys.modules if m.split('.')[0] in blocked]
         print(len(names))
-    ''')
+    """)
     out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert int(out.stdout.strip()) >= 12

@@ -17,10 +17,9 @@ import re
 import subprocess
 import sys
 
-import pytest
-
 from grasp_stiffness_ros.core import conventions
 from grasp_stiffness_ros.core.param_docs import parameter_table_markdown
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / 'scripts'))

@@ -23,14 +23,13 @@ Natural frequencies of the held object against closed forms and scipy's generali
 """
 import math
 
-import numpy as np
-import pytest
-from scipy.linalg import eigh
-
 from grasp_stiffness_ros.core import contact_stiffness as cs
 from grasp_stiffness_ros.core import dynamics as dy
 from grasp_stiffness_ros.core.grasp_stiffness import contact_stiffness_matrix, grasp_stiffness
 from grasp_stiffness_ros.core.materials import get_material
+import numpy as np
+import pytest
+from scipy.linalg import eigh
 
 
 def _paper_grasp(P=5.0, d=0.04, R1=0.01, R2=0.04):

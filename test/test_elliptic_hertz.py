@@ -22,14 +22,13 @@ Elliptical Hertz contact against independent results.
 """
 import math
 
+from grasp_stiffness_ros.core import contact_stiffness as cs
+from grasp_stiffness_ros.core import elliptic_hertz as eh
 import numpy as np
 import pytest
 from scipy.integrate import quad
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
-
-from grasp_stiffness_ros.core import contact_stiffness as cs
-from grasp_stiffness_ros.core import elliptic_hertz as eh
 
 ESTAR = 3.0e6  # Pa
 P = 2.0  # N

@@ -18,11 +18,10 @@ Also: grasps that are not force closure give 0; rotation and scale invariance.
 """
 import math
 
+from grasp_stiffness_ros.core import ferrari_canny as fc
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
-
-from grasp_stiffness_ros.core import ferrari_canny as fc
 
 D = 0.03  # m
 

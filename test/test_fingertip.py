@@ -42,6 +42,7 @@ def _param_point(center, radii, th, ph):
     -------
     tuple of numpy.ndarray, each shape (N, 3)
         ``x, x_th, x_ph, x_thth, x_thph, x_phph`` [m].
+
     """
     a, b, c = radii
     st, ct, sp, cp = np.sin(th), np.cos(th), np.sin(ph), np.cos(ph)
@@ -70,6 +71,7 @@ def _fundamental_forms(center, radii, th, ph):
     -------
     tuple
         Points (N, 3) [m], Gaussian curvature (N,) [1/m^2], principal radii (N, 2) ascending [m].
+
     """
     x, x_t, x_p, x_tt, x_tp, x_pp = _param_point(center, radii, th, ph)
     nrm = np.cross(x_t, x_p)
@@ -93,6 +95,7 @@ def rng():
     -------
     numpy.random.Generator
         Deterministic RNG.
+
     """
     return np.random.default_rng(20240517)
 

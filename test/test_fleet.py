@@ -12,8 +12,9 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """
-grasp-stiffness analyze-many: serial, local processes and a Dask cluster give one table; bad
-bags become partial / failed rows without stopping the others; rows equal summary.json.
+grasp-stiffness analyze-many: serial, local processes and a Dask cluster give one table.
+
+Bad bags become partial / failed rows without stopping the others; rows equal summary.json.
 """
 import csv
 import json
@@ -22,10 +23,9 @@ import shutil
 import subprocess
 import sys
 
-import pytest
-
 from grasp_stiffness_ros.bag import fleet
 from grasp_stiffness_ros.bag.analyze import analyze
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 BAGS = ROOT / 'bags'
@@ -46,7 +46,7 @@ def read_table(path):
 
 
 def expected_row(summary):
-    """The fleet.csv values of one summary.json, counted here independently of fleet.py."""
+    """Count the fleet.csv values of one summary.json here, independently of fleet.py."""
     raised = [ev for ev in summary['alerts'] if ev['event'] == 'raised']
     cleared = [ev for ev in summary['alerts'] if ev['event'] == 'cleared']
     assert len(raised) + len(cleared) == len(summary['alerts'])
@@ -84,7 +84,7 @@ def bagset(tmp_path_factory):
 
 @pytest.fixture(scope='module')
 def dask_address(request):
-    """A real 2-process Dask cluster for this module, closed at the end."""
+    """Start a real 2-process Dask cluster for this module; close it at the end."""
     distributed = pytest.importorskip('dask.distributed')
     cluster = distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
                                        dashboard_address=None)

@@ -12,12 +12,11 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """The closed-form contact terms of the hot paths equal the literal sum of Ad K_c Ad^T."""
+from grasp_stiffness_ros.core.grasp_stiffness import (
+    contact_stiffness_matrix, full_entries, grasp_stiffness, paper_terms, soft_finger_terms)
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
-
-from grasp_stiffness_ros.core.grasp_stiffness import (
-    contact_stiffness_matrix, full_entries, grasp_stiffness, paper_terms, soft_finger_terms)
 
 
 @pytest.mark.parametrize('model', ['soft_finger', 'paper'])

@@ -20,11 +20,10 @@ polar coordinates about the *contact centre* with nested adaptive ``scipy.integr
 """
 import math
 
+from grasp_stiffness_ros.core import limit_surface as ls
 import numpy as np
 import pytest
 from scipy.integrate import quad
-
-from grasp_stiffness_ros.core import limit_surface as ls
 
 
 def _slip_loads(c):

@@ -17,11 +17,10 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import pytest
-
 from grasp_stiffness_ros.core.errors import GraspConfigError
 from grasp_stiffness_ros.core.materials import (
     custom_material, get_material, Material, MATERIALS, youngs_modulus_from_shore_a)
+import pytest
 
 # Dong et al., Table I, typed from paper.md: (E [Pa], G [Pa], nu).
 TABLE_I = {

@@ -424,8 +424,10 @@ def test_undecodable_payloads_are_counted_as_bad_input():
 @pytest.mark.parametrize('executor', ['events', 'single_threaded'])
 def test_node_process_serves_topics_services_and_parameters(executor):
     """
-    The node as a process under each executor: it computes from published wrenches, answers
-    ~/tare and the parameter services, and its timers publish /diagnostics.
+    Run the node as a process under each executor.
+
+    It computes from published wrenches, answers ~/tare and the parameter services, and its
+    timers publish /diagnostics.
     """
     import rclpy
     from diagnostic_msgs.msg import DiagnosticArray

@@ -12,20 +12,21 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """
-index.png plotting (bag/plot.py): the envelope against a brute-force min/max per column, the
-incremental Envelope against the one-shot one, alert intervals from events, PNGs written for a
-bundled bag and for a one-hour 10 M-sample series.
+index.png plotting (bag/plot.py) against independent results.
+
+The envelope against a brute-force min/max per column, the incremental Envelope against the
+one-shot one, alert intervals from events, PNGs written for a bundled bag and for a one-hour
+10 M-sample series.
 """
 from pathlib import Path
 import subprocess
 import sys
 import time
 
+from grasp_stiffness_ros.bag.plot import Envelope, envelope, Interval, intervals_from_events
+from grasp_stiffness_ros.bag.plot import plot_index_samples, time_unit
 import numpy as np
 import pytest
-
-from grasp_stiffness_ros.bag.plot import envelope, Envelope, Interval, intervals_from_events
-from grasp_stiffness_ros.bag.plot import plot_index_samples, time_unit
 
 ROOT = Path(__file__).resolve().parents[1]
 PNG_MAGIC = b'\x89PNG\r\n\x1a\n'

@@ -27,13 +27,12 @@ import json
 import math
 import time
 
-import numpy as np
-import pytest
-
 from grasp_stiffness_ros.reproduce import case_a, case_b, fig9
 from grasp_stiffness_ros.reproduce.cli import add_reproduce_arguments, run_reproduce
 from grasp_stiffness_ros.reproduce.common import (
     great_circle_contacts, spectrum_error, SYMMETRIC_ANGLES)
+import numpy as np
+import pytest
 
 PNG_SIGNATURE = b'\x89PNG\r\n\x1a\n'
 DESIGN_GROUP_KEYS = ('spearman', 'kendall', 'symmetric_max_area', 'symmetric_max_index')

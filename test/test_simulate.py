@@ -27,13 +27,12 @@ import json
 import math
 from pathlib import Path
 
+from grasp_stiffness_ros import sim
+from grasp_stiffness_ros.core.conventions import ALERT_KINDS
+from grasp_stiffness_ros.sim import scenarios as scn
 import numpy as np
 import pytest
 import yaml
-
-from grasp_stiffness_ros import sim
-from grasp_stiffness_ros.sim import scenarios as scn
-from grasp_stiffness_ros.core.conventions import ALERT_KINDS
 
 rosbags_hl = pytest.importorskip('rosbags.highlevel')
 typesys = pytest.importorskip('rosbags.typesys')
@@ -90,7 +89,7 @@ def _same_values(a: tuple, b: tuple) -> bool:
 
 
 def _leaves(doc) -> tuple:
-    """A YAML document's keys and scalar values, depth first in file order."""
+    """List a YAML document's keys and scalar values, depth first in file order."""
     if isinstance(doc, dict):
         return sum(((k,) + _leaves(v) for k, v in doc.items()), ())
     if isinstance(doc, list):

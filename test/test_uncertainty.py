@@ -22,16 +22,15 @@ samples; the index is lambda_min(S K S) with the configured fixed L. The Monte C
 import math
 from pathlib import Path
 
-import numpy as np
-import pytest
-
 from grasp_stiffness_ros.core import contact_stiffness as cs
-from grasp_stiffness_ros.core.param_file import load_config
 from grasp_stiffness_ros.core.contact_sensing import sense_contacts
 from grasp_stiffness_ros.core.fingertip import Fingertip
 from grasp_stiffness_ros.core.grasp_stiffness import full_entries, soft_finger_terms
+from grasp_stiffness_ros.core.param_file import load_config
 from grasp_stiffness_ros.core.uncertainty import index_std, index_std_from_gradient
 from grasp_support import squeeze_wrench
+import numpy as np
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = [ROOT / 'config' / 'three_finger_paper.yaml',
