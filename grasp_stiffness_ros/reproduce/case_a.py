@@ -424,7 +424,7 @@ def plot_eigenvalues(data: dict, out_dir: Path, forces=FORCES) -> str:
 
 
 def run(out_dir: Path | None = None) -> dict:
-    """Reproduce Case A (paper section V, Fig. 11-12); write the plots into ``out_dir``."""
+    """Reproduce Case A (paper section V, Fig. 11-12); plots into ``out_dir`` if given."""
     data = compute()
     summary = summarise(data)
     if out_dir is not None:

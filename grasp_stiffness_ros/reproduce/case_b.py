@@ -86,7 +86,7 @@ def draw_configurations(seed: int = 0, groups: int = GROUPS,
 def fingertips_overlap(theta, *, d: float = CONTACT_DISTANCE,
                        R1: float = FINGERTIP_RADIUS) -> np.ndarray:
     """
-    Flag the grasps where two spherical fingertips (centres at d + R1 from the centre) meet.
+    Flag where two spherical fingertips (centres at d + R1 from the centre) intersect.
 
     Parameters
     ----------
@@ -221,7 +221,7 @@ def evaluate(theta, *, model: str = 'soft_finger', forces: dict | None = None) -
     """
     Compute the indices of great-circle grasps: area [28], raw and scaled lambda_min.
 
-    The scaled index is eq. (19-20) with the characteristic length of eq. (60).
+    The grasp stiffness follows paper eq. (19-20) and (60).
 
     Parameters
     ----------
@@ -493,7 +493,7 @@ def plot_variants(result: dict, summary: dict, out_dir: Path) -> str:
 
 
 def run(out_dir: Path | None = None, seed: int = 0) -> dict:
-    """Reproduce Case B (paper section V, Fig. 13-14); write the plots into ``out_dir``."""
+    """Reproduce Case B (paper section V, Fig. 13-14); plots into ``out_dir`` if given."""
     result = compute(seed)
     summary = summarise(result, seed)
     if out_dir is not None:
