@@ -1,4 +1,17 @@
 #!/usr/bin/env python3
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 Offline analysis speed: ``analyze`` on a 10-minute, 3-finger, 1 kHz bag (DESIGN.md section 7).
 
@@ -28,8 +41,6 @@ import sys
 import tempfile
 import time
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / 'benchmarks'))
@@ -39,6 +50,7 @@ from bench_read import _payloads  # noqa: E402
 from grasp_stiffness_ros.bag import analyze as an  # noqa: E402
 from grasp_stiffness_ros.bag.reader import read_wrenches  # noqa: E402
 from grasp_stiffness_ros.core.param_file import load_config  # noqa: E402
+import numpy as np  # noqa: E402
 
 SOURCE = ROOT / 'bags' / 'three_finger_hold'
 TOPICS = ('/f1/wrench', '/f2/wrench', '/f3/wrench')
@@ -131,8 +143,8 @@ def main() -> int:
             t0 = time.perf_counter()
             fn(out / name, analysis)
             timings[name] = time.perf_counter() - t0
-        print('output writing (separate): ' + ', '.join(f'{k} {v:.2f} s'
-                                                      for k, v in timings.items()))
+        print('output writing (separate): '
+              + ', '.join(f'{k} {v:.2f} s' for k, v in timings.items()))
         base_times = []
         for _ in range(args.baseline_runs):
             t0 = time.perf_counter()

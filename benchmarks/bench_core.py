@@ -1,4 +1,17 @@
 #!/usr/bin/env python3
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 Core speed: one 3-finger update (sensing, stiffness, K, eigen, alerts) and the batch API.
 
@@ -18,8 +31,6 @@ import statistics
 import sys
 import time
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / 'test'))
@@ -28,6 +39,7 @@ from grasp_stiffness_ros.core.grasp_stiffness import (  # noqa: E402
     contact_stiffness_matrix, grasp_stiffness)
 from grasp_stiffness_ros.core.param_file import load_config  # noqa: E402
 from grasp_stiffness_ros.core.pipeline import GraspPipeline  # noqa: E402
+import numpy as np  # noqa: E402
 
 
 def sample_wrenches(config, P, rng):
@@ -49,7 +61,7 @@ def sample_wrenches(config, P, rng):
 
 
 def baseline_update(config, wrench_list, pipeline):
-    """The textbook route for the same sample: per-contact adjoints and 6x6 congruences."""
+    """Return eigh(K) of the same sample the textbook way: per-contact adjoints and congruences."""
     # Reuse the package's sensing results so only the assembly + eigen route differs.
     state = pipeline.update(0, wrench_list)
     R = np.array([np.array(f.frame_grasp) for f in state.fingers])

@@ -1,4 +1,17 @@
 #!/usr/bin/env python3
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 Node speed (DESIGN.md section 7): the live ``grasp_monitor`` node against a bare rclpy relay.
 
@@ -763,7 +776,7 @@ def main() -> int:
     parser.add_argument('--runs', default='node/reliable,relay/reliable,node/sensor,relay/sensor',
                         help='comma-separated subset of the four runs')
     parser.add_argument('--dump', metavar='DIR',
-                        help='save each run\'s per-sample listener records (.npy) in DIR')
+                        help="save each run's per-sample listener records (.npy) in DIR")
     parser.add_argument('--listener-executor', choices=('events', 'single'), default='events',
                         help="the listener's executor: rclpy.experimental.EventsExecutor "
                         '(default: a third of the CPU, callback times only) or '

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """Parameter spec, validation and YAML loading (docs/design.md §4)."""
 from __future__ import annotations
 
@@ -5,13 +18,6 @@ import dataclasses
 import hashlib
 import math
 from pathlib import Path
-
-from hypothesis import given, settings
-from hypothesis import strategies as st
-import numpy as np
-import pytest
-from scipy.spatial.transform import Rotation
-import yaml
 
 from grasp_stiffness_ros.core.config import (
     config_from_parameters, FingerConfig, GraspConfig, ignored_warning)
@@ -22,6 +28,12 @@ from grasp_stiffness_ros.core.param_file import flatten_parameters, load_config,
 from grasp_stiffness_ros.core.parameters import (
     defaults_for_model, finger_defaults, FINGER_PARAMETERS, finger_parameters, GLOBAL_PARAMETERS,
     OBJECT_PARAMETERS, parameter_spec, ParamSpec)
+from hypothesis import given, settings
+from hypothesis import strategies as st
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+import yaml
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -186,7 +198,7 @@ def test_read_only_parameters_are_the_structural_ones():
 
 def test_spec_types_and_extension_defaults():
     by_name = {p.name: p for p in GLOBAL_PARAMETERS}
-    assert by_name['alert_clear_samples'].type == 'integer'
+    assert by_name['alert_clear_samples'].param_type == 'integer'
     assert by_name['alert_clear_samples'].default == 20
     assert by_name['marker_rate'].maximum == 30.0
     fingers = {p.name: p for p in FINGER_PARAMETERS}
@@ -284,7 +296,7 @@ def test_same_named_fields_hold_the_resolved_parameter_values():
 # --- integer literals and YAML number forms ------------------------------------------------
 
 def test_integer_literals_are_accepted_for_doubles(tmp_path):
-    path = write(tmp_path, '''
+    path = write(tmp_path, """
 /**:
   ros__parameters:
     fingers: [f1]
@@ -297,7 +309,7 @@ def test_integer_literals_are_accepted_for_doubles(tmp_path):
         fingertip_radii: [0.01, 0.01, 0.01]
         wrench_sign: -1
         object_radius: 1
-''')
+""")
     cfg = load_config(path)
     assert cfg.stability_threshold == 1000.0 and type(cfg.stability_threshold) is float
     assert type(cfg.friction_coefficient) is float
@@ -308,7 +320,7 @@ def test_integer_literals_are_accepted_for_doubles(tmp_path):
 
 
 def test_yaml_exponents_and_infinities_read_as_ros_reads_them(tmp_path):
-    path = write(tmp_path, '''
+    path = write(tmp_path, """
 /**:
   ros__parameters:
     fingers: [f1, f2]
@@ -317,7 +329,7 @@ def test_yaml_exponents_and_infinities_read_as_ros_reads_them(tmp_path):
     contacts:
       f1: {sensor_position: [0.0, 0.05, 0.0], object_radius: .inf}
       f2: {sensor_position: [0.0, -0.05, 0.0], object_radius: -.inf}
-''')
+""")
     cfg = load_config(path)
     assert cfg.object_material.youngs_modulus == 2.5e6
     assert cfg.object_material.shear_modulus == 8.3e5
@@ -526,7 +538,7 @@ def test_a_misspelt_required_parameter_is_named_in_the_error():
         in str(err)
     values['contacts.f2.fingertip_material'] = 'silicone'
     err = raises_naming('contacts.f2.sensor_position', values)
-    assert "(ignored contacts.f2.sensor_pos: unknown finger parameter" in str(err)
+    assert '(ignored contacts.f2.sensor_pos: unknown finger parameter' in str(err)
     values = minimal(**{'contacts.f3.object_radius': 0.04})
     del values['contacts.f3.sensor_position']
     assert 'ignored' not in str(raises_naming('contacts.f3.sensor_position', values))
@@ -750,12 +762,12 @@ def test_parameters_round_trip_and_runtime_changes():
 
 # --- YAML files -----------------------------------------------------------------------------
 
-BODY = '''
+BODY = """
     fingers: [f1]
     contacts:
       f1:
         sensor_position: [0.0, 0.05, 0.0]
-'''
+"""
 
 
 @pytest.mark.parametrize('key', ['/**', 'grasp_monitor', '/grasp_monitor', 'my_monitor'])
@@ -771,7 +783,7 @@ def test_yaml_namespaced_node_key(tmp_path):
 
 
 def test_yaml_several_blocks_merge_wildcard_and_this_node(tmp_path):
-    path = write(tmp_path, f'''
+    path = write(tmp_path, f"""
 /**:
   ros__parameters:{BODY}
     stability_threshold: 1.0
@@ -781,7 +793,7 @@ grasp_monitor:
 other_node:
   ros__parameters:
     stability_threshold: 3.0
-''')
+""")
     assert load_config(path).stability_threshold == 2.0
     params = load_parameters(path, node_name='other_node')
     assert params['stability_threshold'] == 3.0
@@ -900,11 +912,11 @@ def test_example_configs_set_every_parameter_in_ros_compatible_form(path):
     raw = _raw_ros_parameters(path)
     for name, value in raw.items():
         spec = parameter_spec(name)
-        if spec.type == 'double':
+        if spec.param_type == 'double':
             assert type(value) is float, name
-        elif spec.type == 'double_array':
+        elif spec.param_type == 'double_array':
             assert all(type(v) is float for v in value), name
-        elif spec.type == 'integer':
+        elif spec.param_type == 'integer':
             assert type(value) is int, name
 
 
@@ -1002,10 +1014,10 @@ def test_parameter_table_markdown():
     rows = lines[2:]
     assert len(rows) == len(GLOBAL_PARAMETERS) + len(FINGER_PARAMETERS)
     for row, spec in zip(rows, list(GLOBAL_PARAMETERS) + list(FINGER_PARAMETERS)):
-        cells = [c for c in row.replace('\\|', '').split('|')][1:-1]
+        cells = row.replace('\\|', '').split('|')[1:-1]
         assert len(cells) == 6, row
         assert spec.name in cells[0]
-        assert cells[1].strip() == spec.type
+        assert cells[1].strip() == spec.param_type
         assert cells[4].strip() == ('yes' if spec.read_only else 'no')
     assert '`contacts.<finger>.fingertip_radii`' in table
     assert '(paper: `secant`)' in table

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 Natural frequencies of the held object against closed forms and scipy's generalized eigh.
 
@@ -10,14 +23,13 @@ Natural frequencies of the held object against closed forms and scipy's generali
 """
 import math
 
-import numpy as np
-import pytest
-from scipy.linalg import eigh
-
 from grasp_stiffness_ros.core import contact_stiffness as cs
 from grasp_stiffness_ros.core import dynamics as dy
 from grasp_stiffness_ros.core.grasp_stiffness import contact_stiffness_matrix, grasp_stiffness
 from grasp_stiffness_ros.core.materials import get_material
+import numpy as np
+import pytest
+from scipy.linalg import eigh
 
 
 def _paper_grasp(P=5.0, d=0.04, R1=0.01, R2=0.04):

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 Tests of the ellipsoidal fingertip geometry against closed forms written here.
 
@@ -29,6 +42,7 @@ def _param_point(center, radii, th, ph):
     -------
     tuple of numpy.ndarray, each shape (N, 3)
         ``x, x_th, x_ph, x_thth, x_thph, x_phph`` [m].
+
     """
     a, b, c = radii
     st, ct, sp, cp = np.sin(th), np.cos(th), np.sin(ph), np.cos(ph)
@@ -57,6 +71,7 @@ def _fundamental_forms(center, radii, th, ph):
     -------
     tuple
         Points (N, 3) [m], Gaussian curvature (N,) [1/m^2], principal radii (N, 2) ascending [m].
+
     """
     x, x_t, x_p, x_tt, x_tp, x_pp = _param_point(center, radii, th, ph)
     nrm = np.cross(x_t, x_p)
@@ -80,6 +95,7 @@ def rng():
     -------
     numpy.random.Generator
         Deterministic RNG.
+
     """
     return np.random.default_rng(20240517)
 

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 The Hertzian limit surface against closed forms and an independent 2-D quadrature.
 
@@ -7,11 +20,10 @@ polar coordinates about the *contact centre* with nested adaptive ``scipy.integr
 """
 import math
 
+from grasp_stiffness_ros.core import limit_surface as ls
 import numpy as np
 import pytest
 from scipy.integrate import quad
-
-from grasp_stiffness_ros.core import limit_surface as ls
 
 
 def _slip_loads(c):

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 The paper's experiments (``grasp-stiffness reproduce``): the documented results hold.
 
@@ -14,13 +27,12 @@ import json
 import math
 import time
 
-import numpy as np
-import pytest
-
 from grasp_stiffness_ros.reproduce import case_a, case_b, fig9
 from grasp_stiffness_ros.reproduce.cli import add_reproduce_arguments, run_reproduce
 from grasp_stiffness_ros.reproduce.common import (
     great_circle_contacts, spectrum_error, SYMMETRIC_ANGLES)
+import numpy as np
+import pytest
 
 PNG_SIGNATURE = b'\x89PNG\r\n\x1a\n'
 DESIGN_GROUP_KEYS = ('spearman', 'kendall', 'symmetric_max_area', 'symmetric_max_index')

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 The simulator: determinism, bundled bags, bag format and the physics of the ground truth.
 
@@ -14,13 +27,12 @@ import json
 import math
 from pathlib import Path
 
+from grasp_stiffness_ros import sim
+from grasp_stiffness_ros.core.conventions import ALERT_KINDS
+from grasp_stiffness_ros.sim import scenarios as scn
 import numpy as np
 import pytest
 import yaml
-
-from grasp_stiffness_ros import sim
-from grasp_stiffness_ros.sim import scenarios as scn
-from grasp_stiffness_ros.core.conventions import ALERT_KINDS
 
 rosbags_hl = pytest.importorskip('rosbags.highlevel')
 typesys = pytest.importorskip('rosbags.typesys')
@@ -77,7 +89,7 @@ def _same_values(a: tuple, b: tuple) -> bool:
 
 
 def _leaves(doc) -> tuple:
-    """A YAML document's keys and scalar values, depth first in file order."""
+    """List a YAML document's keys and scalar values, depth first in file order."""
     if isinstance(doc, dict):
         return sum(((k,) + _leaves(v) for k, v in doc.items()), ())
     if isinstance(doc, list):

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 ``grasp-stiffness analyze-many BAG [BAG ...] --out DIR``: ``analyze`` on a set of bags.
 
@@ -80,6 +93,7 @@ def format_kwargs(fmt: str) -> dict[str, str]:
     ------
     FleetArgumentError
         Unknown format, or a format other than ``csv`` while analyze has no format parameter.
+
     """
     if fmt not in FORMATS:
         raise FleetArgumentError(f'unknown format {fmt!r} (expected one of {", ".join(FORMATS)})')
@@ -191,6 +205,7 @@ def analyze_one(bag: str | Path, params: str | Path | None, out_dir: str | Path,
     dict
         ``{column: value}`` for :data:`FLEET_COLUMNS`; status ``ok``, ``partial`` (analyze
         status 1) or ``failed`` (any exception, or any other status), with the message.
+
     """
     bag, out = Path(bag), Path(out_dir)
     name = out.name
@@ -335,6 +350,7 @@ def analyze_many(inputs: Sequence[str | Path], out: str | Path, *,
     ------
     FleetArgumentError
         No bags, ``jobs < 1``, an unsupported format, or ``out`` cannot be created.
+
     """
     if not inputs:
         raise FleetArgumentError('no bags given')

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 Low-level MCAP reading for the fast path: record framing, chunks and message location.
 
@@ -177,6 +190,7 @@ class McapFile:
     ------
     BagError
         If the file cannot be opened or is not MCAP at all.
+
     """
 
     def __init__(self, path: Path) -> None:
@@ -329,6 +343,7 @@ class McapFile:
         ------
         ChunkError
             If the chunk cannot be decompressed, fails its CRC, or its records are malformed.
+
         """
         return self.locate(chunk, self.decompress(chunk))
 
@@ -343,6 +358,7 @@ class McapFile:
         ------
         ChunkError
             If the chunk cannot be decompressed or fails its size or CRC check.
+
         """
         return _decompress(chunk, self._mm[chunk.data_start:chunk.data_start + chunk.data_length])
 
@@ -354,6 +370,7 @@ class McapFile:
         ------
         ChunkError
             If its records are malformed.
+
         """
         located = self._from_index(chunk, raw) if chunk.indexes else None
         if located is None:
@@ -502,6 +519,7 @@ class McapFile:
             First and last log time (None without messages).
         error : ChunkError or None
             The first chunk that could not be read (the inventory stops there).
+
         """
         counts: dict[int, int] = {}
         start: int | None = None

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 ``index.png`` at any recording length: per-pixel-column min/max envelopes, alert bands, legend.
 
@@ -105,6 +118,7 @@ def envelope(t_ns: np.ndarray, y: np.ndarray, columns: int, *, t0_ns: int | None
     EnvelopeArrays
         ``t_ns = t0 + i * width`` and per-column min / max (NaN for a column without finite
         samples).
+
     """
     t = np.asarray(t_ns, np.int64)
     y = np.asarray(y, float)
@@ -265,6 +279,9 @@ def plot_index(path: str | Path, index: EnvelopeArrays, force: EnvelopeArrays,
     first_ns, last_ns : int, optional
         Stamps of the first and last sample (time zero and the axis end); default the
         envelope's first column and last column start.
+    title : str
+        Figure title.
+
     """
     from matplotlib.collections import PolyCollection
     from matplotlib.figure import Figure

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 Array containers for WrenchStamped topics read from a bag.
 
@@ -36,6 +49,7 @@ class TopicWrenches:
         Index of each message's ``header.frame_id`` in ``frame_ids``.
     frame_ids : tuple of str
         The distinct frame ids of this topic, in order of first appearance.
+
     """
 
     topic: str
@@ -82,6 +96,7 @@ class WrenchRecords:
         ``'fast'`` (direct MCAP + vectorised CDR) or ``'rosbags'``.
     fallback_decoded : int
         Messages of the fast path that the vectorised decoder left to rosbags.
+
     """
 
     path: Path
@@ -117,6 +132,7 @@ class WrenchCollector:
         The requested topics.
     engine : str
         Recorded in the result.
+
     """
 
     def __init__(self, path: Path, topics: Sequence[str], engine: str) -> None:

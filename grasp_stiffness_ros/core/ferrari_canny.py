@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 Ferrari-Canny grasp quality epsilon (L1 metric), from contact points, normals and friction.
 
@@ -76,6 +89,7 @@ def tangent_basis(normals: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.f
     -------
     t1, t2 : numpy.ndarray, shape (..., 3)
         Unit tangents.
+
     """
     n = np.asarray(normals, dtype=float)
     axis = np.eye(3)[np.argmin(np.abs(n), axis=-1)]
@@ -118,6 +132,7 @@ def primitive_wrenches(points: ArrayLike, normals: ArrayLike, mu: ArrayLike, *,
     -------
     numpy.ndarray, shape (F * (num_edges [+ 2]), 6)
         Wrenches ``[f (N); m / L (N)]`` per unit normal force.
+
     """
     p = np.asarray(points, dtype=float).reshape(-1, 3)
     n = np.asarray(normals, dtype=float).reshape(-1, 3)
@@ -165,6 +180,7 @@ def epsilon_of_wrenches(wrenches: ArrayLike) -> float:
     -------
     float
         epsilon, in the units of the wrench coordinates (N per N of normal force), >= 0.
+
     """
     w = np.asarray(wrenches, dtype=float)
     if w.shape[0] < 7 or not np.all(np.isfinite(w)):
@@ -190,6 +206,7 @@ def ferrari_canny(points: ArrayLike, normals: ArrayLike, mu: ArrayLike, *,
     float
         epsilon (dimensionless: N of resisted wrench per N of total normal force; torques in
         units of L), 0 when the grasp is not force closure.
+
     """
     if np.asarray(points).reshape(-1, 3).shape[0] < 2:
         return 0.0
@@ -224,6 +241,7 @@ def ferrari_canny_many(points: ArrayLike, normals: ArrayLike, mu: ArrayLike,
     -------
     numpy.ndarray, shape (N,)
         epsilon per sample.
+
     """
     p = np.asarray(points, dtype=float)
     n = np.asarray(normals, dtype=float)

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 Elastic material constants of fingertips and objects.
 
@@ -45,6 +58,7 @@ class Material:
         Shear modulus G [Pa], > 0.
     source : str
         Where the numbers come from.
+
     """
 
     name: str
@@ -79,6 +93,7 @@ def isotropic_shear_modulus(youngs_modulus: float, poisson_ratio: float) -> floa
     -------
     float
         ``G = E / (2 (1 + nu))`` [Pa].
+
     """
     return youngs_modulus / (2.0 * (1.0 + poisson_ratio))
 
@@ -100,6 +115,7 @@ def youngs_modulus_from_shore_a(hardness: float) -> float:
     -------
     float
         E [Pa].
+
     """
     if not 0.0 < hardness < 100.0:
         raise ValueError(f'Shore A hardness must be in (0, 100) (got {hardness!r})')
@@ -212,6 +228,7 @@ def material_names() -> tuple[str, ...]:
     -------
     tuple of str
         The keys of :data:`MATERIALS` in library order (aliases not included).
+
     """
     return tuple(MATERIALS)
 
@@ -235,6 +252,7 @@ def get_material(name: str, *, parameter: str = 'material') -> Material:
     ------
     GraspConfigError
         If the name is unknown; the message lists the known names.
+
     """
     if not isinstance(name, str):
         raise GraspConfigError(parameter, f'must be a material name string (got {name!r})')
@@ -281,6 +299,7 @@ def custom_material(
     ------
     GraspConfigError
         Naming e.g. ``object.youngs_modulus`` when a value is out of range or not a number.
+
     """
     e = _number(youngs_modulus, f'{parameter_prefix}youngs_modulus')
     nu = _number(poisson_ratio, f'{parameter_prefix}poisson_ratio')

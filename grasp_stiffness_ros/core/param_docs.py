@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """The README's parameter table, generated from the spec (:mod:`.parameters`)."""
 from __future__ import annotations
 
@@ -20,6 +33,7 @@ def parameter_table_markdown() -> str:
     str
         Columns name, type, default, unit, read-only, description (with constraints and the
         ``model: paper`` default); finger parameters appear as ``contacts.<finger>.<name>``.
+
     """
     lines = ['| name | type | default | unit | read-only | description |',
              '|---|---|---|---|---|---|']
@@ -34,6 +48,6 @@ def parameter_table_markdown() -> str:
         if constraint:
             description += f' [{constraint}]'
         lines.append(
-            f'| `{_cell(name)}` | {spec.type} | {_cell(default)} | {_cell(spec.unit)} | '
+            f'| `{_cell(name)}` | {spec.param_type} | {_cell(default)} | {_cell(spec.unit)} | '
             f"{'yes' if spec.read_only else 'no'} | {_cell(description)} |")
     return '\n'.join(lines) + '\n'

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 Reading ROS 2 parameter files (``--params-file`` YAML) for the offline tools.
 
@@ -17,8 +30,8 @@ from typing import Final
 
 import yaml
 
-from grasp_stiffness_ros.core.config import config_from_parameters, GraspConfig, ignored_warning
-from grasp_stiffness_ros.core.errors import GraspConfigError
+from .config import config_from_parameters, GraspConfig, ignored_warning
+from .errors import GraspConfigError
 
 __all__ = ['RosSafeLoader', 'flatten_parameters', 'load_parameters', 'load_config']
 
@@ -88,6 +101,7 @@ def flatten_parameters(tree: Mapping[str, object], prefix: str = '') -> dict[str
     ------
     GraspConfigError
         For a key that is not a non-empty string.
+
     """
     flat: dict[str, object] = {}
     for key, value in tree.items():
@@ -158,6 +172,7 @@ def load_parameters(path: str | os.PathLike, node_name: str = 'grasp_monitor') -
     ------
     GraspConfigError
         Named after the file, for an unreadable file, invalid YAML or a wrong layout.
+
     """
     where = os.fspath(path)
     try:
@@ -217,6 +232,7 @@ def load_config(path: str | os.PathLike, node_name: str = 'grasp_monitor') -> Gr
     GraspConfigError
         Named after the parameter (the file is mentioned in the problem), or after the file for
         layout errors.
+
     """
     params = load_parameters(path, node_name)
     try:

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 First-order propagation of force/torque sensor noise to the stability index.
 
@@ -84,6 +97,7 @@ def index_std_from_gradient(gradient: ArrayLike, sigma: ArrayLike) -> float:
     -------
     float
         Standard deviation of the index.
+
     """
     g = np.asarray(gradient, dtype=float)
     s = np.broadcast_to(np.asarray(sigma, dtype=float), g.shape)
@@ -124,6 +138,7 @@ def index_std(finger_stiffness: Callable[[int, NDArray[np.float64]], ArrayLike],
     -------
     IndexUncertainty
         ``std`` (index unit), ``gradient`` (F, 6) and variance ``share`` (F, 6).
+
     """
     w = np.atleast_2d(np.asarray(wrenches, dtype=float))
     F = w.shape[0]

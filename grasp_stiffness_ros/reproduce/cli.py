@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 The ``grasp-stiffness reproduce {fig9,case-a,case-b,all} --out DIR [--seed N]`` subcommand.
 
@@ -27,9 +40,7 @@ _NUMBER_LIST = re.compile(r'\[\s*((?:(?:-?[0-9.eE+-]+|null|true|false),?\s*)+)\]
 
 
 def add_reproduce_arguments(parser: argparse.ArgumentParser) -> None:
-    """
-    Add the ``reproduce`` arguments (DESIGN.md section 6) to ``parser``.
-    """
+    """Add the ``reproduce`` arguments (DESIGN.md section 6) to ``parser``."""
     parser.add_argument('experiment', choices=tuple(EXPERIMENTS) + ('all',),
                         help='fig9 (section IV), case-a (Fig. 11-12), case-b (Fig. 13-14) '
                              'or all')
@@ -40,9 +51,7 @@ def add_reproduce_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _runner(name: str) -> Callable[[Path, int], dict]:
-    """
-    The ``run`` function of one experiment, imported on demand.
-    """
+    """Import the ``run`` function of one experiment on demand and return it."""
     if name == 'fig9':
         from grasp_stiffness_ros.reproduce import fig9
         return lambda out, seed: fig9.run(out)
@@ -54,17 +63,13 @@ def _runner(name: str) -> Callable[[Path, int], dict]:
 
 
 def dumps(summary: dict) -> str:
-    """
-    Indented JSON of a summary, NaN/inf as null, lists of numbers kept on one line.
-    """
+    """Indented JSON of a summary, NaN/inf as null, lists of numbers kept on one line."""
     text = json.dumps(json_safe(summary), indent=1, allow_nan=False)
     return _NUMBER_LIST.sub(lambda m: '[' + re.sub(r'\s+', ' ', m.group(1).strip()) + ']', text)
 
 
 def _load(path: Path) -> dict:
-    """
-    The existing summary (to be updated), or an empty one.
-    """
+    """Load the existing summary (to be updated), or return an empty one."""
     try:
         data = json.loads(path.read_text())
     except (OSError, ValueError):
@@ -81,9 +86,7 @@ def _flag(value) -> str:
 
 
 def format_table(summary: dict) -> str:
-    """
-    A short plain-text table of the headline numbers of a summary.
-    """
+    """Format the headline numbers of a summary as a short plain-text table."""
     lines = []
     fig9 = summary.get('fig9')
     if fig9:
@@ -124,9 +127,7 @@ def format_table(summary: dict) -> str:
 
 
 def run_reproduce(args: argparse.Namespace) -> int:
-    """
-    Run the chosen experiments, write DIR/summary.json and the plots, print the table.
-    """
+    """Run the chosen experiments, write DIR/summary.json and the plots, print the table."""
     out = Path(args.out)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -152,9 +153,7 @@ def run_reproduce(args: argparse.Namespace) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """
-    Stand-alone entry: ``python -m grasp_stiffness_ros.reproduce.cli all --out DIR``.
-    """
+    """Stand-alone entry: ``python -m grasp_stiffness_ros.reproduce.cli all --out DIR``."""
     parser = argparse.ArgumentParser(prog='grasp-stiffness reproduce',
                                      description="reproduce the paper's experiments")
     add_reproduce_arguments(parser)

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 Serialise a simulated recording as a rosbag2 bag (metadata.yaml v9 + zstd-chunked MCAP).
 
@@ -18,7 +31,7 @@ from .params import PARAMS_FILE, params_yaml
 from .sensor import Recording
 from .topics import (
     contact_topic, EVENTS_TOPIC, EXTERNAL_TOPIC, FLOAT_TYPE, normal_force_topic, POINT_TYPE,
-    STRING_TYPE, topic_list, topic_types, torsion_topic, WRENCH_TYPE, wrench_topic,
+    STRING_TYPE, topic_list, topic_types, torsion_topic, wrench_topic, WRENCH_TYPE,
 )
 
 
@@ -94,7 +107,6 @@ def bag_messages(rec: Recording, typestore: Any) -> list[tuple[str, str, int, An
     return [(topic, mtype, log, msg) for log, _, _, topic, mtype, msg in out]
 
 
-
 def _reliable_qos() -> Any:
     """Return the offered QoS of every connection: reliable, volatile, keep_last 10."""
     from rosbags.interfaces import (
@@ -148,4 +160,3 @@ def write_bag(rec: Recording, out_dir: str | Path) -> Path:
             writer.write(conns[topic], log_ns, ts.serialize_cdr(msg, mtype))
     (out / PARAMS_FILE).write_text(params_yaml(sc), encoding='utf-8')
     return out
-

@@ -1,3 +1,16 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 Physically consistent fingertip wrenches from a known grasp, written as rosbag2 MCAP bags.
 
@@ -56,7 +69,6 @@ def simulate(scenario_name: str, out_dir: str | Path, *, seed: int = 0, noise: b
             raise FileExistsError(f'{out} exists (use overwrite / --force)')
         shutil.rmtree(out)
     return write_bag(record(sc, seed=seed, noise=noise), out)
-
 
 
 def add_simulate_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
