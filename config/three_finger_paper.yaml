@@ -46,6 +46,7 @@
     slip_warning_ratio: 0.8            # friction use above it: alert slip_risk
     sync_slop: 0.0005                  # s; half a 1 kHz sensor period
     stale_timeout: 0.1                 # s; a finger this far behind the others is stale
+    pose_timeout: 0.1                  # s; a live pose this old (or none): alert pose_stale
     sync_wait_timeout: 0.5             # s; longest wait (arrival time) for a lagging finger
     # a / R1 reaches 0.2 at about 4.5 N on this soft 10 mm tip (0.21 at 5 N, 0.26 at 10 N), so
     # hertz_validity warns in the upper half of the paper's 0-10 N range: Hertz is only
@@ -70,6 +71,7 @@
       f1:                              # t = pi/2: contact at (0.04, 0, 0)
         wrench_topic: /f1/wrench
         frame_id: ''                   # expected header.frame_id; '' = not checked
+        pose_topic: ''                 # live sensor pose (PoseStamped); '' = the pose below
         wrench_sign: 1.0               # the driver reports the wrench on the fingertip
         sensor_position: [0.05, 0.0, 0.0]                  # m, fingertip centre in grasp_frame
         sensor_orientation: [0.0, -0.7071067811865476, 0.0, 0.7071067811865476]  # R_y(-pi/2)
@@ -85,6 +87,7 @@
       f2:                              # t = 7 pi/6: contact at (-0.02, 0, 0.034641)
         wrench_topic: /f2/wrench
         frame_id: ''
+        pose_topic: ''
         wrench_sign: 1.0
         sensor_position: [-0.025, 0.0, 0.04330127018922193]
         sensor_orientation: [0.0, 0.9659258262890683, 0.0, 0.2588190451025207]  # R_y(-7 pi/6)
@@ -100,6 +103,7 @@
       f3:                              # t = 11 pi/6: contact at (-0.02, 0, -0.034641)
         wrench_topic: /f3/wrench
         frame_id: ''
+        pose_topic: ''
         wrench_sign: 1.0
         sensor_position: [-0.025, 0.0, -0.04330127018922193]
         sensor_orientation: [0.0, 0.2588190451025207, 0.0, 0.9659258262890683]  # R_y(-11 pi/6)

@@ -44,6 +44,7 @@
     slip_warning_ratio: 0.8            # friction use above it: alert slip_risk
     sync_slop: 0.0005                  # s; half a 1 kHz sensor period
     stale_timeout: 0.1                 # s; a finger this far behind the other is stale
+    pose_timeout: 0.1                  # s; a live pose this old (or none): alert pose_stale
     sync_wait_timeout: 0.5             # s; longest wait (arrival time) for a lagging finger
     hertz_validity_ratio: 0.2          # a / min(R1, |R2|): 0.19 at 5 N, 0.24 at 10 N here
     tare_samples: 100                  # samples averaged per finger by ~/tare
@@ -65,6 +66,7 @@
       left:                            # contact at (0, 0.03, 0)
         wrench_topic: /left/wrench
         frame_id: ''                   # expected header.frame_id; '' = not checked
+        pose_topic: ''                 # live sensor pose (PoseStamped); '' = the pose below
         wrench_sign: 1.0               # the driver reports the wrench on the fingertip
         sensor_position: [0.0, 0.06, 0.0]                  # m, sensor origin in grasp_frame
         sensor_orientation: [0.7071067811865476, 0.0, 0.0, 0.7071067811865476]  # R_x(+90 deg)
@@ -80,6 +82,7 @@
       right:                           # contact at (0, -0.03, 0)
         wrench_topic: /right/wrench
         frame_id: ''
+        pose_topic: ''
         wrench_sign: 1.0
         sensor_position: [0.0, -0.06, 0.0]
         sensor_orientation: [-0.7071067811865476, 0.0, 0.0, 0.7071067811865476]  # R_x(-90 deg)

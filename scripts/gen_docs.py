@@ -44,9 +44,15 @@ ALERT_CONDITIONS: dict[str, tuple[str, str, str]] = {
     'stale': (
         'finger', "the finger's last stamp is > `stale_timeout` behind the newest (node "
                   'watchdog: every finger silent on the node clock)', 'publishing again'),
+    'pose_stale': (
+        'finger', 'with `contacts.<f>.pose_topic` set: no pose at or before the sample stamp, '
+                  'or the latest one is > `pose_timeout` older (the sample uses that last pose, '
+                  'or the parameter pose when there is none)',
+        'a pose within `pose_timeout` at or before the sample stamp'),
     'bad_input': (
-        'finger', 'a message rejected (NaN/Inf/absurd, wrong frame, out of order) or an '
-                  'inconsistent reading since the last sample', 'none since the last sample'),
+        'finger', 'a message rejected (NaN/Inf/absurd, wrong frame, out of order; also a '
+                  'rejected pose) or an inconsistent reading since the last sample',
+        'none since the last sample'),
     'sign_inverted': (
         'finger', 'the wrench fits the fingertip only with the opposite sign (check '
                   '`wrench_sign`)', 'a consistent reading'),
@@ -58,8 +64,10 @@ ALERT_CONDITIONS: dict[str, tuple[str, str, str]] = {
 #: Meaning of each rejection reason.
 REASON_MEANINGS: dict[str, str] = {
     'bad_input': 'NaN or Inf in the wrench, or |f| > `max_force`, or |m| > `max_torque`; also '
-                 'a payload that cannot be decoded',
-    'wrong_frame': '`header.frame_id` differs from a non-empty `contacts.<f>.frame_id`',
+                 'a payload that cannot be decoded, and a pose with NaN/Inf or a quaternion '
+                 'whose norm is not 1 within 1e-3',
+    'wrong_frame': '`header.frame_id` differs from a non-empty `contacts.<f>.frame_id` (a pose: '
+                   'from `grasp_frame`)',
     'out_of_order': "a stamp not newer than the finger's previous one, or older than the last "
                     'emitted sample',
     'no_contact': 'normal force below `min_contact_force` (normal operation: counted, not '

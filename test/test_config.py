@@ -181,7 +181,8 @@ def test_read_only_parameters_are_the_structural_ones():
     # the structure of the grasp, and the node's executor (chosen before it spins)
     assert {p.name for p in GLOBAL_PARAMETERS if p.read_only} == {
         'grasp_frame', 'fingers', 'model', 'executor'}
-    assert {p.name for p in FINGER_PARAMETERS if p.read_only} == {'wrench_topic', 'frame_id'}
+    assert {p.name for p in FINGER_PARAMETERS if p.read_only} == {
+        'wrench_topic', 'frame_id', 'pose_topic'}
 
 
 def test_spec_types_and_extension_defaults():

@@ -26,6 +26,7 @@ from .eigen_worker import BATCH_CHUNK, eigen_worker, finish
 from .geometric_stiffness import geometric_stiffness
 from .grasp_stiffness import cross3, full_entries, paper_terms, soft_finger_terms
 from .indices import rms_contact_distance, scaling_outer
+from .poses import SamplePoses
 from .state import BatchResult, GatheredWrenches
 
 
@@ -64,7 +65,8 @@ class BatchPath:
                     stale: NDArray[np.bool_] | None = None,
                     rejected: NDArray[np.bool_] | None = None, *,
                     chunk_size: int = BATCH_CHUNK,
-                    raw_min_eigenvalue: bool = False) -> BatchResult:
+                    raw_min_eigenvalue: bool = False,
+                    poses: SamplePoses | None = None) -> BatchResult:
         """
         Evaluate N samples at once; same numbers as N calls of :meth:`update`.
 
@@ -74,14 +76,21 @@ class BatchPath:
         Parameters
         ----------
         stamps_ns : array-like of int, shape (N,)
+            The samples' stamps [ns].
         wrenches : ndarray, shape (N, F, 6), or GatheredWrenches
             Corrected wrenches; a row of NaN marks an absent finger (stale or missing).
         stale : ndarray of bool, shape (N, F), optional
+            Fingers silent for longer than ``stale_timeout``.
         rejected : ndarray of bool, shape (N, F), optional
+            Fingers with a message rejected since the previous sample (``bad_input``).
         chunk_size : int, optional
             Samples evaluated together (a speed setting; the results do not depend on it).
         raw_min_eigenvalue : bool, optional
             Compute :attr:`BatchResult.raw_min_eigenvalue` with the batch (else on demand).
+        poses : SamplePoses, optional
+            Per-sample sensor poses, pose_stale and rejected-pose flags (:mod:`poses`); without
+            it every sample uses the parameter poses.
+
         """
         cfg = self.config
         if not isinstance(wrenches, GatheredWrenches):
@@ -108,12 +117,14 @@ class BatchPath:
         # block to block; self._previous_x keeps what the per-sample path would hold.
         carry = list(self._previous_x)
         rejected = None if rejected is None else np.asarray(rejected, dtype=bool)
+        if poses is not None:
+            rejected = poses.rejected if rejected is None else rejected | poses.rejected
         step = max(1, int(chunk_size))
         blocks = [slice(start, min(N, start + step)) for start in range(0, N, step)]
         pool = eigen_worker() if N > step else None
         jobs: list[tuple[Future, Callable[[], None]]] = []
         for rows in blocks:
-            M = self._batch_block(r, rows, wrenches[rows], carry)
+            M = self._batch_block(r, rows, wrenches[rows], carry, poses)
             block_jobs = [partial(r.fill_eigenvalues, rows, M)]
             if r.raw_min is not None:
                 block_jobs.append(partial(r.fill_raw_min, rows))
@@ -125,16 +136,19 @@ class BatchPath:
         finish(jobs)
         # The alerts need the index: block after block, carrying their state.
         for rows in blocks:
-            self._batch_alerts(r, rows, None if rejected is None else rejected[rows])
+            self._batch_alerts(r, rows, None if rejected is None else rejected[rows],
+                               None if poses is None else poses.stale[rows])
         return r
 
     def _batch_block(self, r: BatchResult, rows: slice, w: NDArray[np.float64],
-                     carry: list) -> NDArray[np.float64]:
+                     carry: list, poses: SamplePoses | None = None) -> NDArray[np.float64]:
         """
         Fill ``r[rows]`` but the eigenvalues and the alerts from those samples' wrenches ``w``.
 
         Return the (n, 6, 6) matrices whose eigenvalues are the index
-        (:meth:`BatchResult.fill_eigenvalues`, which may run on another thread).
+        (:meth:`BatchResult.fill_eigenvalues`, which may run on another thread). With
+        ``poses``, a finger with a pose topic uses its per-sample poses: the same operations
+        on arrays of rotation entries instead of floats.
         """
         cfg = self.config
         n = w.shape[0]
@@ -179,12 +193,12 @@ class BatchPath:
                 i = moving[-1]
                 q = float(Q[i])
                 self._previous_x[j] = (float(fx[i]) / q, float(fy[i]) / q, float(fz[i]) / q)
-            rot = fm.rotation
+            posed = None if poses is None else poses.block(rows, j)
+            rot, pos = (fm.rotation, fm.position) if posed is None else posed
             xg = _rotate(rot, frames[:, :, 0].T)
             zg = _rotate(rot, frames[:, :, 2].T)
             yg = cross3(zg, xg)
             c = _rotate(rot, point.T)
-            pos = fm.position
             pg = (pos[0] + c[0], pos[1] + c[1], pos[2] + c[2])
             r.tangential_force[rows, j] = Q
             r.torsion[rows, j] = tau
@@ -235,7 +249,8 @@ class BatchPath:
         return keys
 
     def _batch_alerts(self, r: BatchResult, rows: slice,
-                      rejected: NDArray[np.bool_] | None) -> None:
+                      rejected: NDArray[np.bool_] | None,
+                      pose_stale: NDArray[np.bool_] | None = None) -> None:
         """
         Evaluate the alerts of ``r[rows]`` (:meth:`_conditions` and the tracker, vectorised).
 
@@ -269,10 +284,12 @@ class BatchPath:
         bad = (st == STATUS_CODES['bad_input']) | (st == STATUS_CODES['inconsistent'])
         if rejected is not None:
             bad = bad | rejected.T
+        pose_stale = np.zeros((F, N), bool) if pose_stale is None else pose_stale.T
         per_kind = {
             'slip_risk': (ic & (use > ratio), ~ic | (use < ratio * (1.0 - h))),
             'contact_lost': (~ic & valid & established & others, ic | (valid & ~any_contact)),
             'stale': (stale, ~stale),
+            'pose_stale': (pose_stale, ~pose_stale),
             'bad_input': (bad, ~bad),
             'sign_inverted': (st == STATUS_CODES['sign_inverted'], st == STATUS_CODES['ok']),
             'hertz_validity': (ic & (hz > hvr), ~ic | (hz < hvr * (1.0 - h))),

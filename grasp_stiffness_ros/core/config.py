@@ -68,6 +68,9 @@ class FingerConfig:
         Input topic (as configured; may be relative).
     frame_id : str
         Expected header.frame_id, '' = not checked.
+    pose_topic : str
+        PoseStamped topic of the live sensor pose (:mod:`~grasp_stiffness_ros.core.poses`),
+        '' = off (the parameter pose).
     wrench_sign : float
         +1.0 or -1.0.
     sensor_position : numpy.ndarray
@@ -95,6 +98,7 @@ class FingerConfig:
     name: str
     wrench_topic: str
     frame_id: str
+    pose_topic: str
     wrench_sign: float
     sensor_position: np.ndarray
     sensor_orientation: np.ndarray
@@ -135,6 +139,7 @@ class GraspConfig:
     slip_warning_ratio: float
     sync_slop: float
     stale_timeout: float
+    pose_timeout: float
     sync_wait_timeout: float
     hertz_validity_ratio: float
     tare_samples: int
@@ -260,6 +265,11 @@ def _finger_config(finger: str, flat: Mapping[str, object]) -> FingerConfig:
     assert isinstance(topic, str)
     if not _TOPIC_NAME.fullmatch(topic):
         raise GraspConfigError(full('wrench_topic'), f'is not a valid ROS topic name ({topic!r})')
+    pose_topic = get('pose_topic')
+    assert isinstance(pose_topic, str)
+    if pose_topic and not _TOPIC_NAME.fullmatch(pose_topic):
+        raise GraspConfigError(full('pose_topic'),
+                               f"is not a valid ROS topic name ({pose_topic!r}; '' = off)")
     q = np.array(get('sensor_orientation'), dtype=np.float64)
     norm = float(np.linalg.norm(q))
     if abs(norm - 1.0) > QUATERNION_TOLERANCE:
@@ -304,6 +314,7 @@ def _finger_config(finger: str, flat: Mapping[str, object]) -> FingerConfig:
         name=finger,
         wrench_topic=topic,
         frame_id=get('frame_id'),
+        pose_topic=pose_topic,
         wrench_sign=float(get('wrench_sign')),
         sensor_position=_frozen(position),
         sensor_orientation=_frozen(q),

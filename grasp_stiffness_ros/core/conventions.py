@@ -41,6 +41,7 @@ ALERT_LEVELS: Final[dict[str, Level]] = {
     'slip_risk': Level.WARN,
     'contact_lost': Level.ERROR,
     'stale': Level.STALE,
+    'pose_stale': Level.WARN,
     'bad_input': Level.WARN,
     'sign_inverted': Level.ERROR,
     'hertz_validity': Level.WARN,

@@ -11,10 +11,12 @@ from typing import NamedTuple, Sequence
 
 import numpy as np
 
-from .config import GraspConfig
+from .config import GraspConfig, QUATERNION_TOLERANCE
 from .conventions import MISSING, NS_PER_S, STALE
 from .ingest import FingerGate
 from .pipeline import GraspPipeline
+from .poses import (
+    check_pose, PoseHistory, recorded_poses, RecordedPoses, sample_pose_index, SamplePoses)
 from .state import GraspState
 from .sync import Sample, SampleArrays, StampSynchronizer
 
@@ -49,6 +51,12 @@ class MonitorCore:
         # Stamps of rejected messages not yet attributed to a sample (raises bad_input).
         self._pending: list[list[int]] = [[] for _ in self.names]
         self._unmatched_seen = [0] * len(self.names)
+        # Live fingertip poses (core/poses.py): a history per finger with a pose_topic.
+        self.pose_histories: list[PoseHistory | None] = [
+            PoseHistory() if f.pose_topic else None for f in config.contacts]
+        self._posed = any(h is not None for h in self.pose_histories)
+        self._pose_timeout_ns = _seconds_to_ns(config.pose_timeout)
+        self._recorded_poses: list[RecordedPoses | None] = [None] * len(self.names)
         if config.tare_at_start:
             self.tare()
 
@@ -107,7 +115,9 @@ class MonitorCore:
     def evaluate(self, sample: Sample) -> GraspState:
         """Run the pipeline and alerts on one sample."""
         rejected = self.take_rejected(sample)
-        state = self.pipeline.update(sample.stamp_ns, sample.wrenches, sample.stale, rejected)
+        poses, pose_stale = self._live_poses(sample) if self._posed else (None, None)
+        state = self.pipeline.update(sample.stamp_ns, sample.wrenches, sample.stale, rejected,
+                                     poses, pose_stale)
         for j, f in enumerate(state.fingers):
             if f.status not in ('ok', STALE, MISSING):
                 self._count(j, f.status)
@@ -126,6 +136,124 @@ class MonitorCore:
         samples = self.sync.flush()
         self._collect_sync_counts()
         return [self.evaluate(s) for s in samples]
+
+    # -------------------------------------------------------------- fingertip poses
+    def on_pose(self, finger: int | str, stamp_ns: int, frame_id: str,
+                position: Sequence[float], orientation: Sequence[float]) -> str | None:
+        """
+        Gate one received sensor pose and keep it for the samples of its stamp.
+
+        Parameters
+        ----------
+        finger : int or str
+            A finger with a ``pose_topic``.
+        stamp_ns : int
+            Header stamp.
+        frame_id : str
+            Header frame_id (must be ``grasp_frame``).
+        position : 3 floats
+            Sensor origin in grasp_frame [m].
+        orientation : 4 floats
+            Quaternion x y z w of the sensor frame in grasp_frame.
+
+        Returns
+        -------
+        str or None
+            The rejection reason (``wrong_frame``, ``bad_input``), None when accepted. See
+            :mod:`poses` for the rule.
+
+        """
+        j = self.finger_index(finger)
+        history = self.pose_histories[j]
+        if history is None:
+            raise ValueError(f'finger {self.names[j]!r} has no pose_topic')
+        reason, pose = check_pose(frame_id, self.config.grasp_frame, position, orientation,
+                                  QUATERNION_TOLERANCE)
+        if reason is not None:
+            self._reject(j, reason, stamp_ns)
+            return reason
+        history.add(int(stamp_ns), pose)
+        return None
+
+    def _live_poses(self, sample: Sample) -> tuple[list, list[bool]]:
+        """Per finger the sample's pose (None = parameter pose) and its pose_stale flag."""
+        stamp = sample.stamp_ns
+        timeout = self._pose_timeout_ns
+        poses: list = []
+        stale: list[bool] = []
+        for history in self.pose_histories:
+            if history is None:
+                poses.append(None)
+                stale.append(False)
+                continue
+            pose, at = history.lookup(stamp)
+            poses.append(pose)
+            stale.append(at is None or stamp - at > timeout)
+            history.prune(sample.reference_ns)
+        return poses, stale
+
+    def add_recorded_poses(self, finger: int | str, stamps: np.ndarray, frame_ok: np.ndarray,
+                           positions: np.ndarray, orientations: np.ndarray) -> None:
+        """
+        Give a finger's recorded poses (offline), in recorded order; counts the rejected ones.
+
+        Parameters
+        ----------
+        finger : int or str
+            A finger with a ``pose_topic``.
+        stamps : (m,) int64
+            Header stamps.
+        frame_ok : (m,) bool
+            header.frame_id == grasp_frame.
+        positions : (m, 3) float
+            [m].
+        orientations : (m, 4) float
+            Quaternions x y z w.
+
+        """
+        j = self.finger_index(finger)
+        if self.pose_histories[j] is None:
+            raise ValueError(f'finger {self.names[j]!r} has no pose_topic')
+        rec = recorded_poses(stamps, frame_ok, positions, orientations, QUATERNION_TOLERANCE)
+        for reason, count in rec.rejections.items():
+            if count:
+                self._count(j, reason, count)
+        self._recorded_poses[j] = rec
+
+    def sample_poses(self, samples: SampleArrays) -> SamplePoses | None:
+        """
+        Per-sample poses of a recording's samples, from :meth:`add_recorded_poses`.
+
+        None when no finger has a pose_topic (the batch path then keeps its fixed poses). A
+        finger with a pose_topic but no recorded pose uses its parameter pose and is
+        ``pose_stale`` throughout. A rejected pose flags ``bad_input`` at the first sample
+        whose reference stamp is newer than its own, as :meth:`take_rejected` does live.
+        """
+        if not self._posed:
+            return None
+        N, F = len(samples), len(self.names)
+        index = np.full((N, F), -1, dtype=np.int64)
+        stale = np.zeros((N, F), dtype=bool)
+        rejected = np.zeros((N, F), dtype=bool)
+        tables: list[np.ndarray | None] = []
+        refs = np.asarray(samples.reference_ns, dtype=np.int64)
+        for j, (history, fm) in enumerate(zip(self.pose_histories, self.pipeline.fingers)):
+            if history is None:
+                tables.append(None)
+                continue
+            rec = self._recorded_poses[j]
+            if rec is None:
+                rec = recorded_poses(np.zeros(0, np.int64), np.zeros(0, bool),
+                                     np.zeros((0, 3)), np.zeros((0, 4)), QUATERNION_TOLERANCE)
+            fixed = np.array(sum(fm.rotation, ()) + fm.position, dtype=float)
+            tables.append(np.vstack([rec.poses, fixed[None]]))
+            index[:, j], stale[:, j] = sample_pose_index(rec.stamps, samples.stamp_ns,
+                                                         self._pose_timeout_ns)
+            if len(rec.rejected_stamps):
+                s = np.searchsorted(refs, rec.rejected_stamps, side='right')
+                rejected[s[s < N], j] = True
+                self._pending[j].extend(rec.rejected_stamps[s >= N].tolist())
+        return SamplePoses(tables, index, stale, rejected)
 
     # -------------------------------------------------------------- offline (whole recording)
     def ingest_recording(self, stamps: Sequence[np.ndarray], frame_ok: Sequence[np.ndarray],
@@ -286,6 +414,7 @@ class MonitorCore:
             gate.max_force = config.max_force
             gate.max_torque = config.max_torque
             gate.filter_cutoff_hz = config.wrench_filter_cutoff
+        self._pose_timeout_ns = _seconds_to_ns(config.pose_timeout)
         self.sync.set_timing(_seconds_to_ns(config.sync_slop),
                              _seconds_to_ns(config.stale_timeout),
                              _seconds_to_ns(config.sync_wait_timeout))

@@ -253,6 +253,10 @@ GLOBAL_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
     _P('stale_timeout', 'double', 0.1,
        'a finger whose last stamp is this far behind the newest raises alert stale '
        '(must exceed sync_slop)', unit='s', minimum=0.0, exclusive_minimum=True),
+    _P('pose_timeout', 'double', 0.1,
+       'a finger with a pose_topic whose latest pose at or before a sample is older than this '
+       '(or that has none) raises alert pose_stale', unit='s', minimum=0.0,
+       exclusive_minimum=True),
     _P('sync_wait_timeout', 'double', 0.5,
        'longest the node waits (arrival time) for a finger whose messages lag behind the '
        "others' before going on without it; the stamps alone decide each sample, this only "
@@ -306,6 +310,10 @@ FINGER_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
        'geometry_msgs/WrenchStamped input topic (default relative: <finger>/wrench)',
        read_only=True),
     _P('frame_id', 'string', '', "expected header.frame_id; '' = not checked", read_only=True),
+    _P('pose_topic', 'string', '',
+       'geometry_msgs/PoseStamped of the sensor frame in grasp_frame, the live source of the '
+       "sensor pose (latest at or before each sample's stamp); '' = off: sensor_position / "
+       'sensor_orientation', read_only=True),
     _P('wrench_sign', 'double', 1.0,
        '+1.0: the sensor reports the wrench the object applies on the fingertip; -1.0: its '
        'reaction', choices=(1.0, -1.0)),

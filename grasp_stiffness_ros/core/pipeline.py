@@ -68,6 +68,7 @@ class GraspPipeline(BatchPath):
         self._finger_keys = [tuple((kind, name) for kind in (
             'slip_risk', 'hertz_validity', 'contact_lost', 'stale', 'bad_input', 'sign_inverted'))
             for name in self.names]
+        self._pose_keys = tuple(('pose_stale', name) for name in self.names)
         self._level_of: tuple[AlertKey, ...] | None = None  # active set of the cached level
         self._level = Level.OK
 
@@ -90,7 +91,9 @@ class GraspPipeline(BatchPath):
 
     def update(self, stamp_ns: int, wrenches: Sequence[Sequence[float] | None],
                stale: Sequence[bool] | None = None,
-               rejected: Sequence[bool] | None = None) -> GraspState:
+               rejected: Sequence[bool] | None = None,
+               poses: Sequence[tuple[float, ...] | None] | None = None,
+               pose_stale: Sequence[bool] | None = None) -> GraspState:
         """
         Evaluate one sample.
 
@@ -105,6 +108,12 @@ class GraspPipeline(BatchPath):
             Fingers silent for longer than ``stale_timeout``.
         rejected : sequence of F bool, optional
             Fingers with a message rejected since the previous sample (raises ``bad_input``).
+        poses : sequence of F (12-tuple or None), optional
+            Per finger this sample's sensor pose in grasp_frame (:mod:`poses`: the rows of R,
+            then p), None for the parameter pose.
+        pose_stale : sequence of F bool, optional
+            Per finger: raise ``pose_stale`` (:mod:`poses`); None = released for none.
+
         """
         cfg = self.config
         stale = stale or (False,) * len(self.fingers)
@@ -133,7 +142,8 @@ class GraspPipeline(BatchPath):
             point, normal, P, ft, tau = (est.point, est.normal, est.normal_force,
                                          est.tangential_force, est.torsion)
             (name, R1, R2, Estar, S, Gstar, r00, r01, r02, r10, r11, r12, r20, r21, r22,
-             o0, o1, o2) = self._finger_constants[j]
+             o0, o1, o2) = (self._finger_constants[j] if poses is None or poses[j] is None
+                            else self._finger_constants[j][:6] + tuple(poses[j]))
             R1 = R1 or fm.fingertip_radius(point)
             fx, fy, fz = ft
             Q = math.sqrt(fx * fx + fy * fy + fz * fz)
@@ -184,6 +194,9 @@ class GraspPipeline(BatchPath):
         lo, hi = float(eig[0]), float(eig[5])
         pd = hi > 0.0 and lo > PD_RTOL * hi
         raised, released = self._conditions(lo, pd, states, bool(contacts), rejected)
+        if pose_stale is not None:
+            for key, flag in zip(self._pose_keys, pose_stale):
+                (raised if flag else released).append(key)
         changed = self.tracker.step(raised, released)
         active = self.tracker.active
         if active is not self._level_of:
