@@ -7,23 +7,17 @@ search; and, for the pipeline, a configuration that holds the same pose as its p
 """
 from __future__ import annotations
 
-import os
-import sys
-
 from grasp_stiffness_ros.core.config import config_from_parameters
 from grasp_stiffness_ros.core.monitor import MonitorCore
 from grasp_stiffness_ros.core.pipeline import GraspPipeline
 from grasp_stiffness_ros.core.poses import (
     check_pose, pose_from_quaternion, PoseHistory, recorded_poses, sample_pose_index)
 import numpy as np
+from pose_scenario import (
+    alert_runs, config, DT_NS, feed_live, feed_offline, fixed_pose_parameters, GRASP_FRAME,
+    messages, pose_at, POSE_EVERY, T0_NS, wrench_at)
 import pytest
 from scipy.spatial.transform import Rotation
-
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-
-from pose_scenario import (  # noqa: E402
-    alert_runs, config, DT_NS, feed_live, feed_offline, fixed_pose_parameters, GRASP_FRAME,
-    messages, POSE_EVERY, pose_at, T0_NS, wrench_at)
 
 N = 600
 
@@ -174,8 +168,8 @@ def test_pose_stale_when_the_stream_stops_and_clears_when_it_resumes():
 
 def test_no_pose_yet_raises_pose_stale_and_uses_the_parameter_pose():
     cfg = config(alert_clear_samples=3)
-    msgs = [m for m in messages(cfg, 100, ahead=0) if not (m[0] == 'pose' and m[2] < T0_NS
-                                                          + 30 * DT_NS)]
+    first = T0_NS + 30 * DT_NS  # the first pose published
+    msgs = [m for m in messages(cfg, 100, ahead=0) if not (m[0] == 'pose' and m[2] < first)]
     live = feed_live(MonitorCore(cfg), msgs)
     offline = feed_offline(MonitorCore(cfg), msgs)
     assert [s.alerts for s in live] == offline.alerts
