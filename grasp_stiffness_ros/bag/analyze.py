@@ -28,6 +28,7 @@ from ..core.monitor import MonitorCore
 from ..core.param_file import load_config
 from ..core.state import BatchResult, GatheredWrenches
 from .errors import BagError, BagTruncatedError
+from .poses import feed_poses, read_finger_poses
 from .reader import read_wrenches
 
 PER_FINGER_COLUMNS = ('in_contact', 'contact_x', 'contact_y', 'contact_z', 'normal_x',
@@ -54,7 +55,8 @@ class Analysis:
 
 
 def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
-                 progress: Any = None) -> tuple[BatchResult, MonitorCore]:
+                 progress: Any = None, poses: dict | None = None
+                 ) -> tuple[BatchResult, MonitorCore]:
     """
     Gate, synchronise (recorded order) and evaluate every message of ``records``.
 
@@ -67,6 +69,7 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
         Wrench topic of each finger, in ``fingers`` order.
     """
     core = MonitorCore(config)
+    feed_poses(core, poses or {})  # contacts.<f>.pose_topic (bag/poses.py)
     per_topic = [records.topics[t] for t in topics]
     frame_ok = []
     for finger, r in zip(config.contacts, per_topic):
@@ -87,7 +90,7 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
     # computed here with the rest, not while writing.
     result = core.pipeline.update_many(
         samples.stamp_ns, GatheredWrenches(rec.corrected, samples.index), samples.stale,
-        rec.rejected, raw_min_eigenvalue=True)
+        rec.rejected, raw_min_eigenvalue=True, poses=core.sample_poses(samples))
     core.samples = len(samples)
     for j in range(len(topics)):
         codes = result.status[:, j]
@@ -325,7 +328,8 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
     timings['read_decode'] = time.perf_counter() - t0
     t1 = time.perf_counter()
     progress = _Progress(not quiet)
-    result, core = run_pipeline(config, records, topics, progress)
+    poses = read_finger_poses(Path(bag), config, remap, start_s=start_s, end_s=end_s)
+    result, core = run_pipeline(config, records, topics, progress, poses)
     timings['compute'] = time.perf_counter() - t1
     analysis = Analysis(config, result, core, alert_events(result, config.fingers), error,
                         timings, topics)

@@ -6,7 +6,11 @@ sensor-data QoS (best effort, depth 5) with QoS overrides enabled, e.g.
 ``qos_overrides./f1/wrench.subscription.reliability: reliable`` and ``...depth: 1000``.
 The subscriptions are raw: a callback reads the serialized message with :mod:`struct`
 (:func:`conversions.wrench_from_cdr`, a tenth of rclpy's deserialisation) and calls
-:meth:`MonitorCore.on_wrench`; each sample that completes is published (DESIGN.md section 5):
+:meth:`MonitorCore.on_wrench`; each sample that completes is published (DESIGN.md section 5).
+A finger with ``contacts.<f>.pose_topic`` also has a ``geometry_msgs/PoseStamped``
+subscription (best effort, volatile, depth 10, overridable) feeding
+:meth:`MonitorCore.on_pose`: its sensor pose per sample (:mod:`~..core.poses`).
+
 
 ==========================  =======================================  =========================
 topic                       type                                     QoS
@@ -39,7 +43,7 @@ import time
 from typing import Sequence
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import PoseArray, WrenchStamped
+from geometry_msgs.msg import PoseArray, PoseStamped, WrenchStamped
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
@@ -63,8 +67,8 @@ from ..core.errors import GraspConfigError
 from ..core.monitor import MonitorCore
 from ..core.state import GraspState
 
-__all__ = ['GraspMonitorNode', 'main', 'NODE_NAME', 'input_qos', 'data_qos', 'latest_qos',
-           'alert_qos']
+__all__ = ['GraspMonitorNode', 'main', 'NODE_NAME', 'input_qos', 'pose_qos', 'data_qos',
+           'latest_qos', 'alert_qos']
 
 NODE_NAME = 'grasp_monitor'
 
@@ -81,6 +85,15 @@ def _profile(depth: int, reliability: ReliabilityPolicy,
 def input_qos() -> QoSProfile:
     """Each wrench input: ``qos_profile_sensor_data`` (KEEP_LAST 5, best effort; REP 2003)."""
     return _profile(5, ReliabilityPolicy.BEST_EFFORT)
+
+
+def pose_qos() -> QoSProfile:
+    """
+    Each ``pose_topic`` input: best effort, volatile, keep last 10.
+
+    Best effort matches both reliable and best-effort publishers (a TF bridge, a driver).
+    """
+    return _profile(10, ReliabilityPolicy.BEST_EFFORT)
 
 
 def data_qos() -> QoSProfile:
@@ -125,6 +138,7 @@ class GraspMonitorNode(Node):
     ------
     GraspConfigError
         When a parameter is invalid (the node is destroyed before the error propagates).
+
     """
 
     def __init__(self, node_name: str = NODE_NAME, **kwargs) -> None:
@@ -178,6 +192,17 @@ class GraspMonitorNode(Node):
                 qos_overriding_options=QoSOverridingOptions.with_default_policies(), raw=True)
             self._subscriptions_by_finger.append(sub)
         self.topics = tuple(sub.topic_name for sub in self._subscriptions_by_finger)
+        # Live fingertip poses (contacts.<f>.pose_topic, core/poses.py): message objects, as
+        # they come at some 100 Hz.
+        self._pose_subscriptions = {
+            j: self.create_subscription(
+                PoseStamped, finger.pose_topic, self._pose_callback(j), pose_qos(),
+                qos_overriding_options=QoSOverridingOptions.with_default_policies())
+            for j, finger in enumerate(config.contacts) if finger.pose_topic}
+        #: Resolved pose topic per finger ('' = none).
+        self.pose_topics = tuple(
+            self._pose_subscriptions[j].topic_name if j in self._pose_subscriptions else ''
+            for j in range(len(config.contacts)))
 
         self._tare_srv = self.create_service(Trigger, '~/tare', self._on_tare)
         self._diag_timer = self.create_timer(config.diagnostic_period, self._on_diagnostics_timer)
@@ -186,7 +211,8 @@ class GraspMonitorNode(Node):
         self._publish_alert(source='startup')
         self.get_logger().info(
             f'monitoring {len(self._names)} fingers '
-            + ', '.join(f'{n} <- {t}' for n, t in zip(self._names, self.topics))
+            + ', '.join(f'{n} <- {t}' + (f' (pose <- {pt})' if pt else '')
+                        for n, t, pt in zip(self._names, self.topics, self.pose_topics))
             + f'; index {config.index}, threshold {config.stability_threshold:g}, '
             f'grasp_frame {config.grasp_frame}')
 
@@ -199,7 +225,30 @@ class GraspMonitorNode(Node):
             self._on_wrench(j, data)
         return callback
 
+    def _pose_callback(self, j: int):
+        def callback(msg: PoseStamped) -> None:
+            self._on_pose(j, msg)
+        return callback
+
     # ------------------------------------------------------------------ input
+    def _on_pose(self, j: int, msg: PoseStamped) -> None:
+        stamp = msg.header.stamp
+        p, q = msg.pose.position, msg.pose.orientation
+        try:
+            reason = self.monitor.on_pose(j, stamp.sec * NS_PER_S + stamp.nanosec,
+                                          msg.header.frame_id, (p.x, p.y, p.z),
+                                          (q.x, q.y, q.z, q.w))
+        except Exception as err:  # the node never dies of its input
+            self.internal_errors += 1
+            if self._throttle('internal'):
+                self.get_logger().error(f'{self._names[j]}: pose dropped: {err!r}')
+            return
+        if reason is not None and self._throttle(f'pose_{reason}'):
+            self.get_logger().warning(
+                f'{self._names[j]}: pose rejected ({reason}): frame '
+                f'{msg.header.frame_id!r} (expected {self._frame!r}), quaternion '
+                f'[{q.x:g}, {q.y:g}, {q.z:g}, {q.w:g}]')
+
     def _on_wrench(self, j: int, data: bytes) -> None:
         self._rate.counts[j] += 1
         self._flushed = False
