@@ -8,6 +8,7 @@ gradient of the implicit function, and the point maps by round trips.
 from __future__ import annotations
 
 import dataclasses
+import math
 
 from grasp_stiffness_ros.core.fingertip import Fingertip
 import numpy as np
@@ -224,3 +225,57 @@ def test_vectorised_shapes(rng):
     single = tip.mean_radius_of_curvature(x[1, 2])
     assert np.ndim(single) == 0
     assert single == pytest.approx(tip.mean_radius_of_curvature(x)[1, 2], rel=1e-15)
+
+
+def _normal_curvature_fd(tip, x, t, h=2e-5):
+    """Return the normal-section curvature along unit tangent ``t`` by finite differences.
+
+    Step ``h`` along ``t`` and back onto the surface along the normal (bisection of S), then
+    ``kappa = 2 s / h^2`` from the normal drop ``s`` (both sides averaged: O(h^2)).
+    """
+    n = tip.outward_normal(x)
+    drops = []
+    for sign in (1.0, -1.0):
+        q = x + sign * h * t
+        lo, hi = -1e-3, 1e-3
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if tip.surface_value(q + mid * n) > 0.0:
+                hi = mid
+            else:
+                lo = mid
+        drops.append(-0.5 * (lo + hi))
+    return 2.0 * np.mean(drops) / h ** 2
+
+
+def test_principal_frame_against_finite_differences():
+    tip = Fingertip((0.001, -0.002, 0.003), (0.009, 0.012, 0.020))
+    rng = np.random.default_rng(4)
+    x = tip.point_from_direction(rng.normal(size=(6, 3)))
+    R_major, R_minor, d1 = tip.principal_frame(x)
+    for i in range(len(x)):
+        n = tip.outward_normal(x[i])
+        assert abs(d1[i] @ n) < 1e-12 and np.linalg.norm(d1[i]) == pytest.approx(1.0)
+        d2 = np.cross(n, d1[i])
+        k1 = _normal_curvature_fd(tip, x[i], d1[i])
+        k2 = _normal_curvature_fd(tip, x[i], d2)
+        assert 1.0 / R_major[i] == pytest.approx(k1, rel=1e-4)
+        assert 1.0 / R_minor[i] == pytest.approx(k2, rel=1e-4)
+        # d1 is the flattest direction: no tangent direction curves less (Euler's theorem).
+        for phi in np.linspace(0.0, np.pi, 7)[1:-1]:
+            t = math.cos(phi) * d1[i] + math.sin(phi) * d2
+            k = _normal_curvature_fd(tip, x[i], t)
+            assert k == pytest.approx(k1 * math.cos(phi) ** 2 + k2 * math.sin(phi) ** 2,
+                                      rel=1e-4)
+        # the float path: the same numbers
+        fM, fm, fd = tip.principal_frame_float(tuple(x[i]))
+        assert (fM, fm) == pytest.approx((R_major[i], R_minor[i]), rel=1e-13)
+        assert abs(abs(np.dot(fd, d1[i])) - 1.0) < 1e-12
+    np.testing.assert_allclose(np.sort(np.c_[R_minor, R_major], axis=1),
+                               tip.principal_radii_of_curvature(x), rtol=1e-12)
+    # A sphere: both radii are the radius, the direction any tangent.
+    ball = Fingertip.sphere((0.0, 0.0, 0.0), 0.01)
+    p = ball.point_from_direction(np.array([0.3, -0.2, 0.9]))
+    R_major, R_minor, d = ball.principal_frame(p)
+    assert (R_major, R_minor) == pytest.approx((0.01, 0.01), rel=1e-12)
+    assert abs(d @ ball.outward_normal(p)) < 1e-12

@@ -287,6 +287,101 @@ class Fingertip:
         kappa = np.linalg.eigvalsh(shape_op)[..., 1:]
         return (1.0 / kappa)[..., ::-1]
 
+    def principal_frame(self, x: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """
+        Return both principal radii and the direction of the larger one at surface points.
+
+        Second fundamental form of the implicit quadric (surface of paper eq. 7-8, Bicchi,
+        Salisbury & Brock 1993, IJRR 12(3); do Carmo 1976 §3.2): in an orthonormal tangent basis
+        ``(t1, t2)`` of the normal ``n = W d / |W d|`` (``W = diag(1/r^2)``, ``d`` the point
+        relative to the centre, radially projected onto the surface), the shape operator is
+        ``m_ij = t_i^T W t_j / |W d|``; its eigenvalues are the principal curvatures
+        ``k_min <= k_max`` (closed form of the symmetric 2x2), and the eigenvector of ``k_min``
+        is the *flatter* principal direction, where an elliptical Hertz contact has its
+        semi-major axis (docs/contact_mechanics.md §1.9). At an umbilic (a sphere) every
+        tangent direction is principal; the one returned is then arbitrary but tangent.
+        :meth:`principal_frame_float` is the same for one point in Python floats.
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Points in the sensor frame [m].
+
+        Returns
+        -------
+        R_major : numpy.ndarray, shape (...)
+            ``1 / k_min``, the larger principal radius [m].
+        R_minor : numpy.ndarray, shape (...)
+            ``1 / k_max``, the smaller principal radius [m].
+        direction : numpy.ndarray, shape (..., 3)
+            Unit tangent along the principal direction of ``R_major`` (sign arbitrary).
+        """
+        d = self._on_surface(x)
+        w = 1.0 / self.radii_array ** 2
+        with np.errstate(invalid='ignore', divide='ignore'):
+            g = d * w
+            gn = np.sqrt(np.sum(g * g, axis=-1))
+            nx, ny, nz = np.moveaxis(g / gn[..., None], -1, 0)
+            zlike = np.abs(nz) >= 0.9
+            s1 = np.sqrt(np.where(zlike, ny * ny + nz * nz, nx * nx + ny * ny))
+            # t1 = n x e_z (or n x e_x near the z axis), normalised; t2 = n x t1.
+            t1 = np.stack([np.where(zlike, 0.0, ny), np.where(zlike, nz, -nx),
+                           np.where(zlike, -ny, 0.0)], axis=-1) / s1[..., None]
+            n = np.stack([nx, ny, nz], axis=-1)
+            t2 = np.cross(n, t1)
+            m11 = np.sum(w * t1 * t1, axis=-1) / gn
+            m12 = np.sum(w * t1 * t2, axis=-1) / gn
+            m22 = np.sum(w * t2 * t2, axis=-1) / gn
+            p = 0.5 * (m11 + m22)
+            q = 0.5 * (m11 - m22)
+            r = np.hypot(q, m12)
+            theta = 0.5 * np.arctan2(m12, q)  # direction of k_max in (t1, t2)
+            direction = (-np.sin(theta))[..., None] * t1 + np.cos(theta)[..., None] * t2
+            return 1.0 / (p - r), 1.0 / (p + r), direction
+
+    def principal_frame_float(self, x: Any) -> tuple[float, float, tuple[float, float, float]]:
+        """
+        Return :meth:`principal_frame` for one point, in Python floats (per-sample path).
+
+        Same formulas, same operations (the numbers agree to round-off).
+
+        Parameters
+        ----------
+        x : sequence of 3 float
+            Point in the sensor frame [m].
+
+        Returns
+        -------
+        tuple
+            ``(R_major m, R_minor m, (dx, dy, dz))``.
+        """
+        ox, oy, oz = self._scalars[:3]
+        ia, ib, ic = self._scalars[9:12]
+        wx, wy, wz = ia * ia, ib * ib, ic * ic
+        dx, dy, dz = x[0] - ox, x[1] - oy, x[2] - oz
+        s = math.sqrt((dx * ia) ** 2 + (dy * ib) ** 2 + (dz * ic) ** 2)
+        dx, dy, dz = dx / s, dy / s, dz / s
+        gx, gy, gz = dx * wx, dy * wy, dz * wz
+        gn = math.sqrt(gx * gx + gy * gy + gz * gz)
+        nx, ny, nz = gx / gn, gy / gn, gz / gn
+        if abs(nz) >= 0.9:
+            s1 = math.sqrt(ny * ny + nz * nz)
+            t1 = (0.0, nz / s1, -ny / s1)
+        else:
+            s1 = math.sqrt(nx * nx + ny * ny)
+            t1 = (ny / s1, -nx / s1, 0.0)
+        t2 = (ny * t1[2] - nz * t1[1], nz * t1[0] - nx * t1[2], nx * t1[1] - ny * t1[0])
+        m11 = (wx * t1[0] * t1[0] + wy * t1[1] * t1[1] + wz * t1[2] * t1[2]) / gn
+        m12 = (wx * t1[0] * t2[0] + wy * t1[1] * t2[1] + wz * t1[2] * t2[2]) / gn
+        m22 = (wx * t2[0] * t2[0] + wy * t2[1] * t2[1] + wz * t2[2] * t2[2]) / gn
+        p = 0.5 * (m11 + m22)
+        q = 0.5 * (m11 - m22)
+        r = math.hypot(q, m12)
+        theta = 0.5 * math.atan2(m12, q)
+        sn, cn = -math.sin(theta), math.cos(theta)
+        return 1.0 / (p - r), 1.0 / (p + r), (sn * t1[0] + cn * t2[0], sn * t1[1] + cn * t2[1],
+                                              sn * t1[2] + cn * t2[2])
+
     def mean_radius_of_curvature(self, x: Any) -> np.ndarray | float:
         """
         Geometric mean of the two principal radii, ``1 / sqrt(K_G)``.
