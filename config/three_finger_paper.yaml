@@ -48,9 +48,10 @@
     stale_timeout: 0.1                 # s; a finger this far behind the others is stale
     sync_wait_timeout: 0.5             # s; longest wait (arrival time) for a lagging finger
     # a / R1 reaches 0.2 at about 4.5 N on this soft 10 mm tip (0.21 at 5 N, 0.26 at 10 N), so
-    # hertz_validity warns in the upper half of the paper's 0-10 N range: Hertz is only
-    # approximate there (CONTACT_MECHANICS section 1.8).
+    # the hertz_validity caveat shows in the upper half of the paper's 0-10 N range: Hertz is
+    # only approximate there (CONTACT_MECHANICS section 1.8).
     hertz_validity_ratio: 0.2
+    hertz_validity_alert: false        # true: the hertz_validity caveat is also an alert (WARN)
     tare_samples: 100                  # samples averaged per finger by ~/tare
     tare_at_start: false               # true: tare on the first tare_samples messages (fingers open at start)
     wrench_filter_cutoff: 0.0          # Hz; 0.0 = no low-pass

@@ -46,6 +46,7 @@
     stale_timeout: 0.1                 # s; a finger this far behind the other is stale
     sync_wait_timeout: 0.5             # s; longest wait (arrival time) for a lagging finger
     hertz_validity_ratio: 0.2          # a / min(R1, |R2|): 0.19 at 5 N, 0.24 at 10 N here
+    hertz_validity_alert: false        # true: the hertz_validity caveat is also an alert (WARN)
     tare_samples: 100                  # samples averaged per finger by ~/tare
     tare_at_start: false               # true: tare on the first tare_samples messages (fingers open at start)
     wrench_filter_cutoff: 0.0          # Hz; 0.0 = no low-pass

@@ -12,6 +12,7 @@ import math
 import warnings
 
 from grasp_stiffness_ros.core import contact_stiffness as cs
+from grasp_stiffness_ros.core import limit_surface
 import numpy as np
 import pytest
 from scipy.integrate import quad
@@ -467,13 +468,21 @@ def test_arrays_broadcast_and_match_the_float_path():
 
 
 def test_friction_use_hand_worked():
+    # The limit-surface measure (docs/contact_mechanics.md §1.9): the pure modes are closed
+    # forms; combined loads are the surface's radial measure of (u_f, u_m), which
+    # test_limit_surface.py checks against an independent 2-D quadrature of the traction.
     mu, P, a = 0.5, 2.0, 1e-3
     Mzmax = 3 * math.pi / 16 * mu * P * a                  # 5.890e-4 N m
     assert cs.friction_use(0.5, 0.0, mu, P, a) == pytest.approx(0.5)
-    assert cs.friction_use(0.5, 0.7 * Mzmax, mu, P, a) == pytest.approx(0.7)
-    assert cs.friction_use(-0.9, -0.7 * Mzmax, mu, P, a) == pytest.approx(0.9)
-    assert cs.friction_use(0.5, 4.4e-4, mu, P, a) == pytest.approx(4.4e-4 / 5.890486e-4,
+    assert cs.friction_use(0.0, 4.4e-4, mu, P, a) == pytest.approx(4.4e-4 / 5.890486e-4,
                                                                    rel=1e-6)
+    combined = cs.friction_use(0.5, 0.7 * Mzmax, mu, P, a)
+    assert combined == pytest.approx(limit_surface.friction_use(0.5, 0.7), rel=1e-12)
+    assert 0.7 < combined < 1.2                            # above max(u_f, u_m), below the sum
+    assert cs.friction_use(-0.9, -0.7 * Mzmax, mu, P, a) == pytest.approx(
+        limit_surface.friction_use(0.9, 0.7), rel=1e-12)
+    diagonal = limit_surface.DIAGONAL_USE
+    assert cs.friction_use(diagonal, diagonal * Mzmax, mu, P, a) == pytest.approx(1.0, rel=1e-6)
     assert cs.friction_use(5.0, 1.0, math.inf, P, a) == 0.0
     assert cs.friction_use(0.0, 0.0, 0.0, P, a) == 0.0
     assert cs.friction_use(0.1, 0.0, 0.0, P, a) == math.inf

@@ -280,7 +280,8 @@ def test_batch_chunk_boundaries_do_not_change_results(model, geometric):
                      'positive_definite', 'characteristic_length', 'status', 'in_contact',
                      'point', 'normal', 'normal_force', 'tangential_force', 'torsion',
                      'friction_use', 'hertz_ratio', 'point_grasp', 'frame_grasp', 'level',
-                     'alerts_changed'):
+                     'alerts_changed', 'normal_stiffness', 'contact_semi_major',
+                     'contact_semi_minor', 'hertz_caveat'):
             np.testing.assert_array_equal(getattr(r, name), getattr(one, name), err_msg=name)
         assert r.alerts == one.alerts
         assert (s, c, p) == (state, runs, previous)

@@ -10,7 +10,8 @@ kind                   level   raised when / released when
 =====================  ======  ==============================================================
 unstable               WARN    index < stability_threshold / index > threshold * (1 + h)
 not_positive_definite  ERROR   K not positive definite / K positive definite
-slip_risk (finger)     WARN    friction use > slip_warning_ratio / < ratio * (1 - h) or no contact
+slip_risk (finger)     WARN    friction use (limit surface) > slip_warning_ratio / < ratio *
+                               (1 - h) or no contact
 contact_lost (finger)  ERROR   was in contact, now below min_contact_force while another finger
                                holds / back in contact, or no finger in contact
 stale (finger)         STALE   silent for stale_timeout / publishing again
@@ -19,7 +20,8 @@ bad_input (finger)     WARN    a message rejected (NaN/Inf/absurd, wrong frame, 
 sign_inverted (finger) ERROR   the wrench fits the fingertip only with the opposite sign / a
                                consistent reading
 hertz_validity         WARN    a / min(R1, abs(R2)) > hertz_validity_ratio / below it * (1 - h)
-(finger)                       or no contact
+(finger)                       or no contact; an alert only with hertz_validity_alert, else a
+                               caveat shown apart (FingerState.hertz_caveat), level unchanged
 =====================  ======  ==============================================================
 """
 from __future__ import annotations
@@ -155,6 +157,19 @@ def alert_message(active: Iterable[AlertKey]) -> str:
         if finger:
             fingers_of[kind].append(finger)
     return '; '.join(f'{k}: {", ".join(fingers_of[k])}' if fingers_of[k] else k for k in parts)
+
+
+def track_many(raised: np.ndarray, released: np.ndarray, clear_samples: int,
+               initial_run: Sequence[int] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Return the activity of keys tracked outside an :class:`AlertTracker` over N samples.
+
+    :meth:`AlertTracker.step`'s rule (raise at once, clear after ``clear_samples`` consecutive
+    release samples), vectorised, with the state explicit: the pipeline's Hertz caveat, shown
+    without being an alert. Arguments and results as :func:`_track_many`.
+    """
+    return _track_many(raised, released, clear_samples,
+                       None if initial_run is None else np.asarray(initial_run, dtype=int))
 
 
 def _track_many(raised: np.ndarray, released: np.ndarray, clear_samples: int,

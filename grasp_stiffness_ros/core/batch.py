@@ -18,7 +18,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import contact_stiffness as cs
-from .alerts import AlertKey
+from . import elliptic_stiffness as es
+from .alerts import AlertKey, track_many
 from .contact_frame import contact_frames, TANGENT_EPS
 from .contact_sensing import sense_contacts
 from .conventions import ALERT_KINDS, ALERT_LEVELS, STATUS_CODES, STATUS_MISSING, STATUS_STALE
@@ -49,6 +50,20 @@ def _put(dest: NDArray[np.float64], columns: Sequence) -> None:
         raise ValueError('_put needs trailing axes that flatten without a copy')
     for k, column in enumerate(columns):
         flat[:, k] = column
+
+
+def _elliptic_block(fm, P, Q, tau, point, cfg) -> tuple:
+    """
+    Return :func:`elliptic_stiffness.elliptic_coefficients` of one ellipsoidal finger's block.
+
+    The principal radii and direction at the sensed points (:meth:`Fingertip.principal_frame`)
+    feed the elliptical contact (docs/contact_mechanics.md §1.9), as the per-sample path does;
+    the 8 coefficients are followed by the (n, 3) flatter principal directions.
+    """
+    R1M, R1m, d1 = fm.fingertip.principal_frame(point)
+    return es.elliptic_coefficients(
+        P, Q, tau, R1M, R1m, fm.object_radius, fm.elastic, cfg.friction_coefficient,
+        partial_slip=cfg.partial_slip, normal=cfg.normal_stiffness) + (d1,)
 
 
 class BatchPath:
@@ -101,6 +116,8 @@ class BatchPath:
             tangential_force=per_finger(), torsion=per_finger(), friction_use=per_finger(),
             hertz_ratio=per_finger(), point_grasp=per_finger(3), frame_grasp=per_finger(3, 3),
             level=np.zeros(N, np.int8), alerts=[], alerts_changed=np.zeros(N, bool),
+            normal_stiffness=per_finger(), contact_semi_major=per_finger(),
+            contact_semi_minor=per_finger(), hertz_caveat=per_finger(dtype=bool),
             raw_is_index=cfg.index == 'raw')
         if raw_min_eigenvalue and not r.raw_is_index:
             r.raw_min = np.empty(N)
@@ -164,14 +181,17 @@ class BatchPath:
             tau = np.where(ok, est.torsion, np.nan)
             fx, fy, fz = ft.T
             Q = np.sqrt(fx * fx + fy * fy + fz * fz)
-            if fm.sphere_radius > 0.0:
+            if fm.elastic is None:
                 R1 = fm.sphere_radius
+                a, kn, kt, ktau, use, hertz = cs.contact_coefficients(
+                    P, Q, tau, R1, fm.object_radius, fm.contact_modulus,
+                    fm.tangential_compliance, fm.torsional_modulus, cfg.friction_coefficient,
+                    partial_slip=cfg.partial_slip, normal=cfg.normal_stiffness)
+                b = a
             else:
                 R1 = np.asarray(fm.fingertip.mean_radius_of_curvature(point), dtype=float)
-            a, kn, kt, ktau, use, hertz = cs.contact_coefficients(
-                P, Q, tau, R1, fm.object_radius, fm.contact_modulus, fm.tangential_compliance,
-                fm.torsional_modulus, cfg.friction_coefficient, partial_slip=cfg.partial_slip,
-                normal=cfg.normal_stiffness)
+                a, b, kn, kt_major, kt, ktau, use, hertz, d1 = _elliptic_block(
+                    fm, P, Q, tau, point, cfg)
             frames, carry[j] = contact_frames(normal, ft, eps=TANGENT_EPS, previous_x=carry[j],
                                               return_last=True)
             moving = np.flatnonzero(ok & (Q > TANGENT_EPS))
@@ -183,6 +203,13 @@ class BatchPath:
             xg = _rotate(rot, frames[:, :, 0].T)
             zg = _rotate(rot, frames[:, :, 2].T)
             yg = cross3(zg, xg)
+            if fm.elastic is not None:
+                # As the per-sample path: kt_minor plus a spring dk along d1; kt along x.
+                dk = kt_major - kt
+                cos = (frames[:, 0, 0] * d1[:, 0] + frames[:, 1, 0] * d1[:, 1]
+                       + frames[:, 2, 0] * d1[:, 2])
+                kt_minor, kt = kt, kt + dk * cos * cos
+                dg = _rotate(rot, d1.T)
             c = _rotate(rot, point.T)
             pos = fm.position
             pg = (pos[0] + c[0], pos[1] + c[1], pos[2] + c[2])
@@ -190,6 +217,8 @@ class BatchPath:
             r.torsion[rows, j] = tau
             r.hertz_ratio[rows, j] = np.where(ok, hertz, np.nan)
             r.friction_use[rows, j] = np.where(ok, use, np.nan)
+            r.contact_semi_major[rows, j] = np.where(ok, a, np.nan)
+            r.contact_semi_minor[rows, j] = np.where(ok, b, np.nan)
             r.point[rows, j] = point
             r.normal[rows, j] = normal
             _put(r.point_grasp[rows, j], pg)
@@ -197,12 +226,17 @@ class BatchPath:
             _put(r.frame_grasp[rows, j], [v[i] for i in range(3) for v in (xg, yg, zg)])
             # Fingers out of contact add exact zeros (the per-sample path skips them).
             kn, kt, ktau = (np.where(ok, v, 0.0) for v in (kn, kt, ktau))
+            r.normal_stiffness[rows, j] = kn
             p = tuple(np.where(ok, v, 0.0) for v in pg)
             z = tuple(np.where(ok, v, 0.0) for v in zg)
             if paper:
                 t = paper_terms(kn, kt, ktau, p, tuple(np.where(ok, v, 0.0) for v in xg), z)
-            else:
+            elif fm.elastic is None:
                 t = soft_finger_terms(kn, kt, ktau, p, z)
+            else:
+                t = tuple(map(add, soft_finger_terms(kn, np.where(ok, kt_minor, 0.0), ktau, p, z),
+                              paper_terms(0.0, np.where(ok, dk, 0.0), 0.0, p,
+                                          tuple(np.where(ok, v, 0.0) for v in dg), z)))
             terms = t if terms is None else tuple(map(add, terms, t))
             if L_fixed <= 0.0:
                 d2 = d2 + (p[0] * p[0] + p[1] * p[1] + p[2] * p[2])
@@ -275,8 +309,14 @@ class BatchPath:
             'stale': (stale, ~stale),
             'bad_input': (bad, ~bad),
             'sign_inverted': (st == STATUS_CODES['sign_inverted'], st == STATUS_CODES['ok']),
-            'hertz_validity': (ic & (hz > hvr), ~ic | (hz < hvr * (1.0 - h))),
         }
+        # The Hertz caveat, tracked as the per-sample path does; an alert only on request.
+        hertz_up, hertz_down = ic & (hz > hvr), ~ic | (hz < hvr * (1.0 - h))
+        caveat, final = track_many(hertz_up.T, hertz_down.T, clear, self._caveat)
+        r.hertz_caveat[rows] = caveat
+        self._caveat = [int(v) for v in final]
+        per_kind['hertz_validity'] = ((hertz_up, hertz_down) if cfg.hertz_validity_alert
+                                      else (np.zeros_like(ic), np.ones_like(ic)))
         thr = cfg.stability_threshold
         index, pd = r.index[rows], r.positive_definite[rows]
         raised_rows, released_rows = [], []

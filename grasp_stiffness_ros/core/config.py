@@ -137,6 +137,7 @@ class GraspConfig:
     stale_timeout: float
     sync_wait_timeout: float
     hertz_validity_ratio: float
+    hertz_validity_alert: bool
     tare_samples: int
     tare_at_start: bool
     wrench_filter_cutoff: float

@@ -31,6 +31,8 @@ from typing import Callable, NamedTuple
 import numpy as np
 from scipy.special import ellipe
 
+from . import limit_surface
+
 __all__ = [
     'ContactCoefficients',
     'contact_coefficients',
@@ -578,13 +580,16 @@ def _use(load, cap):
 @_float_for_scalars
 def friction_use(Q, Mz, mu, P, a):
     """
-    Return the friction use ``max(|Q| / (mu P), |Mz| / Mz,max)`` of a contact.
+    Return the friction use of a contact under a combined tangential force and spin.
 
-    DESIGN.md §3: sliding use ``|f_t| / (mu P)`` (Coulomb) and spin use ``|tau| / Mz,max`` with
-    ``Mz,max = (3 pi/16) mu P a`` (:func:`max_spin_moment`); 1 is the onset of gross slip. With
-    no capacity (``P <= 0``, ``mu <= 0`` or ``a <= 0``) a non-zero load gives ``inf`` and a zero
-    load gives 0. The two modes share the same friction, so the maximum is not conservative
-    under combined load (CONTACT_MECHANICS §1.6).
+    The radial measure to the Hertzian limit surface (:func:`limit_surface.friction_use`;
+    Goyal, Ruina & Papadopoulos 1991; docs/contact_mechanics.md §1.9) of the sliding use
+    ``u_f = |Q| / (mu P)`` (Coulomb) and the spin use ``u_m = |Mz| / Mz,max``,
+    ``Mz,max = (3 pi/16) mu P a`` (:func:`max_spin_moment`); 1 is the onset of gross slip. It
+    equals ``u_f`` under pure sliding and ``u_m`` under pure spin, and exceeds
+    ``max(u_f, u_m)`` under combined load (by up to 1/0.665 = 1.50 on the diagonal: the two
+    modes share the same friction). With no capacity (``P <= 0``, ``mu <= 0`` or ``a <= 0``)
+    a non-zero load gives ``inf`` and a zero load 0; NaN propagates.
 
     Parameters
     ----------
@@ -608,7 +613,8 @@ def friction_use(Q, Mz, mu, P, a):
     Q, Mz, mu, P, a = _arrays(Q, Mz, mu, P, a)
     slide = _use(Q, _capacity(mu, P))
     spin = _use(Mz, _spin_capacity(mu, P, a))
-    return np.maximum(slide, spin)
+    use = limit_surface.friction_use_many(slide, spin)
+    return np.where(np.isnan(slide) | np.isnan(spin), _NAN, use)
 
 
 @_float_for_scalars
@@ -682,6 +688,9 @@ def _stick_ratio_float(r: float) -> float:
     return x0 + (u - u0) * (x1 - x0) / (u1 - u0)
 
 
+_limit_use = limit_surface.friction_use
+
+
 def contact_coefficients_float(P: float, Q: float, Mz: float, R1: float, R2: float,
                                Estar: float, S: float, Gstar: float, mu: float,
                                partial_slip: bool = True, normal: str = 'tangent'
@@ -752,7 +761,7 @@ def contact_coefficients_float(P: float, Q: float, Mz: float, R1: float, R2: flo
         if slide != slide or spin != spin:
             use = _NAN
         else:
-            use = slide if slide >= spin else spin
+            use = _limit_use(slide, spin)
         return a, kn, kt, ktau, use, a / min(abs(R1), abs(R2))
     except _FLOAT_ERRORS:
         # A zero divisor (e.g. mu P underflowing): numpy's rules give inf/NaN instead.

@@ -67,8 +67,10 @@ exact solver (slow path). Cost (ad-hoc timeit, on a heavily loaded shared 2-core
 a bare ``math.hypot`` call took 0.5 us): :func:`elliptic_contact_float` 8 us per call, about 16
 ``math.hypot`` calls.
 
-**The circular approximation.** The package (``FingerModel.fingertip_radius``) replaces the
-ellipsoid by the geometric-mean radius ``sqrt(R1' R1'')``; for tip radii 10/40 mm that
+**The circular approximation.** The package used to replace the ellipsoid by the
+geometric-mean radius ``sqrt(R1' R1'')`` (it now uses this module, through
+:mod:`elliptic_stiffness`; ``FingerModel.fingertip_radius`` remains for the geometric
+stiffness term); for tip radii 10/40 mm that
 underestimates kn by 2.6 % on a flat object and by 8.8 % on a concave one (``R2 = -80`` mm), see
 :func:`circular_approximation_ratio`.
 """

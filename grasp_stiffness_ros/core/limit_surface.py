@@ -16,8 +16,9 @@ non-dimensional loads
 The two closed-form ends are (1, 0) and (0, 1); in between the surface bulges outwards (it is
 convex): force and spin share the friction, but far less than ``u_f + u_m = 1``. On the diagonal
 gross slip starts at ``u_f = u_m = 0.66547`` (computed here), against the 1.0 of the separate
-checks ``max(u_f, u_m)`` in :func:`contact_stiffness.friction_use`, which is therefore not
-conservative under combined load (docs/contact_mechanics.md §1.6).
+checks ``max(u_f, u_m)`` (the package's friction use before), which are therefore not
+conservative under combined load (docs/contact_mechanics.md §1.9). The pipeline's friction use
+(:func:`contact_stiffness.friction_use`, ``slip_risk``) is this measure.
 
 **Friction use** (:func:`friction_use`) is the radial measure of a load point on this surface:
 the ``s`` with ``(u_f / s, u_m / s)`` on the surface. It equals ``u_f`` for pure sliding, ``u_m``

@@ -260,7 +260,11 @@ GLOBAL_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
        'only (for streams published faster than real time)', unit='s',
        minimum=0.0),
     _P('hertz_validity_ratio', 'double', 0.2,
-       'a / min(R1, |R2|) above this raises alert hertz_validity', minimum=0.0),
+       'a / min(R1, |R2|) (largest contact semi-axis over the smallest principal radius) '
+       'above this marks the Hertz caveat hertz_validity', minimum=0.0),
+    _P('hertz_validity_alert', 'bool', False,
+       'make the hertz_validity caveat an alert (WARN, in ~/alert and the level); by '
+       'default it is only shown (<f>.hertz_caveat, /diagnostics hertz_validity)'),
     _P('tare_samples', 'integer', 100, 'samples averaged per finger by ~/tare', minimum=1),
     _P('tare_at_start', 'bool', False,
        'tare on the first tare_samples messages of each finger (fingers open at start)'),

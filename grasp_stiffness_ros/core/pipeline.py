@@ -4,11 +4,15 @@ The per-sample grasp pipeline and its vectorised batch twin.
 For one synchronised sample (one corrected wrench per finger, or none):
 
 1. intrinsic contact sensing per finger (:mod:`contact_sensing`, paper eq. 1-8);
-2. contact stiffness from Hertz, Mindlin and Lubkin (:mod:`contact_stiffness`, eq. 29-59);
+2. contact stiffness from Hertz, Mindlin and Lubkin (:mod:`contact_stiffness`, eq. 29-59), for
+   an ellipsoidal fingertip from the exact elliptical Hertz contact at the point's principal
+   radii and directions (:mod:`elliptic_stiffness`, docs/contact_mechanics.md §1.9); friction use
+   on the Hertzian limit surface (:mod:`limit_surface`);
 3. contact frame from vectors (:mod:`contact_frame`) and the fingertip pose into the grasp frame;
 4. grasp stiffness ``K = W diag(k) W^T`` (:mod:`grasp_stiffness`, eq. 19/A-31), optionally plus the
    geometric term (:mod:`geometric_stiffness`);
-5. indices (:mod:`indices`) and alert conditions (:mod:`alerts`).
+5. indices (:mod:`indices`) and alert conditions (:mod:`alerts`); the Hertz-validity caveat,
+   an alert only with ``hertz_validity_alert`` (docs/design.md §5).
 
 :meth:`GraspPipeline.update` is the scalar fast path the node runs at 1 kHz; it evaluates the
 per-finger parts and K (from its closed-form blocks) in pure Python floats, and only the
@@ -28,6 +32,7 @@ from numpy.typing import NDArray
 from scipy.linalg.lapack import dsyevd
 
 from . import contact_stiffness as cs
+from . import elliptic_stiffness as es
 from .alerts import alert_level, AlertKey, AlertTracker
 from .batch import BatchPath
 from .config import GraspConfig
@@ -70,6 +75,9 @@ class GraspPipeline(BatchPath):
             for name in self.names]
         self._level_of: tuple[AlertKey, ...] | None = None  # active set of the cached level
         self._level = Level.OK
+        # Per finger the Hertz caveat's state, as AlertTracker keeps a key's: -1 inactive, else
+        # the consecutive release samples so far.
+        self._caveat = [-1] * len(self.fingers)
 
     def reconfigure(self, config: GraspConfig) -> None:
         """Apply a new configuration with the same fingers (keeps the alert and frame state)."""
@@ -82,11 +90,13 @@ class GraspPipeline(BatchPath):
     def _set_fingers(self, config: GraspConfig) -> None:
         self.fingers = [FingerModel.from_config(f, config) for f in config.contacts]
         # The per-sample path's constants of each finger, unpacked once per finger:
-        # name, R1 (0.0 for an ellipsoid), R2, E*, S, G*, sensor rotation (rows), position.
+        # name, R1 (0.0 for an ellipsoid), R2, E*, S, G*, sensor rotation (rows), position;
+        # an ellipsoid's elliptical constants apart (None for a sphere: the fast path).
         self._finger_constants = [
             (fm.name, fm.sphere_radius, fm.object_radius, fm.contact_modulus,
              fm.tangential_compliance, fm.torsional_modulus) + sum(fm.rotation, ())
             + fm.position for fm in self.fingers]
+        self._elastic = [fm.elastic for fm in self.fingers]
 
     def update(self, stamp_ns: int, wrenches: Sequence[Sequence[float] | None],
                stale: Sequence[bool] | None = None,
@@ -134,12 +144,19 @@ class GraspPipeline(BatchPath):
                                          est.tangential_force, est.torsion)
             (name, R1, R2, Estar, S, Gstar, r00, r01, r02, r10, r11, r12, r20, r21, r22,
              o0, o1, o2) = self._finger_constants[j]
-            R1 = R1 or fm.fingertip_radius(point)
             fx, fy, fz = ft
             Q = math.sqrt(fx * fx + fy * fy + fz * fz)
-            # Hertz, Mindlin and Lubkin coefficients (eq. 29-59).
-            a, kn, kt, ktau, use, hertz = cs.contact_coefficients_float(
-                P, Q, tau, R1, R2, Estar, S, Gstar, mu, slip, normal_kind)
+            elastic = self._elastic[j]
+            if elastic is None:
+                # Hertz, Mindlin and Lubkin coefficients (eq. 29-59), circular contact.
+                a, kn, kt, ktau, use, hertz = cs.contact_coefficients_float(
+                    P, Q, tau, R1, R2, Estar, S, Gstar, mu, slip, normal_kind)
+                b = a
+            else:
+                # Elliptical Hertz contact at the point's principal radii (§1.9).
+                R1M, R1m, d1 = fm.fingertip.principal_frame_float(point)
+                a, b, kn, kt_major, kt, ktau, use, hertz = es.elliptic_coefficients_float(
+                    P, Q, tau, R1M, R1m, R2, elastic, mu, slip, normal_kind)
             # Contact frame (eq. 13-17); x, z and the point into the grasp frame (_rotate
             # inlined: the same operations as the batch path).
             (x0, _, z0), (x1, _, z1), (x2, _, z2) = contact_frame(
@@ -151,17 +168,31 @@ class GraspPipeline(BatchPath):
             zg = (r00 * z0 + r01 * z1 + r02 * z2, r10 * z0 + r11 * z1 + r12 * z2,
                   r20 * z0 + r21 * z1 + r22 * z2)
             y0, y1, y2 = cross3(zg, xg)
+            if elastic is not None:
+                # kt_major d1 d1^T + kt_minor d2 d2^T in the tangent plane: kt_minor everywhere
+                # plus a spring dk along d1; kt reported (and the paper model's spring) along x.
+                dk = kt_major - kt
+                c = x0 * d1[0] + x1 * d1[1] + x2 * d1[2]
+                kt_minor, kt = kt, kt + dk * c * c
+                dg = (r00 * d1[0] + r01 * d1[1] + r02 * d1[2],
+                      r10 * d1[0] + r11 * d1[1] + r12 * d1[2],
+                      r20 * d1[0] + r21 * d1[1] + r22 * d1[2])
             c0, c1, c2 = point
             pg = (o0 + (r00 * c0 + r01 * c1 + r02 * c2), o1 + (r10 * c0 + r11 * c1 + r12 * c2),
                   o2 + (r20 * c0 + r21 * c1 + r22 * c2))
             st = FingerState(name, 'ok', True, False, point, normal, P, ft, Q, tau, use, a,
                              hertz, kn, kt, ktau, pg, ((xg[0], y0, zg[0]), (xg[1], y1, zg[1]),
-                                                       (xg[2], y2, zg[2])))
+                                                       (xg[2], y2, zg[2])), b)
             states.append(st)
             contacts.append(st)
             # The contact's springs in K = W diag(k) W^T (eq. 19).
-            t = (paper_terms(kn, kt, ktau, pg, xg, zg) if paper
-                 else soft_finger_terms(kn, kt, ktau, pg, zg))
+            if paper:
+                t = paper_terms(kn, kt, ktau, pg, xg, zg)
+            elif elastic is None:
+                t = soft_finger_terms(kn, kt, ktau, pg, zg)
+            else:
+                t = tuple(map(add, soft_finger_terms(kn, kt_minor, ktau, pg, zg),
+                              paper_terms(0.0, dk, 0.0, pg, dg, zg)))
             terms = t if terms is None else tuple(map(add, terms, t))
         if terms is None:
             K = np.zeros((6, 6))
@@ -224,7 +255,9 @@ class GraspPipeline(BatchPath):
         h = cfg.alert_hysteresis
         threshold = cfg.stability_threshold
         slip, hvr = cfg.slip_warning_ratio, cfg.hertz_validity_ratio
+        hertz_alert = cfg.hertz_validity_alert
         established = self.tracker.clear_samples
+        caveat = self._caveat
         runs = self._contact_run
         raised: list[AlertKey] = []
         released: list[AlertKey] = []
@@ -242,15 +275,13 @@ class GraspPipeline(BatchPath):
                     raised.append(slip_key)
                 elif use < slip * (1.0 - h):
                     released.append(slip_key)
-                if s.hertz_ratio > hvr:
-                    raised.append(hertz_key)
-                elif s.hertz_ratio < hvr * (1.0 - h):
-                    released.append(hertz_key)
+                hz = s.hertz_ratio
+                hertz = 1 if hz > hvr else (-1 if hz < hvr * (1.0 - h) else 0)
                 released.append(lost_key)
                 runs[j] += 1
             else:
                 released.append(slip_key)
-                released.append(hertz_key)
+                hertz = -1
                 if status not in _ABSENT:
                     # Another finger holds exactly when any does (this one does not).
                     if runs[j] >= established and any_contact:
@@ -258,6 +289,22 @@ class GraspPipeline(BatchPath):
                     elif not any_contact:
                         released.append(lost_key)
                     runs[j] = 0
+            # The Hertz caveat: AlertTracker.step's rule for one key (raise at once, clear
+            # after clear_samples release samples); an alert too with hertz_validity_alert.
+            if hertz > 0:
+                caveat[j] = 0
+            elif caveat[j] >= 0:
+                caveat[j] = caveat[j] + 1 if hertz else 0
+                if caveat[j] >= established:
+                    caveat[j] = -1
+            s.hertz_caveat = caveat[j] >= 0
+            if hertz_alert:
+                if hertz > 0:
+                    raised.append(hertz_key)
+                elif hertz:
+                    released.append(hertz_key)
+            elif hertz_key in self.tracker.active:  # after switching the alert off
+                released.append(hertz_key)
             (raised if s.stale else released).append(stale_key)
             bad = status in _BAD_STATUSES or bool(rejected and rejected[j])
             (raised if bad else released).append(bad_key)

@@ -21,6 +21,7 @@ from .alerts import alert_message, AlertKey
 from .config import FingerConfig, GraspConfig
 from .conventions import Level
 from .eigen_worker import in_blocks
+from .elliptic_stiffness import ElasticPair
 from .fingertip import Fingertip
 from .indices import grasp_area, invariant_pair, positive_definite, scaled_stiffness
 
@@ -42,6 +43,9 @@ class FingerModel:
     position: tuple[float, float, float]
     facing: tuple[float, float, float]
     half_angle: float
+    #: The elliptical-contact constants of an ellipsoidal tip (None for a sphere, whose
+    #: circular formulas are the per-sample fast path).
+    elastic: ElasticPair | None = None
 
     @classmethod
     def from_config(cls, finger: FingerConfig, config: GraspConfig) -> 'FingerModel':
@@ -66,6 +70,9 @@ class FingerModel:
             position=tuple(float(v) for v in finger.sensor_position),
             facing=tuple(float(v) for v in finger.facing),
             half_angle=float(finger.half_angle),
+            elastic=None if sphere else ElasticPair.of(
+                tip.youngs_modulus, tip.poisson_ratio, tip.shear_modulus, obj.youngs_modulus,
+                obj.poisson_ratio, obj.shear_modulus),
         )
 
     def fingertip_radius(self, point: Sequence[float]) -> float:
@@ -83,7 +90,11 @@ class FingerState:
     Geometry (``point``, ``normal``, ``tangential``) is in the finger's sensor frame and NaN when
     the finger is not in contact; ``point_grasp`` and ``frame_grasp`` (columns x, y, z) are in the
     grasp frame. Forces in N, torsion in N*m (signed about the outward normal), stiffness in N/m
-    and N*m/rad.
+    and N*m/rad. ``contact_radius`` is the contact's semi-major axis (the radius of a circular
+    contact), ``contact_semi_minor`` its semi-minor axis; ``tangential_stiffness`` is the
+    stiffness along the contact frame's x axis (the same in every direction for a circle).
+    ``hertz_caveat`` is the Hertz-validity caveat with the alerts' hysteresis, shown whether or
+    not it is an alert (``hertz_validity_alert``).
     """
 
     name: str
@@ -104,6 +115,8 @@ class FingerState:
     torsional_stiffness: float = 0.0
     point_grasp: tuple[float, float, float] = _NAN3
     frame_grasp: tuple[tuple[float, float, float], ...] | None = None
+    contact_semi_minor: float = math.nan
+    hertz_caveat: bool = False
 
 
 @dataclass
@@ -192,6 +205,12 @@ class BatchResult:
     level: NDArray[np.int8]
     alerts: list[tuple[AlertKey, ...]]
     alerts_changed: NDArray[np.bool_]
+    #: (N, F) normal stiffness kn of K (N/m, 0 out of contact), contact semi-axes (m, NaN out
+    #: of contact; equal for a circle) and the Hertz-validity caveat (FingerState fields)
+    normal_stiffness: NDArray[np.float64] | None = None
+    contact_semi_major: NDArray[np.float64] | None = None
+    contact_semi_minor: NDArray[np.float64] | None = None
+    hertz_caveat: NDArray[np.bool_] | None = None
     raw_is_index: bool = False
     #: lambda_min(K), filled with the batch (``update_many(raw_min_eigenvalue=True)``) or
     #: on the first read of :attr:`raw_min_eigenvalue`
