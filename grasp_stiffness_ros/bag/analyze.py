@@ -33,6 +33,8 @@ from .reader import read_wrenches
 PER_FINGER_COLUMNS = ('in_contact', 'contact_x', 'contact_y', 'contact_z', 'normal_x',
                       'normal_y', 'normal_z', 'normal_force', 'tangential_force', 'torsion')
 EXTRA_FINGER_COLUMNS = ('status', 'friction_use', 'hertz_ratio')
+CONTACT_FINGER_COLUMNS = ('normal_stiffness', 'contact_semi_major', 'contact_semi_minor',
+                          'hertz_caveat')
 
 
 def resolve_topic(topic: str) -> str:
@@ -177,6 +179,9 @@ def write_samples_csv(path: Path, analysis: Analysis) -> None:
     for f in fingers:
         header += [f'{f}.{c}' for c in EXTRA_FINGER_COLUMNS]
     header += ['alerts']
+    # Contact-mechanics columns (issue #12), appended after the others.
+    for f in fingers:
+        header += [f'{f}.{c}' for c in CONTACT_FINGER_COLUMNS]
     n = len(r.stamp_ns)
     F = len(fingers)
     # Columns as Python lists: repr(float) is the shortest round-trip form ('nan' for NaN).
@@ -210,6 +215,11 @@ def write_samples_csv(path: Path, analysis: Analysis) -> None:
             m = messages[active] = '"' + alert_message(active) + '"'
         alert_col.append(m)
     cols.append(alert_col)
+    for j in range(F):  # CONTACT_FINGER_COLUMNS
+        cols.append(list(map(repr, r.normal_stiffness[:, j].tolist())))
+        cols.append(list(map(repr, r.contact_semi_major[:, j].tolist())))
+        cols.append(list(map(repr, r.contact_semi_minor[:, j].tolist())))
+        cols.append(list(map(str, r.hertz_caveat[:, j].astype(int).tolist())))
     with open(path, 'w', encoding='utf-8', newline='') as fh:
         fh.write(','.join(header) + '\n')
         rows = zip(*cols) if n else ()

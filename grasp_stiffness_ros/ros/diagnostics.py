@@ -176,7 +176,11 @@ def finger_status(node_name: str, config: GraspConfig, monitor: MonitorCore, j: 
     Build the ``'<node_name>: finger <f>'`` status of finger ``j``.
 
     Level and message are those of the finger's own alerts (``stale``, ``contact_lost``,
-    ``bad_input``, ...); without one the message is the finger's sensing status. The values
+    ``bad_input``, ...); without one the message is the finger's sensing status. The
+    ``hertz_validity`` value is the finger's Hertz caveat (``true``/``false``), shown whether or
+    not ``hertz_validity_alert`` makes it an alert (it never raises the level by itself;
+    docs/design.md §5); ``friction_use`` is the limit-surface measure, ``contact_radius`` and
+    ``contact_semi_minor`` the contact's semi-axes. The values
     hold the last reading (sensor frame), the finger's pose index in that sample's
     ``~/contact_points`` (``contact_points_slot``, -1 when left out: see
     :func:`~.conversions.contact_slots`), the message rate, the rejection counts by reason and
@@ -226,6 +230,8 @@ def _finger_fields(node_name: str, config: GraspConfig, monitor: MonitorCore, j:
             ('contact_point_grasp', fs.point_grasp),
             ('contact_radius', fs.contact_radius),
             ('hertz_ratio', fs.hertz_ratio),
+            ('hertz_validity', fs.hertz_caveat),
+            ('contact_semi_minor', fs.contact_semi_minor),
             ('normal_stiffness', fs.normal_stiffness),
             ('tangential_stiffness', fs.tangential_stiffness),
             ('torsional_stiffness', fs.torsional_stiffness),
