@@ -36,7 +36,9 @@ ALERT_CONDITIONS: dict[str, tuple[str, str, str]] = {
         'grasp', 'K not positive definite (also: no finger in contact, K = 0)',
         'K positive definite'),
     'slip_risk': (
-        'finger', 'friction use `max(|f_t|/(μP), |τ|/((3π/16)μPa))` > `slip_warning_ratio`',
+        'finger', 'friction use > `slip_warning_ratio`: the radial measure of '
+                  '`(|f_t|/(μP), |τ|/M_max)` to the Hertzian limit surface of combined force '
+                  'and spin (1 = gross slip; `M_max = (3π/16)μPa` for a circle)',
         'friction use < `slip_warning_ratio` (1 - h), or no contact'),
     'contact_lost': (
         'finger', 'an established contact falls below `min_contact_force` while another '
@@ -51,7 +53,9 @@ ALERT_CONDITIONS: dict[str, tuple[str, str, str]] = {
         'finger', 'the wrench fits the fingertip only with the opposite sign (check '
                   '`wrench_sign`)', 'a consistent reading'),
     'hertz_validity': (
-        'finger', '`a / min(R1, |R2|)` > `hertz_validity_ratio` (Hertz outside its range)',
+        'finger', 'only with `hertz_validity_alert: true` (else a caveat, see below): largest '
+                  'contact semi-axis over the smallest principal radius, `a / min(R1, |R2|)`, '
+                  '> `hertz_validity_ratio` (Hertz outside its range)',
         'below it (1 - h), or no contact'),
 }
 
