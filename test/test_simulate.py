@@ -259,10 +259,10 @@ def test_expected_events(name):
 
     assert windows('unstable')[0][0] == 0.0     # no contact at the start of every bag
     assert not windows('sign_inverted')
+    # hertz_validity is a caveat, not an alert, unless the scenario makes it one
+    # (hertz_validity_alert, off in every bundled bag): never an expected event.
+    assert not sc.hertz_validity_alert and not windows('hertz_validity')
     if name == 'three_finger_hold':
-        for f in sc.finger_names:
-            ((t0, t1),) = windows('hertz_validity', f)
-            assert 0.85 < t0 < 0.88 and t1 is None
         assert not windows('slip_risk') and not windows('contact_lost')
     elif name == 'slip_onset':
         ((t0, t1),) = windows('slip_risk')
@@ -509,3 +509,37 @@ def test_cli(tmp_path, capsys):
         parser.parse_args(['no_such_scenario', '--out', str(out)])
     with pytest.raises(KeyError, match='known'):
         scn.get_scenario('no_such_scenario')
+
+
+def test_hertz_validity_is_an_expected_event_only_as_an_alert():
+    from grasp_stiffness_ros.sim.expected import expected_events
+    from grasp_stiffness_ros.sim.ground_truth import ground_truth
+    sc = scn.get_scenario('three_finger_hold')
+    for alert in (False, True):
+        truth = ground_truth(dataclasses.replace(sc, hertz_validity_alert=alert))
+        stamps = {f.name: truth.tick_ns for f in sc.fingers}
+        kept = {f.name: np.ones(len(truth.tick_ns), bool) for f in sc.fingers}
+        events = [e for e in expected_events(truth, stamps, kept)
+                  if e['kind'] == 'hertz_validity']
+        if not alert:
+            assert not events
+            continue
+        # a / R1 = 0.26 at 10 N on the rubber tips: the caveat from ~0.87 s to the end
+        assert sorted(e['finger'] for e in events) == ['f1', 'f2', 'f3']
+        for e in events:
+            assert 0.85 < (e['start_ns'] - truth.tick_ns[0]) / 1e9 < 0.88 and e['end_ns'] is None
+
+
+def test_simulator_limit_surface_agrees_with_the_core():
+    # Two independent computations of the Hertzian limit surface: the simulator's 2-D midpoint
+    # quadrature and the core's ray integrals (docs/contact_mechanics.md §1.9).
+    from grasp_stiffness_ros.core import limit_surface
+    from grasp_stiffness_ros.sim.mechanics import limit_surface_use
+    theta = np.linspace(0.0, 0.5 * math.pi, 401)
+    u_f, u_m = 0.9 * np.cos(theta), 0.9 * np.sin(theta)
+    sim_use = limit_surface_use(u_f, u_m)
+    core_use = limit_surface.friction_use_many(u_f, u_m)
+    np.testing.assert_allclose(sim_use, core_use, rtol=1e-3)
+    assert sim_use[0] == pytest.approx(0.9, rel=1e-12)      # pure sliding: u_f
+    assert sim_use[-1] == pytest.approx(0.9, rel=1e-12)     # pure spin: u_m
+    assert limit_surface_use(np.zeros(1), np.zeros(1))[0] == 0.0

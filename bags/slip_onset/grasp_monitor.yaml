@@ -19,6 +19,7 @@
     stale_timeout: 0.1
     sync_wait_timeout: 0.5
     hertz_validity_ratio: 0.2
+    hertz_validity_alert: false
     tare_samples: 100
     tare_at_start: true
     wrench_filter_cutoff: 0.0

@@ -10,11 +10,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 3999588627
-    message_count: 52005
+    message_count: 52002
     path: three_finger_hold.mcap
     starting_time:
       nanoseconds_since_epoch: 1700000000000000000
-  message_count: 52005
+  message_count: 52002
   relative_file_paths:
   - three_finger_hold.mcap
   ros_distro: rosbags
@@ -91,7 +91,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/WrenchStamped
       type_description_hash: 
         RIHS01_8dc3deaf06b2ab281f9f9a742a8961c328ca7cec16e3fd6586d3a5c83fa78f77
-  - message_count: 5
+  - message_count: 2
     topic_metadata:
       name: /ground_truth/events
       offered_qos_profiles:

@@ -3,7 +3,9 @@ The alerts a correct monitor raises on a simulated grasp, from its true state.
 
 Windows come from the true state at each 1 kHz tick with the docs/design.md §3/§5 alert
 formulas and the scenario's parameters (those of its ``grasp_monitor.yaml``): ``unstable``,
-``not_positive_definite``, ``slip_risk``, ``contact_lost``, ``hertz_validity`` and ``stale``.
+``not_positive_definite``, ``slip_risk``, ``contact_lost``, ``stale`` and, only when the scenario
+makes the Hertz caveat an alert (``hertz_validity_alert``, off by default: docs/design.md §5),
+``hertz_validity``.
 (The ``bad_input`` events of injected faults come with the faults, from :mod:`.sensor`.) Each
 event is the JSON payload of one ``/ground_truth/events`` message:
 ``{"kind", "finger", "start_ns", "end_ns", "note", "reason"}``.
@@ -74,8 +76,8 @@ def expected_events(truth: GroundTruth, stamps: dict[str, NDArray[np.int64]],
         use = truth.friction_use[i]
         over = use > sc.slip_warning_ratio
         add('slip_risk', spec.name, over,
-            f'true friction use max(|f_t|/(mu P), |tau|/((3 pi/16) mu P a)) above '
-            f'{sc.slip_warning_ratio}; peak {use.max():.3f}; crosses 1.0 at '
+            'true friction use (limit surface of |f_t|/(mu P) and |tau|/((3 pi/16) mu P a)) '
+            f'above {sc.slip_warning_ratio}; peak {use.max():.3f}; crosses 1.0 at '
             f'{_time_of(truth, use > 1.0)}')
         p = truth.normal_force[i]
         contact = truth.in_contact[i]
@@ -84,7 +86,7 @@ def expected_events(truth: GroundTruth, stamps: dict[str, NDArray[np.int64]],
             f'true normal force below min_contact_force {sc.min_contact_force} N after contact '
             f'(P min {p[was].min() if was.any() else 0.0:.3f} N)')
         invalid = contact & (truth.hertz_ratio[i] > sc.hertz_validity_ratio)
-        add('hertz_validity', spec.name, invalid,
+        add('hertz_validity', spec.name, invalid & sc.hertz_validity_alert,
             f'true a / min(R1, |R2|) above {sc.hertz_validity_ratio} (R1 = '
             f'{truth.geometry[i].fingertip_radius * 1e3:.2f} mm, peak ratio '
             f'{truth.hertz_ratio[i].max():.3f})')

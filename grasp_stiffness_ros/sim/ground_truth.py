@@ -56,7 +56,8 @@ from .geometry import (
 )
 from .materials import material_properties
 from .mechanics import (
-    add_soft_finger_stiffness, contact_moduli, hertz_contact_radius, max_spin_moment,
+    add_soft_finger_stiffness, contact_moduli, hertz_contact_radius, limit_surface_use,
+    max_spin_moment,
     scaled_index, soft_finger_coefficients,
 )
 from .specs import FingerSpec, Scenario
@@ -352,7 +353,8 @@ def ground_truth(scenario: Scenario) -> GroundTruth:
     in_contact = normal >= scenario.min_contact_force
     safe_p = np.where(in_contact, mu * normal, 1.0)
     safe_m = np.where(in_contact, max_spin_moment(mu, normal, a), 1.0)
-    use = np.where(in_contact, np.maximum(tangential / safe_p, np.abs(torsion) / safe_m), 0.0)
+    use = np.where(in_contact, limit_surface_use(tangential / safe_p, np.abs(torsion) / safe_m),
+                   0.0)
     stiffness = _grasp_stiffness(scenario, geometry, normal, tangential, torsion, a, in_contact)
     index, positive = scaled_index(stiffness, scenario.characteristic_length)
     return GroundTruth(

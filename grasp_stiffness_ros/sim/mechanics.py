@@ -4,7 +4,8 @@ Contact mechanics of the simulator's ground truth: Hertz, Mindlin, Lubkin, the s
 Deliberately re-implemented here rather than imported from ``grasp_stiffness_ros.core``
 (``contact_stiffness``, ``grasp_stiffness``, ``indices``): the simulator is the independent
 ground truth those modules are tested against. Formulas: docs/contact_mechanics.md §1.1-§1.6
-(moduli, Hertz, Mindlin partial slip, torsion with partial slip), §4.3 (isotropic soft finger)
+(moduli, Hertz, Mindlin partial slip, torsion with partial slip), §1.9 (limit surface, by a
+direct 2-D quadrature unlike the core's ray integrals), §4.3 (isotropic soft finger)
 and §4.6 (scaled index); the model is the docs/design.md §3 default (soft finger, tangent
 ``kn``, partial slip, ``index: scaled``). SI units throughout.
 """
@@ -249,3 +250,65 @@ def max_spin_moment(mu: float, normal_force: NDArray[np.float64],
 
     """
     return 3.0 * math.pi / 16.0 * mu * normal_force * contact_radius
+
+
+def _limit_surface_curve(n_cor: int = 160, n_r: int = 100, n_phi: int = 128
+                         ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """
+    Return the Hertzian limit surface as (polar angle, radius) in ``(u_f, u_m)``, sorted.
+
+    Gross slip as a rigid rotation about a centre of rotation (COR) ``(0, c)`` (Goyal, Ruina &
+    Papadopoulos 1991): every point carries ``mu p`` against its sliding direction, with the
+    Hertz pressure ``p = (3 P / 2 pi a^2) sqrt(1 - r^2/a^2)`` (Johnson 1985 eq. 4.22). Force and
+    moment by a midpoint rule on a polar grid of the unit disc (``P = a = mu = 1``),
+    ``u_f = |F|``, ``u_m = |M| / (3 pi/16)``; the closed-form ends (1, 0) and (0, 1) are added.
+    Accuracy ~1e-3 (quadrature of the direction field's kink at a COR inside the contact).
+    """
+    r = (np.arange(n_r) + 0.5) / n_r
+    phi = (np.arange(n_phi) + 0.5) * (2.0 * math.pi / n_phi)
+    rr, pp = np.meshgrid(r, phi, indexing='ij')
+    x, y = (rr * np.cos(pp)).ravel(), (rr * np.sin(pp)).ravel()
+    w = (1.5 / math.pi) * np.sqrt(1.0 - rr * rr).ravel() * rr.ravel() * (
+        (1.0 / n_r) * (2.0 * math.pi / n_phi))
+    cors = np.tan(0.5 * math.pi * (np.arange(1, n_cor) / n_cor) ** 1.5)
+    u_f, u_m = [1.0, 0.0], [0.0, 1.0]
+    for c in cors:
+        vx, vy = -(y - c), x               # velocity of a rotation about (0, c)
+        speed = np.hypot(vx, vy)
+        tx, ty = -vx / speed * w, -vy / speed * w
+        u_f.append(math.hypot(tx.sum(), ty.sum()))
+        u_m.append(abs(float(np.sum(x * ty - y * tx))) / (3.0 * math.pi / 16.0))
+    theta = np.arctan2(u_m, u_f)
+    order = np.argsort(theta)
+    return theta[order], np.hypot(u_f, u_m)[order]
+
+
+_LIMIT_CURVE: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+
+
+def limit_surface_use(u_f: NDArray[np.float64], u_m: NDArray[np.float64]) -> NDArray[np.float64]:
+    """
+    Return the friction use under combined force and spin: the radial measure to the surface.
+
+    ``s`` with ``(u_f / s, u_m / s)`` on the Hertzian limit surface of
+    :func:`_limit_surface_curve` (docs/contact_mechanics.md §1.9); ``u_f`` alone for pure
+    sliding, ``u_m`` for pure spin, 1 at gross slip.
+
+    Parameters
+    ----------
+    u_f, u_m : ndarray, shape (T,)
+        ``|f_t| / (mu P)`` and ``|tau| / M_max`` (:func:`max_spin_moment`).
+
+    Returns
+    -------
+    ndarray, shape (T,)
+        Friction use (dimensionless).
+
+    """
+    global _LIMIT_CURVE
+    if _LIMIT_CURVE is None:
+        _LIMIT_CURVE = _limit_surface_curve()
+    theta, radius = _LIMIT_CURVE
+    u_f, u_m = np.abs(u_f), np.abs(u_m)
+    r = np.hypot(u_f, u_m)
+    return np.where(r > 0.0, r / np.interp(np.arctan2(u_m, u_f), theta, radius), 0.0)

@@ -52,6 +52,7 @@ def _params_document(sc: Scenario) -> dict[str, Any]:
         'stale_timeout': float(sc.stale_timeout),
         'sync_wait_timeout': 0.5,
         'hertz_validity_ratio': float(sc.hertz_validity_ratio),
+        'hertz_validity_alert': bool(sc.hertz_validity_alert),
         'tare_samples': 100,
         'tare_at_start': True,
         'wrench_filter_cutoff': 0.0,

@@ -271,7 +271,10 @@ class Scenario:
     slip_warning_ratio : float
         Friction use above it: ``slip_risk``.
     hertz_validity_ratio : float
-        ``a / min(R1, |R2|)`` above it: ``hertz_validity``.
+        ``a / min(R1, |R2|)`` above it: the ``hertz_validity`` caveat.
+    hertz_validity_alert : bool
+        Whether that caveat is also an alert (the monitor's ``hertz_validity_alert``): only
+        then is it among the expected events.
     stale_timeout : float
         [s].
     sync_slop : float
@@ -306,6 +309,7 @@ class Scenario:
     min_contact_force: float = 0.2
     slip_warning_ratio: float = 0.8
     hertz_validity_ratio: float = 0.2
+    hertz_validity_alert: bool = False
     stale_timeout: float = 0.1
     sync_slop: float = 0.0005
     grasp_frame: str = 'object'
