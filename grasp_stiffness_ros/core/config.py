@@ -156,6 +156,7 @@ class GraspConfig:
     pose_timeout: float
     sync_wait_timeout: float
     hertz_validity_ratio: float
+    hertz_validity_alert: bool
     tare_samples: int
     tare_at_start: bool
     wrench_filter_cutoff: float
