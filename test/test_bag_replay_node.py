@@ -12,28 +12,32 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """
-Every bundled bag replayed by ``grasp-stiffness replay`` into the live ``grasp_monitor`` node over
-real DDS: the node publishes the same index sequence as ``analyze`` on the same bag (every sample,
-same stamps, to 1e-9), the same contact points as ``analyze``'s results.mcap (same poses of the
-same fingers per sample), the same alert changes, and the expected alerts of bags/README.md at
-their ground-truth times. Every published message passes an RViz-style finiteness check, also
-while a finger is off contact (``contact_loss``: a finger lifts).
+Replay every bundled bag into the live ``grasp_monitor`` node over real DDS.
+
+Each bag is replayed by ``grasp-stiffness replay``: the node publishes the same index sequence
+as ``analyze`` on the same bag (every sample, same stamps, to 1e-9), the same contact points as
+``analyze``'s results.mcap (same poses of the same fingers per sample), the same alert changes,
+and the expected alerts of bags/README.md at their ground-truth times. Every published message
+passes an RViz-style finiteness check, also while a finger is off contact (``contact_loss``: a
+finger lifts).
 """
 import json
 import math
 import os
+from pathlib import Path
+import subprocess
+import sys
+import time
 
-from domains import module_domain  # noqa: E402
+# Message modules do not read ROS_DOMAIN_ID; rclpy is imported after module_domain.
+from diagnostic_msgs.msg import DiagnosticStatus
+from domains import module_domain
 
 DOMAIN = module_domain(6)  # this run's domain + 6, localhost discovery
 
-from pathlib import Path  # noqa: E402
-import subprocess  # noqa: E402
-import sys  # noqa: E402
-import time  # noqa: E402
-
-from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 from geometry_msgs.msg import PoseArray  # noqa: E402
+from grasp_stiffness_ros.bag.analyze import analyze  # noqa: E402
+from grasp_stiffness_ros.core.alerts import alert_message  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 import rclpy  # noqa: E402
@@ -43,9 +47,6 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rviz_check import marker_array_problems, pose_array_problems  # noqa: E402
 from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
 from visualization_msgs.msg import Marker, MarkerArray  # noqa: E402
-
-from grasp_stiffness_ros.bag.analyze import analyze  # noqa: E402
-from grasp_stiffness_ros.core.alerts import alert_message  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 BAGS = sorted(p for p in (ROOT / 'bags').iterdir() if (p / 'metadata.yaml').exists())

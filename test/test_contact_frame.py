@@ -44,6 +44,7 @@ def _unit(v):
     -------
     numpy.ndarray, shape (..., 3)
         Unit vectors.
+
     """
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
@@ -65,6 +66,7 @@ def _tangent(rng, n, scale=1.0):
     -------
     numpy.ndarray, shape (N, 3)
         Tangent vectors of the given length.
+
     """
     w = rng.normal(size=n.shape)
     for _ in range(2):  # twice: orthogonal to round-off
@@ -82,6 +84,7 @@ def _assert_proper(r, atol=1e-14):
         Matrices.
     atol : float, optional
         Tolerance on ``R^T R - I``.
+
     """
     r = np.asarray(r, dtype=float)
     eye = np.broadcast_to(np.eye(3), r.shape)

@@ -54,6 +54,7 @@ def _random_tip(rng, sphere):
     -------
     tuple
         ``(center (3,), radii (3,))`` [m].
+
     """
     size = rng.uniform(0.005, 0.02)
     radii = np.full(3, size) if sphere else size * rng.uniform(0.7, 1.4, 3)
@@ -75,6 +76,7 @@ def _surface_from_direction(center, radii, u):
     -------
     tuple of numpy.ndarray, shape (N, 3)
         Contact points [m] and unit outward normals.
+
     """
     d = u / np.linalg.norm(u / radii, axis=1, keepdims=True)
     g = d / radii ** 2
@@ -96,6 +98,7 @@ def _random_tangent(rng, n):
     -------
     numpy.ndarray, shape (N, 3)
         Unit tangent vectors.
+
     """
     w = rng.normal(size=n.shape)
     w -= np.sum(w * n, axis=1, keepdims=True) * n
@@ -121,6 +124,7 @@ def _wrench(c, n, P, ft, tau):
     -------
     tuple of numpy.ndarray, shape (N, 3)
         Force [N] and moment about the sensor origin [N m].
+
     """
     f = -P[:, None] * n + ft
     return f, np.cross(c, f) + tau[:, None] * n
@@ -147,6 +151,7 @@ def _random_contacts(rng, center, radii, count, *, u=None, friction=1.0):
     -------
     dict
         ``c, n, P, ft, tau, f, m`` arrays.
+
     """
     if u is None:
         u = rng.normal(size=(count, 3))
@@ -176,6 +181,7 @@ def _check_estimate(est, truth, i, size):
         Contact index.
     size : float
         Fingertip length scale [m].
+
     """
     fmag = float(np.linalg.norm(truth['f'][i]))
     assert est.status == 'ok', (i, est)
@@ -317,6 +323,7 @@ def _facing_contacts(rng, center, radii, count, friction):
     -------
     dict
         Output of :func:`_random_contacts`, restricted to normals within 30 deg of +z.
+
     """
     u = rng.normal(size=(40 * count, 3)) + (0.0, 0.0, 1.5)
     _, n = _surface_from_direction(center, radii, u)
@@ -497,6 +504,7 @@ def _mixed_dataset(rng, center, radii):
     -------
     tuple of numpy.ndarray, shape (N, 3)
         Forces [N] and moments [N m].
+
     """
     good = _facing_contacts(rng, center, radii, 1500, friction=0.3)
     allc = _random_contacts(rng, center, radii, 1500)

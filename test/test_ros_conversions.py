@@ -21,11 +21,12 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from domains import module_domain  # noqa: E402
+# Message modules do not read ROS_DOMAIN_ID; rclpy is imported after module_domain.
+from builtin_interfaces.msg import Time
+from domains import module_domain
 
 DOMAIN = module_domain(4)  # this run's domain + 4, localhost discovery
 
-from builtin_interfaces.msg import Time  # noqa: E402
 from geometry_msgs.msg import WrenchStamped  # noqa: E402
 from grasp_stiffness_ros.core.config import config_from_parameters  # noqa: E402
 from grasp_stiffness_ros.core.conventions import Level  # noqa: E402
@@ -194,9 +195,10 @@ def test_contact_points_leave_out_non_finite_geometry(states):
 @pytest.mark.parametrize('frame', ['object', '', 'a_longer_grasp_frame'])
 def test_serialized_outputs_are_rclpy_serializations(states, lifted, frame):
     """
-    The node publishes struct-built bytes: rclpy deserializes them to the message it would have
-    built, and they equal its serialization but for the alignment padding (which Fast CDR
-    leaves uninitialised).
+    Check the node's struct-built bytes against rclpy's serialization.
+
+    rclpy deserializes them to the message the node would have built, and they equal its
+    serialization but for the alignment padding (which Fast CDR leaves uninitialised).
     """
     from geometry_msgs.msg import PoseArray
     from rclpy.serialization import deserialize_message, serialize_message

@@ -50,6 +50,7 @@ class McapWriter:
         The header's library string.
     chunk_size : int
         Uncompressed bytes after which a chunk is closed.
+
     """
 
     def __init__(self, stream: BinaryIO, *, profile: str, library: str,

@@ -92,6 +92,7 @@ def contact_frame(normal: Sequence[float], tangential_force: Sequence[float],
     tuple of tuple of float, shape (3, 3)
         Rows of ``R``; its columns are ``x``, ``y``, ``z`` in the sensor frame. All NaN when the
         normal is zero or not finite.
+
     """
     nx, ny, nz = normal
     nx = float(nx)
@@ -207,6 +208,7 @@ def contact_frames(normals: Any, tangential_forces: Any, eps: float = TANGENT_EP
     ------
     ValueError
         If the inputs are not both of shape (N, 3).
+
     """
     n_all = np.asarray(normals, dtype=float)
     t_all = np.asarray(tangential_forces, dtype=float)
@@ -325,6 +327,7 @@ def _zyz_scalar(r: Sequence[Sequence[float]]) -> tuple[float, float, float]:
     -------
     tuple of float
         ``(phi, psi, gamma)`` [rad].
+
     """
     r00, r01, r02 = (float(v) for v in r[0])
     r10, r11, r12 = (float(v) for v in r[1])
@@ -369,6 +372,7 @@ def zyz_angles(rotation: Any) -> tuple[Any, Any, Any]:
     tuple
         ``(phi, psi, gamma)`` [rad]: floats for one matrix, arrays of shape (...) otherwise;
         ``phi, gamma`` in ``(-pi, pi]``, ``psi`` in ``[0, pi]``.
+
     """
     if isinstance(rotation, (tuple, list)) and len(rotation) == 3 and all(
             isinstance(row, (tuple, list)) and len(row) == 3 for row in rotation):
@@ -411,6 +415,7 @@ def rotation_from_zyz(phi: Any, psi: Any, gamma: Any) -> np.ndarray:
     -------
     numpy.ndarray, shape (..., 3, 3)
         Rotation matrices.
+
     """
     phi, psi, gamma = np.broadcast_arrays(np.asarray(phi, dtype=float),
                                           np.asarray(psi, dtype=float),

@@ -119,6 +119,7 @@ class ContactEstimate:
         ``'no_contact'``, else NaN unless ok.
     residual : float
         Moment-balance residual ``|m - c x f - tau n|`` [N m] (NaN unless ok).
+
     """
 
     status: str
@@ -138,6 +139,7 @@ class ContactEstimate:
         -------
         bool
             True when ``status == 'ok'``.
+
         """
         return self.status == 'ok'
 
@@ -174,6 +176,7 @@ def _make_ok(point: tuple[float, float, float], normal: tuple[float, float, floa
     -------
     ContactEstimate
         Equal to ``ContactEstimate('ok', point, normal, ...)``.
+
     """
     est = _new_estimate(ContactEstimate)
     est.__dict__.update(status='ok', point=point, normal=normal, normal_force=normal_force,
@@ -222,6 +225,7 @@ def sense_contact(force: Sequence[float], torque: Sequence[float], fingertip: Fi
     ------
     ValueError, TypeError
         Only if ``force``, ``torque`` or ``facing`` is not a sequence of three numbers.
+
     """
     fx, fy, fz = force
     mx, my, mz = torque
@@ -366,6 +370,7 @@ class BatchContacts:
     Notes
     -----
     Non-ok rows hold the same NaN/zero conventions as :class:`ContactEstimate`.
+
     """
 
     status: np.ndarray
@@ -384,6 +389,7 @@ class BatchContacts:
         -------
         int
             N.
+
         """
         return int(self.status.shape[0])
 
@@ -396,6 +402,7 @@ class BatchContacts:
         -------
         numpy.ndarray, shape (N,), bool
             ``status == STATUS_CODES['ok']``.
+
         """
         return self.status == _OK
 
@@ -412,6 +419,7 @@ class BatchContacts:
         -------
         ContactEstimate
             The i-th row, with tuples of Python floats.
+
         """
         return ContactEstimate(
             STATUS_NAMES[int(self.status[i])], tuple(self.point[i].tolist()),
@@ -440,6 +448,7 @@ def _as_samples(values: Any, name: str) -> np.ndarray:
     ------
     ValueError
         If the shape is not (N, 3).
+
     """
     arr = np.asarray(values, dtype=float)
     if arr.ndim != 2 or arr.shape[1] != 3:
@@ -486,6 +495,7 @@ def sense_contacts(forces: Any, torques: Any, fingertip: Fingertip, *, min_force
     ------
     ValueError
         Only if the arrays are not both of shape (N, 3), or ``facing`` is not three numbers.
+
     """
     f_all = _as_samples(forces, 'forces')
     m_all = _as_samples(torques, 'torques')

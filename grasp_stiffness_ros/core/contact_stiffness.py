@@ -716,6 +716,7 @@ def contact_coefficients_float(P: float, Q: float, Mz: float, R1: float, R2: flo
     -------
     tuple of float
         The six :class:`ContactCoefficients` fields, as a plain tuple.
+
     """
     c = _NORMAL_KINDS.get(normal) if isinstance(normal, str) else None
     if c is None:
@@ -807,6 +808,7 @@ def contact_coefficients(P, Q, Mz, R1, R2, Estar, S, Gstar, mu, *, partial_slip:
     ContactCoefficients
         ``(contact_radius m, normal_stiffness N/m, tangential_stiffness N/m,
         torsional_stiffness N m/rad, friction_use, hertz_ratio)``.
+
     """
     c = _NORMAL_KINDS.get(normal) if isinstance(normal, str) else None
     if c is None:

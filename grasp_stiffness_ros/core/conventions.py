@@ -23,8 +23,9 @@ Conventions of the whole package, stated once.
 - Contact frame: z is the outward fingertip normal at the contact (pointing into the object), x
   along the tangential force when it is well defined; R is always a proper rotation built from
   vectors, never from the paper's eq. (18) Euler angles.
-- The grasp stiffness is assembled about the origin of ``grasp_frame`` (the nominal object centre of
-  mass): ``K = sum_i Ad_i K_c,i Ad_i^T`` with ``Ad = [[R, 0], [[p]x R, R]]`` (paper eq. 10, 19, A-31).
+- The grasp stiffness is assembled about the origin of ``grasp_frame`` (the nominal object
+  centre of mass): ``K = sum_i Ad_i K_c,i Ad_i^T`` with ``Ad = [[R, 0], [[p]x R, R]]`` (paper
+  eq. 10, 19, A-31).
 - Scalar/batch twins are named by one rule: a function on one item is singular, its batch twin
   plural (``sense_contact``/``sense_contacts``, ``contact_frame``/``contact_frames``, as
   pytransform3d names them); a method on one item ``name`` has the batch twin ``name_many``

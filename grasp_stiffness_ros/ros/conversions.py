@@ -57,6 +57,7 @@ def stamp_to_ns(stamp: Time) -> int:
     -------
     int
         ``sec * 1e9 + nanosec``, exact.
+
     """
     return stamp.sec * NS_PER_S + stamp.nanosec
 
@@ -74,6 +75,7 @@ def ns_to_stamp(stamp_ns: int) -> Time:
     -------
     builtin_interfaces.msg.Time
         ``nanosec`` always in ``[0, 1e9)`` (floor division, also for negative stamps).
+
     """
     sec, nanosec = divmod(int(stamp_ns), NS_PER_S)
     return Time(sec=sec, nanosec=nanosec)
@@ -96,6 +98,7 @@ def wrench_from_msg(msg) -> tuple[int, str, tuple[float, float, float, float, fl
         ``header.frame_id``.
     wrench : tuple of 6 float
         ``(fx, fy, fz, tx, ty, tz)`` in N and N*m, force first (conventions.py).
+
     """
     header = msg.header
     f = msg.wrench.force
@@ -118,6 +121,7 @@ def wrench_from_cdr(data: bytes) -> tuple[int, str, tuple[float, float, float, f
     ------
     Exception
         Whatever rclpy raises for a payload it cannot deserialise either.
+
     """
     fields = wrench_stamped_from_cdr(data)
     if fields is None:
@@ -138,6 +142,7 @@ def level_to_byte(level: Level | int) -> bytes:
     -------
     bytes
         ``b'\x00'`` (OK) ... ``b'\x03'`` (STALE), written ``bytes((level,))``.
+
     """
     return bytes((int(level),))
 
@@ -154,6 +159,7 @@ def level_from_byte(level: bytes | int) -> Level:
     Returns
     -------
     Level
+
     """
     if isinstance(level, (bytes, bytearray)):
         level = level[0]
@@ -200,6 +206,7 @@ def quaternion_from_matrix(rows: Sequence[Sequence[float]]) -> tuple[float, floa
     -------
     tuple of 4 float
         ``(x, y, z, w)`` (ROS order), unit norm.
+
     """
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rows
     trace = r00 + r11 + r22
@@ -237,6 +244,7 @@ def contact_slots(state: GraspState) -> list[int]:
     -------
     list of int
         F entries: ``0, 1, ...`` for the published fingers in order, ``-1`` for the others.
+
     """
     slots = []
     n = 0
@@ -348,6 +356,7 @@ def diagnostic_status(name: str, hardware_id: str, level: Level | int, message: 
         Human-readable summary.
     values : iterable of (str, object)
         Key/value pairs (formatted with :func:`format_value`).
+
     """
     return DiagnosticStatus(level=level_to_byte(level), name=name,
                             hardware_id=hardware_id or 'none', message=message,

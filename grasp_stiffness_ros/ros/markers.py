@@ -139,6 +139,7 @@ def markers_message(state: GraspState, grasp_frame: str) -> MarkerArray:
     -------
     MarkerArray
         ``3 F + 2`` markers (F fingers), ADD or DELETE.
+
     """
     msg = MarkerArray()
     header = Marker().header

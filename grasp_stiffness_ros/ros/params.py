@@ -108,6 +108,7 @@ def descriptor_for(spec: ParamSpec, name: str) -> ParameterDescriptor:
         reject a value of the wrong type with its own message (which does not name the
         parameter): the on-set callback rejects it with the core's message instead, so the
         stored values keep the spec's types.
+
     """
     description = spec.description + (f' [{spec.unit}]' if spec.unit else '')
     descriptor = ParameterDescriptor(
@@ -163,6 +164,7 @@ class NodeParameters:
         The node that owns the parameters.
     apply : callable
         ``apply(config)``, called with every accepted new :class:`GraspConfig` at run time.
+
     """
 
     def __init__(self, node: Node, apply: Callable[[GraspConfig], None]) -> None:
@@ -204,6 +206,7 @@ class NodeParameters:
         GraspConfigError
             Naming the first invalid parameter (the node must not start). Names outside the
             spec are not errors: they are logged in one warning and left alone.
+
         """
         given = self.given_values()
         config = config_from_parameters(given)
@@ -344,6 +347,7 @@ class PreparedArgs:
     errors : list of str
         Parameter files that cannot be read or are not YAML, one line each (rcl would reject
         them with a multi-line message).
+
     """
 
     def __init__(self, args: list[str] | None, files: list[str],
@@ -427,6 +431,7 @@ def prepare_ros_args(args: Sequence[str] | None) -> PreparedArgs:
     -------
     PreparedArgs
         Use as ``with prepare_ros_args(argv) as args: rclpy.init(args=args)``.
+
     """
     import sys
     source = list(sys.argv if args is None else args)
