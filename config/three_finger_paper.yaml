@@ -31,6 +31,10 @@
     friction_coefficient: 0.8          # rubber on aluminium
     index: scaled                      # lambda_min(S K S), S = diag(I, I/L), in N/m
     characteristic_length: 0.04        # m; L = d, the contact distance from the centre
+    # grasp measures beyond the paper (off by default)
+    alert_confidence: 0.0              # z: unstable when index + z index_std < threshold
+    ferrari_canny: false               # Ferrari-Canny epsilon of the sensed contacts
+    ferrari_canny_rate: 10.0           # Hz, epsilon rate in the node (latest sample)
     min_contact_force: 0.2             # N; below it a finger is not in contact
     # Threshold that fits this grasp: for the symmetric grasp at normal force P per finger the
     # scaled index is (3/2)(kt + k_tau / L^2) (CONTACT_MECHANICS sections 4.3, 4.6), and with
@@ -66,6 +70,8 @@
       youngs_modulus: 0.0              # Pa; used only with material: custom
       poisson_ratio: 0.0               # used only with material: custom
       shear_modulus: 0.0               # Pa; custom only, 0.0 = E / (2 (1 + nu))
+      mass: 0.0                        # kg; 0.0 = not given (natural frequency)
+      inertia: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]  # kg m^2 about the grasp_frame origin
     contacts:
       f1:                              # t = pi/2: contact at (0.04, 0, 0)
         wrench_topic: /f1/wrench
@@ -82,6 +88,8 @@
         fingertip_shear_modulus: 0.0                       # custom fingertip only
         fingertip_facing: [0.0, 0.0, 0.0]                  # automatic: +z here
         fingertip_half_angle: 1.5707963267948966           # rad (pi/2)
+        force_noise_std: 0.0                               # N per axis; 0.0 = unknown
+        torque_noise_std: 0.0                              # N m per axis; 0.0 = unknown
       f2:                              # t = 7 pi/6: contact at (-0.02, 0, 0.034641)
         wrench_topic: /f2/wrench
         frame_id: ''
@@ -97,6 +105,8 @@
         fingertip_shear_modulus: 0.0
         fingertip_facing: [0.0, 0.0, 0.0]
         fingertip_half_angle: 1.5707963267948966
+        force_noise_std: 0.0
+        torque_noise_std: 0.0
       f3:                              # t = 11 pi/6: contact at (-0.02, 0, -0.034641)
         wrench_topic: /f3/wrench
         frame_id: ''
@@ -112,3 +122,5 @@
         fingertip_shear_modulus: 0.0
         fingertip_facing: [0.0, 0.0, 0.0]
         fingertip_half_angle: 1.5707963267948966
+        force_noise_std: 0.0
+        torque_noise_std: 0.0

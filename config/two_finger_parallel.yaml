@@ -27,6 +27,10 @@
     friction_coefficient: 0.8          # silicone on PLA (conservative)
     index: scaled                      # lambda_min(S K S), S = diag(I, I/L), in N/m
     characteristic_length: 0.03        # m; L = the sphere radius = contact distance d
+    # grasp measures beyond the paper (off by default)
+    alert_confidence: 0.0              # z: unstable when index + z index_std < threshold
+    ferrari_canny: false               # Ferrari-Canny epsilon of the sensed contacts
+    ferrari_canny_rate: 10.0           # Hz, epsilon rate in the node (latest sample)
     min_contact_force: 0.2             # N; below it a finger is not in contact
     # Threshold that fits this pinch. Two antipodal contacts at +-d on the y axis give
     # translations 2 kn (y) and 2 kt (x, z), rotations about x and z 2 kt d^2, but rotation about
@@ -61,6 +65,8 @@
       youngs_modulus: 0.0              # Pa; used only with material: custom
       poisson_ratio: 0.0               # used only with material: custom
       shear_modulus: 0.0               # Pa; custom only, 0.0 = E / (2 (1 + nu))
+      mass: 0.0                        # kg; 0.0 = not given (natural frequency)
+      inertia: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]  # kg m^2 about the grasp_frame origin
     contacts:
       left:                            # contact at (0, 0.03, 0)
         wrench_topic: /left/wrench
@@ -77,6 +83,8 @@
         fingertip_shear_modulus: 0.0                       # custom fingertip only
         fingertip_facing: [0.0, 0.0, 0.0]                  # automatic: +z here
         fingertip_half_angle: 1.5707963267948966           # rad (pi/2)
+        force_noise_std: 0.0                               # N per axis; 0.0 = unknown
+        torque_noise_std: 0.0                              # N m per axis; 0.0 = unknown
       right:                           # contact at (0, -0.03, 0)
         wrench_topic: /right/wrench
         frame_id: ''
@@ -92,3 +100,5 @@
         fingertip_shear_modulus: 0.0
         fingertip_facing: [0.0, 0.0, 0.0]
         fingertip_half_angle: 1.5707963267948966
+        force_noise_std: 0.0
+        torque_noise_std: 0.0

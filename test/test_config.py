@@ -174,7 +174,7 @@ def test_spec_has_every_design_name():
             'fingertip_facing', 'fingertip_half_angle'} <= fingers
     assert [p.name for p in OBJECT_PARAMETERS] == [
         'object.material', 'object.youngs_modulus', 'object.poisson_ratio',
-        'object.shear_modulus']
+        'object.shear_modulus', 'object.mass', 'object.inertia']
 
 
 def test_read_only_parameters_are_the_structural_ones():
@@ -222,6 +222,8 @@ def _field_paths(cls):
 def _global_path(name):
     if name == 'object.material':
         return 'object_material'
+    if name in ('object.mass', 'object.inertia'):
+        return 'object_' + name[len('object.'):]
     if name.startswith('object.'):
         return 'object_material.' + name[len('object.'):]
     return name
@@ -497,7 +499,7 @@ def test_structure_errors(overrides, parameter):
     ('robot_description', '<robot/>', 'unknown parameter'),
     ('other_node_param', 3, 'unknown parameter'),
     ('object.colour', 'red', "unknown parameter (did you mean 'object.poisson_ratio'?)"),
-    ('object', 'aluminium', 'unknown parameter'),
+    ('object', 'aluminium', "unknown parameter (did you mean 'object.mass'?)"),
     ('contacts', {}, 'not a finger parameter (contacts.<finger>.<name>)'),
     ('contacts.f1', [0.0, 0.05, 0.0], 'not a finger parameter (contacts.<finger>.<name>)'),
     ('contacts.f1.sensor_pos', [0.0, 0.0, 0.0],

@@ -22,10 +22,12 @@ from .alerts import AlertKey
 from .contact_frame import contact_frames, TANGENT_EPS
 from .contact_sensing import sense_contacts
 from .conventions import ALERT_KINDS, ALERT_LEVELS, STATUS_CODES, STATUS_MISSING, STATUS_STALE
+from .dynamics import signed_frequency
 from .eigen_worker import BATCH_CHUNK, eigen_worker, finish
 from .geometric_stiffness import geometric_stiffness
 from .grasp_stiffness import cross3, full_entries, paper_terms, soft_finger_terms
 from .indices import rms_contact_distance, scaling_outer
+from .measures import alert_index, batch_epsilon, batch_index_std, batch_natural_frequency
 from .state import BatchResult, GatheredWrenches
 
 
@@ -104,6 +106,9 @@ class BatchPath:
             raw_is_index=cfg.index == 'raw')
         if raw_min_eigenvalue and not r.raw_is_index:
             r.raw_min = np.empty(N)
+        measures = self._measures
+        if measures is not None:
+            self._allocate_measures(r, N)
         # Contact-frame memory: the batch carries contact_frames' own last direction from
         # block to block; self._previous_x keeps what the per-sample path would hold.
         carry = list(self._previous_x)
@@ -114,19 +119,52 @@ class BatchPath:
         jobs: list[tuple[Future, Callable[[], None]]] = []
         for rows in blocks:
             M = self._batch_block(r, rows, wrenches[rows], carry)
+            if measures is not None and measures.frequency_index:
+                M = measures.reduce(r.stiffness[rows])
             block_jobs = [partial(r.fill_eigenvalues, rows, M)]
             if r.raw_min is not None:
                 block_jobs.append(partial(r.fill_raw_min, rows))
+            if measures is not None and r.natural_frequency_min is not None \
+                    and not measures.frequency_index:
+                block_jobs.append(partial(batch_natural_frequency, measures, r, rows))
             for job in block_jobs:
                 if pool is None:
                     job()
                 else:
                     jobs.append((pool.submit(job), job))
         finish(jobs)
+        if measures is not None:
+            self._batch_measures(r, blocks, wrenches)
         # The alerts need the index: block after block, carrying their state.
         for rows in blocks:
             self._batch_alerts(r, rows, None if rejected is None else rejected[rows])
         return r
+
+    # -- optional measures (core/measures.py)
+    def _allocate_measures(self, r: BatchResult, N: int) -> None:
+        """Give ``r`` the arrays of the measures the configuration turns on."""
+        measures = self._measures
+        if measures.sigma is not None:
+            r.index_std = np.empty(N)
+        if measures.inverse_factor is not None:
+            r.natural_frequency_min = np.empty(N)
+            if measures.frequency_index:
+                r.mode_transform = measures.inverse_factor.T
+        if measures.epsilon:
+            r.epsilon = np.empty(N)
+
+    def _batch_measures(self, r: BatchResult, blocks: list[slice],
+                        wrenches: NDArray[np.float64] | GatheredWrenches) -> None:
+        """Complete ``r`` after the eigenvalues: frequency index, index std, epsilon."""
+        measures = self._measures
+        if measures.frequency_index:  # eigenvalues omega^2 of L_M^-1 K L_M^-T -> Hz
+            r.index[:] = signed_frequency(r.eigenvalues[:, 0])
+            r.natural_frequency_min[:] = r.index
+        if r.index_std is not None:
+            for rows in blocks:
+                batch_index_std(self, r, rows, wrenches[rows])
+        if r.epsilon is not None:
+            r.epsilon[:] = batch_epsilon(self.config, r)
 
     def _batch_block(self, r: BatchResult, rows: slice, w: NDArray[np.float64],
                      carry: list) -> NDArray[np.float64]:
@@ -279,6 +317,8 @@ class BatchPath:
         }
         thr = cfg.stability_threshold
         index, pd = r.index[rows], r.positive_definite[rows]
+        if r.index_std is not None:  # alert_confidence (core/measures.py)
+            index = alert_index(index, r.index_std[rows], self._measures.confidence)
         raised_rows, released_rows = [], []
         for kind in ALERT_KINDS:
             if kind == 'unstable':

@@ -90,6 +90,8 @@ class FingerConfig:
         Allowed angle between a contact normal and ``facing`` [rad].
     facing_auto : bool
         True when ``facing`` was computed from the pose (``fingertip_facing: [0, 0, 0]``).
+    force_noise_std, torque_noise_std : float
+        Sensor noise standard deviation per axis [N], [N m]; 0.0 = unknown (``index_std``).
     """
 
     name: str
@@ -106,6 +108,9 @@ class FingerConfig:
     facing: np.ndarray
     half_angle: float
     facing_auto: bool = False
+    # -- sensor noise (core/measures.py)
+    force_noise_std: float = 0.0
+    torque_noise_std: float = 0.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -147,6 +152,13 @@ class GraspConfig:
     marker_rate: float
     diagnostic_period: float
     executor: str
+    # -- grasp measures beyond the paper (core/measures.py)
+    alert_confidence: float
+    ferrari_canny: bool
+    ferrari_canny_rate: float
+    object_mass: float
+    #: [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] about the grasp-frame origin [kg m^2], read-only array
+    object_inertia: np.ndarray
     object_material: Material
     contacts: tuple[FingerConfig, ...]
     parameters: dict[str, object] = field(default_factory=dict)
@@ -315,6 +327,8 @@ def _finger_config(finger: str, flat: Mapping[str, object]) -> FingerConfig:
         facing=_frozen(facing),
         half_angle=float(get('fingertip_half_angle')),
         facing_auto=auto,
+        force_noise_std=float(get('force_noise_std')),
+        torque_noise_std=float(get('torque_noise_std')),
     )
 
 
@@ -407,9 +421,39 @@ def config_from_parameters(values: Mapping[str, object]) -> GraspConfig:
 
     typed = {spec.name: flat[spec.name] for spec in GLOBAL_PARAMETERS
              if not spec.name.startswith('object.')}
+    typed.update(_object_inertia(flat))
     return GraspConfig(
         **typed, object_material=object_material, contacts=tuple(contacts), parameters=flat,
         ignored=ignored)
+
+
+def _object_inertia(flat: Mapping[str, object]) -> dict[str, object]:
+    """
+    Check ``object.mass`` / ``object.inertia`` and give the typed fields.
+
+    ``index: frequency`` needs both; an inertia that is given must be positive definite (a
+    rigid body's, so that ``M = blockdiag(m I, I_o)`` has a Cholesky factor, core/dynamics.py).
+    """
+    mass = float(flat['object.mass'])
+    inertia = np.array(flat['object.inertia'], dtype=np.float64)
+    given = bool(np.any(inertia != 0.0))
+    if flat['index'] == 'frequency':
+        if mass <= 0.0:
+            raise GraspConfigError('object.mass', 'index frequency requires object.mass > 0 '
+                                                  '(the mass of the held object, kg)')
+        if not given:
+            raise GraspConfigError(
+                'object.inertia', 'index frequency requires object.inertia [Ixx, Iyy, Izz, Ixy, '
+                                  'Ixz, Iyz] about the grasp_frame origin (kg m^2)')
+    if given:
+        xx, yy, zz, xy, xz, yz = inertia
+        tensor = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+        if np.linalg.eigvalsh(tensor)[0] <= 0.0:
+            got = format_value(tuple(float(v) for v in inertia))
+            raise GraspConfigError(
+                'object.inertia', f'must be positive definite (got {got}; the products enter '
+                                  'the tensor with their sign, I[0, 1] = Ixy)')
+    return {'object_mass': mass, 'object_inertia': _frozen(inertia)}
 
 
 def _unknown_reason(name: str, fingers: Sequence[str]) -> str | None:

@@ -38,6 +38,7 @@ __all__ = [
     'inertia_matrix',
     'natural_frequencies',
     'lowest_natural_frequency',
+    'signed_frequency',
     'spatial_inertia',
 ]
 
@@ -121,6 +122,19 @@ def spatial_inertia(mass: ArrayLike, inertia: ArrayLike,
     return M
 
 
+def signed_frequency(omega_squared: ArrayLike) -> NDArray[np.float64] | float:
+    """
+    Return ``sign(omega^2) sqrt(|omega^2|) / (2 pi)``, Hz, of generalized eigenvalues (1/s^2).
+
+    A negative value is a divergent mode of rate ``2 pi |f|`` 1/s (:class:`NaturalModes`);
+    a float in, a float out.
+    """
+    if isinstance(omega_squared, float):
+        return math.copysign(math.sqrt(abs(omega_squared)), omega_squared) / _TWO_PI
+    w = np.asarray(omega_squared, dtype=float)
+    return np.sign(w) * np.sqrt(np.abs(w)) / _TWO_PI
+
+
 def _canonical(v: NDArray[np.float64]) -> NDArray[np.float64]:
     """Scale columns to unit norm with their largest-magnitude component positive."""
     v = v / np.linalg.norm(v, axis=-2, keepdims=True)
@@ -166,8 +180,7 @@ def natural_frequencies(K: ArrayLike, M: ArrayLike) -> NaturalModes:
     A = 0.5 * (A + np.swapaxes(A, -1, -2))
     w, y = np.linalg.eigh(A)
     v = np.linalg.solve(np.swapaxes(L, -1, -2), y)
-    f = np.sign(w) * np.sqrt(np.abs(w)) / _TWO_PI
-    return NaturalModes(f, w, _canonical(v))
+    return NaturalModes(signed_frequency(w), w, _canonical(v))
 
 
 def lowest_natural_frequency(K: ArrayLike, M: ArrayLike

@@ -236,10 +236,21 @@ GLOBAL_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
        minimum=0.0, exclusive_minimum=True),
     _P('index', 'string', 'scaled',
        'stability index: scaled = lambda_min(S K S), S = diag(I, I/L) [N/m]; raw = lambda_min(K) '
-       'in SI', choices=('scaled', 'raw'), paper_default='raw'),
+       'in SI; frequency = lowest natural frequency of the held object [Hz] (needs object.mass '
+       'and object.inertia)', choices=('scaled', 'raw', 'frequency'), paper_default='raw'),
     _P('characteristic_length', 'double', 0.04,
        'L of the scaled index; 0.0 = RMS distance of the contacts from the grasp origin',
        unit='m', minimum=0.0),
+    # -- grasp measures beyond the paper (core/measures.py)
+    _P('alert_confidence', 'double', 0.0,
+       'z of the unstable alert: raised when index + z index_std < stability_threshold (needs '
+       'the contacts.<finger> noise std); 0.0 = off, the index alone', minimum=0.0),
+    _P('ferrari_canny', 'bool', False,
+       'compute the Ferrari-Canny epsilon (L1, 8-edge cones, torque / characteristic length) '
+       'of the sensed contacts: every sample offline, at ferrari_canny_rate in the node'),
+    _P('ferrari_canny_rate', 'double', 10.0,
+       'rate of the epsilon computation in the node, on the latest sample', unit='Hz',
+       minimum=0.0, exclusive_minimum=True),
     _P('min_contact_force', 'double', 0.2,
        'a finger whose normal force P is below this is not in contact', unit='N', minimum=0.0),
     _P('stability_threshold', 'double', 1000.0,
@@ -294,6 +305,12 @@ GLOBAL_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
     _P('object.shear_modulus', 'double', 0.0,
        'object G, read only with object.material: custom; 0.0 = E/(2(1+nu))', unit='Pa',
        minimum=0.0),
+    # -- the held object's inertia (natural frequency, core/measures.py)
+    _P('object.mass', 'double', 0.0,
+       'object mass for the natural frequency; 0.0 = not given', unit='kg', minimum=0.0),
+    _P('object.inertia', 'double_array', (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+       'object inertia [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] about the grasp_frame origin, in its axes '
+       '(positive definite); all 0.0 = not given', unit='kg m^2', length=6),
 )
 
 #: The ``object.*`` subset of :data:`GLOBAL_PARAMETERS`.
@@ -341,6 +358,13 @@ FINGER_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
        'sensed contact normals must lie within this angle of the facing direction, else '
        'sign_inverted / inconsistent', unit='rad', minimum=0.0, maximum=math.pi,
        exclusive_minimum=True),
+    # -- sensor noise (index_std, core/measures.py)
+    _P('force_noise_std', 'double', 0.0,
+       'force noise standard deviation per axis, for index_std; 0.0 = unknown', unit='N',
+       minimum=0.0),
+    _P('torque_noise_std', 'double', 0.0,
+       'torque noise standard deviation per axis, for index_std; 0.0 = unknown', unit='N m',
+       minimum=0.0),
 )
 
 #: Global specs by full name (read-only).

@@ -19,6 +19,7 @@ results are the types of :mod:`state`.
 """
 from __future__ import annotations
 
+from functools import partial
 import math
 from operator import add
 from typing import Sequence
@@ -34,15 +35,18 @@ from .config import GraspConfig
 from .contact_frame import contact_frame, TANGENT_EPS
 from .contact_sensing import sense_contact
 from .conventions import Level, MISSING, STALE
+from .dynamics import signed_frequency
 from .geometric_stiffness import geometric_stiffness
 from .grasp_stiffness import cross3, full_entries, paper_terms, soft_finger_terms
 from .indices import PD_RTOL, rms_contact_distance, scaling_outer
+from .measures import alert_index, measure_setup, Measures, sample_index_std, state_epsilon
 from .state import FingerModel, FingerState, GraspState
 
 _UNSTABLE: AlertKey = ('unstable', '')
 _NOT_PD: AlertKey = ('not_positive_definite', '')
 _ABSENT = (STALE, MISSING)
 _BAD_STATUSES = ('bad_input', 'inconsistent')
+_NO_EXTRA: dict = {}
 
 
 class GraspPipeline(BatchPath):
@@ -70,6 +74,8 @@ class GraspPipeline(BatchPath):
             for name in self.names]
         self._level_of: tuple[AlertKey, ...] | None = None  # active set of the cached level
         self._level = Level.OK
+        #: (stamp_ns, epsilon) of the last :meth:`epsilon_of`, None before the first.
+        self.last_epsilon: tuple[int, float] | None = None
 
     def reconfigure(self, config: GraspConfig) -> None:
         """Apply a new configuration with the same fingers (keeps the alert and frame state)."""
@@ -87,6 +93,7 @@ class GraspPipeline(BatchPath):
             (fm.name, fm.sphere_radius, fm.object_radius, fm.contact_modulus,
              fm.tangential_compliance, fm.torsional_modulus) + sum(fm.rotation, ())
             + fm.position for fm in self.fingers]
+        self._measures: Measures | None = measure_setup(config)  # None: all off
 
     def update(self, stamp_ns: int, wrenches: Sequence[Sequence[float] | None],
                stale: Sequence[bool] | None = None,
@@ -176,6 +183,9 @@ class GraspPipeline(BatchPath):
                                      len(contacts))
         raw = cfg.index == 'raw'
         M = K if raw else K * self._scale_outer(L)
+        measures = self._measures
+        if measures is not None and measures.frequency_index:
+            M = measures.reduce(K)
         # np.linalg.eigvalsh (the batch path's) is LAPACK dsyevd on the lower triangle; called
         # directly it costs a few microseconds less, with the same eigenvalues.
         eig, _, info = dsyevd(M, 0, 1)
@@ -183,13 +193,63 @@ class GraspPipeline(BatchPath):
             eig = np.linalg.eigvalsh(M)
         lo, hi = float(eig[0]), float(eig[5])
         pd = hi > 0.0 and lo > PD_RTOL * hi
-        raised, released = self._conditions(lo, pd, states, bool(contacts), rejected)
+        index = alert_value = lo
+        extra = _NO_EXTRA
+        if measures is not None:
+            index, alert_value, extra = self._sample_measures(measures, K, M, lo, L, states,
+                                                              wrenches)
+        raised, released = self._conditions(alert_value, pd, states, bool(contacts), rejected)
         changed = self.tracker.step(raised, released)
         active = self.tracker.active
         if active is not self._level_of:
             self._level_of, self._level = active, alert_level(active)
-        return GraspState(stamp_ns, states, K, lo, eig, M, pd, L, active, changed, self._level,
-                          raw)
+        return GraspState(stamp_ns, states, K, index, eig, M, pd, L, active, changed,
+                          self._level, raw, **extra)
+
+    # -- optional measures (core/measures.py)
+    def _sample_measures(self, measures: Measures, K: NDArray[np.float64],
+                         M: NDArray[np.float64], lo: float, L: float,
+                         states: list[FingerState], wrenches: Sequence
+                         ) -> tuple[float, float, dict]:
+        """
+        Return the index, the value the unstable alert compares and the state's extra fields.
+
+        ``index: frequency`` turns ``lambda_min`` of ``M = L_M^-1 K L_M^-T`` into Hz; the
+        index std is computed here with ``alert_confidence`` (the alert needs it), else on
+        first read of :attr:`GraspState.index_std`.
+        """
+        index = lo
+        extra: dict = {}
+        if measures.inverse_factor is not None:
+            if measures.frequency_index:
+                index = nf = signed_frequency(lo)
+                extra['mode_transform'] = measures.inverse_factor.T
+            else:
+                nf = signed_frequency(float(np.linalg.eigvalsh(measures.reduce(K))[0]))
+            extra['natural_frequency_min'] = nf
+        alert_value = index
+        if measures.sigma is not None:
+            source = partial(sample_index_std, self, M, L, states,
+                             tuple(None if w is None else tuple(w) for w in wrenches))
+            if measures.confidence:
+                std = source()
+                extra['std_source'] = partial(float, std)
+                alert_value = float(alert_index(index, std, measures.confidence))
+            else:
+                extra['std_source'] = source
+        return index, alert_value, extra
+
+    def epsilon_of(self, state: GraspState) -> float:
+        """
+        Return (and set in ``state``) the Ferrari-Canny epsilon of a sample's contacts.
+
+        :func:`measures.state_epsilon` (tens of ms: the node calls it at ``ferrari_canny_rate``
+        on its latest sample); also kept as :attr:`last_epsilon`.
+        """
+        eps = state_epsilon(self.config, state)
+        state.epsilon = eps
+        self.last_epsilon = (state.stamp_ns, eps)
+        return eps
 
     def _geometric(self, contacts: list[FingerState]) -> NDArray[np.float64]:
         by_name = {f.name: f for f in self.fingers}

@@ -8,10 +8,10 @@ path's wrenches gathered from per-finger arrays. SI units throughout (m, N, N*m,
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 import math
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -129,12 +129,31 @@ class GraspState:
     alerts_changed: bool = False
     level: Level = Level.OK
     raw_is_index: bool = False
+    # -- optional measures (core/measures.py)
+    #: Lowest natural frequency, Hz (NaN without object.mass / object.inertia).
+    natural_frequency_min: float = math.nan
+    #: ``L_M^-T`` for ``index: frequency``: maps the decomposed matrix's eigenvector to the
+    #: mode shape (the weakest direction); None otherwise.
+    mode_transform: NDArray[np.float64] | None = field(default=None, repr=False)
+    #: Computes :attr:`index_std` on first read (None: noise unknown).
+    std_source: Callable[[], float] | None = field(default=None, repr=False)
+    #: Ferrari-Canny epsilon, set when computed (NaN otherwise).
+    epsilon: float = math.nan
+
+    @cached_property
+    def index_std(self) -> float:
+        """First-order std of the index from the sensor noise (NaN when unknown)."""
+        return math.nan if self.std_source is None else self.std_source()
 
     @cached_property
     def weakest(self) -> NDArray[np.float64]:
         """Unit eigenvector of the smallest eigenvalue, largest-magnitude component positive."""
         # On demand: the node reads it for markers and diagnostics only, far below 1 kHz.
-        return canonical_sign(np.linalg.eigh(self.decomposed)[1][:, 0])
+        v = np.linalg.eigh(self.decomposed)[1][:, 0]
+        if self.mode_transform is not None:  # index frequency: the lowest mode's shape
+            v = self.mode_transform @ v
+            v = v / np.linalg.norm(v)
+        return canonical_sign(v)
 
     @cached_property
     def raw_min_eigenvalue(self) -> float:
@@ -196,6 +215,15 @@ class BatchResult:
     #: lambda_min(K), filled with the batch (``update_many(raw_min_eigenvalue=True)``) or
     #: on the first read of :attr:`raw_min_eigenvalue`
     raw_min: NDArray[np.float64] | None = None
+    # -- optional measures (core/measures.py): None when off
+    #: (N,) first-order std of the index (noise given).
+    index_std: NDArray[np.float64] | None = None
+    #: (N,) lowest natural frequency, Hz (object inertia given).
+    natural_frequency_min: NDArray[np.float64] | None = None
+    #: (N,) Ferrari-Canny epsilon (``ferrari_canny: true``).
+    epsilon: NDArray[np.float64] | None = None
+    #: ``L_M^-T`` for ``index: frequency`` (as :attr:`GraspState.mode_transform`).
+    mode_transform: NDArray[np.float64] | None = None
 
     @cached_property
     def raw_min_eigenvalue(self) -> NDArray[np.float64]:
@@ -211,6 +239,11 @@ class BatchResult:
     def weakest(self) -> NDArray[np.float64]:
         """(N, 6) unit eigenvectors of the smallest eigenvalues (as :attr:`GraspState.weakest`)."""
         M = self.stiffness
+        T = self.mode_transform
+        if T is not None:  # index frequency: L_M^-1 K L_M^-T, mode shape L_M^-T y
+            M = T.T @ M @ T
+            v = np.linalg.eigh(0.5 * (M + np.swapaxes(M, -1, -2)))[1][..., 0] @ T.T
+            return canonical_sign(v / np.linalg.norm(v, axis=-1, keepdims=True))
         if not self.raw_is_index:
             M = scaled_stiffness(M, self.characteristic_length)
         return canonical_sign(np.linalg.eigh(M)[1][..., 0])

@@ -52,6 +52,7 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     'IndexUncertainty',
+    'index_gradient',
     'index_std',
     'index_std_from_gradient',
 ]
@@ -89,6 +90,58 @@ def index_std_from_gradient(gradient: ArrayLike, sigma: ArrayLike) -> float:
     s = np.broadcast_to(np.asarray(sigma, dtype=float), g.shape)
     t = g * s
     return float(math.sqrt(np.sum(np.where(np.isnan(t), 0.0, t * t))))
+
+
+def index_gradient(finger_quadratic: Callable[[int, NDArray[np.float64]], ArrayLike],
+                   wrenches: ArrayLike, sigma: ArrayLike, *,
+                   steps: ArrayLike | None = None) -> NDArray[np.float64]:
+    """
+    Return ``d lambda / d w_ij = v^T (d K_i / d w_ij) v`` by central differences.
+
+    The derivative of a simple eigenvalue (module docstring; Golub & Van Loan 2013 §8.1.2),
+    ``(q_i(w_i + h e_j) - q_i(w_i - h e_j)) / (2 h)`` with ``q_i(w) = v^T K_i(w) v``: the
+    quadratic form is all the eigenvalue needs, so the chain may return it directly (the
+    pipeline's measures do, :mod:`measures`).
+
+    Parameters
+    ----------
+    finger_quadratic : callable
+        ``finger_quadratic(i, w) -> q``: ``v^T K_i(w) v`` for the wrenches ``w`` of shape
+        (n, 6) of finger i, shape (n,), in the index matrix's unit.
+    wrenches : array_like, shape (F, 6)
+        Nominal wrenches ``[f; m]`` (N, N m); a row containing NaN marks an absent finger.
+    sigma : array_like, shape (F, 6) or (6,)
+        Noise standard deviations (N, N m); components with 0 are not evaluated.
+    steps : array_like, shape (F, 6) or (6,), optional
+        Central-difference steps; default ``sigma``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (F, 6)
+        The gradient (index unit per N or per N m), 0 where not evaluated, NaN rows for
+        absent fingers.
+    """
+    w = np.atleast_2d(np.asarray(wrenches, dtype=float))
+    F = w.shape[0]
+    s = np.broadcast_to(np.asarray(sigma, dtype=float), (F, 6))
+    h = s if steps is None else np.broadcast_to(np.asarray(steps, dtype=float), (F, 6))
+    grad = np.zeros((F, 6))
+    for i in range(F):
+        if np.any(np.isnan(w[i])):
+            grad[i] = np.nan
+            continue
+        comps = [j for j in range(6) if h[i, j] > 0.0 and s[i, j] > 0.0]
+        if not comps:
+            continue
+        probes = []
+        for j in comps:
+            e = np.zeros(6)
+            e[j] = h[i, j]
+            probes.extend((w[i] + e, w[i] - e))
+        q = np.asarray(finger_quadratic(i, np.array(probes)), dtype=float)
+        for k, j in enumerate(comps):
+            grad[i, j] = (q[2 * k] - q[2 * k + 1]) / (2.0 * h[i, j])
+    return grad
 
 
 def index_std(finger_stiffness: Callable[[int, NDArray[np.float64]], ArrayLike],
@@ -130,27 +183,15 @@ def index_std(finger_stiffness: Callable[[int, NDArray[np.float64]], ArrayLike],
     v = np.asarray(eigenvector, dtype=float)
     v = v / np.linalg.norm(v)
     s = np.broadcast_to(np.asarray(sigma, dtype=float), (F, 6))
-    h = s if steps is None else np.broadcast_to(np.asarray(steps, dtype=float), (F, 6))
-    grad = np.zeros((F, 6))
-    for i in range(F):
-        if np.any(np.isnan(w[i])):
-            grad[i] = np.nan
-            continue
-        comps = [j for j in range(6) if h[i, j] > 0.0 and s[i, j] > 0.0]
-        if not comps:
-            continue
-        probes = []
-        for j in comps:
-            e = np.zeros(6)
-            e[j] = h[i, j]
-            probes.extend((w[i] + e, w[i] - e))
+
+    def quadratic(i: int, probes: NDArray[np.float64]) -> NDArray[np.float64]:
         if vectorized:
-            Ks = np.asarray(finger_stiffness(i, np.array(probes)), dtype=float)
+            Ks = np.asarray(finger_stiffness(i, probes), dtype=float)
         else:
             Ks = np.array([np.asarray(finger_stiffness(i, p), dtype=float) for p in probes])
-        q = np.einsum('a,nab,b->n', v, Ks, v)  # v^T K v per probe
-        for k, j in enumerate(comps):
-            grad[i, j] = (q[2 * k] - q[2 * k + 1]) / (2.0 * h[i, j])
+        return np.einsum('a,nab,b->n', v, Ks, v)  # v^T K v per probe
+
+    grad = index_gradient(quadratic, w, s, steps=steps)
     std = index_std_from_gradient(grad, s)
     t = grad * s
     with np.errstate(invalid='ignore', divide='ignore'):
