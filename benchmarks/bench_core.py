@@ -8,7 +8,10 @@ for first-touching its result memory, reported beside it). Baseline run alongsid
 straightforward numpy implementation of the same sample (per-contact
 6x6 adjoints, ``Ad K_c Ad^T`` summed, ``eigh``), so the ratio shows what the fast path buys.
 
-    .venv/bin/python benchmarks/bench_core.py [--samples 200000] [--repeats 7]
+    .venv/bin/python benchmarks/bench_core.py [--samples 200000] [--repeats 7] [--measures]
+
+``--measures`` adds the optional measures' cost (core/measures.py: index_std, natural
+frequency, Ferrari-Canny epsilon), printed separately; the targets are those of the defaults.
 """
 from __future__ import annotations
 
@@ -24,7 +27,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / 'test'))
 
-from grasp_stiffness_ros.core.grasp_stiffness import (  # noqa: E402
+from grasp_stiffness_ros.core.grasp_stiffness import (  # noqa: E402, I100
     contact_stiffness_matrix, grasp_stiffness)
 from grasp_stiffness_ros.core.param_file import load_config  # noqa: E402
 from grasp_stiffness_ros.core.pipeline import GraspPipeline  # noqa: E402
@@ -49,7 +52,7 @@ def sample_wrenches(config, P, rng):
 
 
 def baseline_update(config, wrench_list, pipeline):
-    """The textbook route for the same sample: per-contact adjoints and 6x6 congruences."""
+    """Run the textbook route for the same sample: per-contact adjoints and 6x6 congruences."""
     # Reuse the package's sensing results so only the assembly + eigen route differs.
     state = pipeline.update(0, wrench_list)
     R = np.array([np.array(f.frame_grasp) for f in state.fingers])
@@ -77,6 +80,8 @@ def main() -> int:
     parser.add_argument('--samples', type=int, default=200_000)
     parser.add_argument('--repeats', type=int, default=7)
     parser.add_argument('--config', default=str(ROOT / 'config' / 'three_finger_paper.yaml'))
+    parser.add_argument('--measures', action='store_true',
+                        help='also time the optional measures (printed separately)')
     args = parser.parse_args()
     config = load_config(args.config)
     rng = np.random.default_rng(0)
@@ -116,7 +121,50 @@ def main() -> int:
     print(f'batch / per-sample loop: {rate / loop_rate:.1f}x')
     ok = per_sample <= 50.0 and rate >= 200_000
     print('targets met' if ok else 'TARGETS NOT MET')
+    if args.measures:
+        optional_measures(config, wrenches, W[:20_000], stamps[:20_000], per_sample, rate,
+                          args.repeats)
     return 0 if ok else 1
+
+
+def optional_measures(config, wrenches, W, stamps, per_sample, rate, repeats):
+    """Time each optional measure on its own: per sample (us) and in the batch (samples/s)."""
+    noise = {}
+    for f in config.fingers:
+        noise[f'contacts.{f}.force_noise_std'] = 0.02
+        noise[f'contacts.{f}.torque_noise_std'] = 2e-4
+    inertia = {'object.mass': 0.2, 'object.inertia': [2e-4, 1.5e-4, 1e-4, 1e-5, 0.0, 0.0]}
+    cases = {
+        'index_std (noise given, read per sample)': noise,
+        'index_std + alert_confidence 2': noise | {'alert_confidence': 2.0},
+        'natural_frequency_min (inertia given)': inertia,
+        'index: frequency': inertia | {'index': 'frequency', 'stability_threshold': 1.0},
+    }
+    print('optional measures (cost over the defaults; the targets are for the defaults):')
+    for name, changes in cases.items():
+        pipe = GraspPipeline(config.with_changes(changes))
+        t, _ = time_per_call(lambda: pipe.update(0, wrenches).index_std, 300, repeats)
+        n = len(W) // 4 if 'index_std' in name else len(W)
+        runs = []
+        for _ in range(3):
+            batch = GraspPipeline(config.with_changes(changes))
+            t0 = time.perf_counter()
+            batch.update_many(stamps[:n], W[:n])
+            runs.append(n / (time.perf_counter() - t0))
+        r = statistics.median(runs)
+        print(f'  {name}: per-sample {t:.1f} us (+{t - per_sample:.1f}); batch {r:,.0f} '
+              f'samples/s ({1e6 / r - 1e6 / rate:+.2f} us/sample)')
+    cfg = config.with_changes({'ferrari_canny': True})
+    pipe = GraspPipeline(cfg)
+    state = pipe.update(0, wrenches)
+    t, _ = time_per_call(lambda: pipe.epsilon_of(state), 20, repeats)
+    n = 100
+    batch = GraspPipeline(cfg)
+    t0 = time.perf_counter()
+    batch.update_many(stamps[:n], W[:n])
+    per = (time.perf_counter() - t0) / n * 1e6
+    print(f'  epsilon (ferrari_canny, 8 edges): per call {t / 1000:.1f} ms; batch '
+          f'{per / 1000:.1f} ms/sample')
 
 
 if __name__ == '__main__':

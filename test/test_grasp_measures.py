@@ -11,15 +11,14 @@ The pipeline's optional measures (core/measures.py) through GraspPipeline.update
 import math
 from pathlib import Path
 
-import numpy as np
-import pytest
-
 from grasp_stiffness_ros.core import ferrari_canny as fc
 from grasp_stiffness_ros.core.config import config_from_parameters
 from grasp_stiffness_ros.core.errors import GraspConfigError
 from grasp_stiffness_ros.core.param_file import load_config
 from grasp_stiffness_ros.core.pipeline import GraspPipeline
 from grasp_support import squeeze_wrench
+import numpy as np
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = [ROOT / 'config' / 'three_finger_paper.yaml',

@@ -210,6 +210,11 @@ def write_samples_csv(path: Path, analysis: Analysis) -> None:
             m = messages[active] = '"' + alert_message(active) + '"'
         alert_col.append(m)
     cols.append(alert_col)
+    # -- optional measures (core/measures.py): 'nan' when off or unknown
+    for name in ('index_std', 'natural_frequency_min', 'epsilon'):
+        values = getattr(r, name)
+        header.append(name)
+        cols.append(list(map(repr, values.tolist())) if values is not None else ['nan'] * n)
     with open(path, 'w', encoding='utf-8', newline='') as fh:
         fh.write(','.join(header) + '\n')
         rows = zip(*cols) if n else ()

@@ -201,6 +201,7 @@ def sample_index_std(pipeline: GraspPipeline, decomposed: NDArray[np.float64], L
     -------
     float
         The index's std (its unit: N/m, SI or Hz); NaN when the noise is unknown.
+
     """
     measures: Measures | None = pipeline._measures
     if measures is None or measures.sigma is None:

@@ -120,6 +120,7 @@ def index_gradient(finger_quadratic: Callable[[int, NDArray[np.float64]], ArrayL
     numpy.ndarray, shape (F, 6)
         The gradient (index unit per N or per N m), 0 where not evaluated, NaN rows for
         absent fingers.
+
     """
     w = np.atleast_2d(np.asarray(wrenches, dtype=float))
     F = w.shape[0]

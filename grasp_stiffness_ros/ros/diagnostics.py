@@ -159,6 +159,14 @@ def _grasp_fields(node_name: str, config: GraspConfig, monitor: MonitorCore,
                                                                   contact_slots(state))
                                         if slot >= 0]),
         ]
+        # -- optional measures (core/measures.py): nan when off or unknown
+        epsilon = monitor.pipeline.last_epsilon  # (stamp_ns, value), at ferrari_canny_rate
+        values += [
+            ('index_std', state.index_std),
+            ('natural_frequency_min', state.natural_frequency_min),
+            ('epsilon', epsilon[1] if epsilon is not None else math.nan),
+            ('epsilon_stamp_ns', epsilon[0] if epsilon is not None else 0),
+        ]
     values += [
         ('samples', monitor.samples),
         ('taring', monitor.taring),

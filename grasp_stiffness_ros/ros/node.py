@@ -33,6 +33,7 @@ counts and drops it, the node reports the counts in ``/diagnostics`` and in thro
 from __future__ import annotations
 
 from collections import Counter
+from concurrent.futures import Future, ThreadPoolExecutor
 import gc
 import sys
 import time
@@ -135,6 +136,13 @@ class GraspMonitorNode(Node):
             self.destroy_node()
             raise
 
+    def destroy_node(self) -> None:
+        """Stop the epsilon worker (if any), then destroy the node."""
+        pool = getattr(self, '_epsilon_pool', None)
+        if pool is not None:
+            pool.shutdown(wait=False, cancel_futures=True)
+        super().destroy_node()
+
     # ------------------------------------------------------------------ set-up
     def _setup(self) -> None:
         self._params = NodeParameters(self, self._apply_config)
@@ -183,6 +191,10 @@ class GraspMonitorNode(Node):
         self._diag_timer = self.create_timer(config.diagnostic_period, self._on_diagnostics_timer)
         self._watchdog_timer = self.create_timer(self._watchdog_period(config),
                                                  self._on_watchdog)
+        self._epsilon_timer = None
+        self._epsilon_pool: ThreadPoolExecutor | None = None
+        self._epsilon_job: Future | None = None
+        self._set_epsilon_timer(config)
         self._publish_alert(source='startup')
         self.get_logger().info(
             f'monitoring {len(self._names)} fingers '
@@ -346,6 +358,28 @@ class GraspMonitorNode(Node):
             for state in self.monitor.flush():
                 self._publish_state(state)
 
+    def _set_epsilon_timer(self, config: GraspConfig) -> None:
+        """(Re)start the Ferrari-Canny timer at ``ferrari_canny_rate`` when it is on."""
+        if self._epsilon_timer is not None:
+            self.destroy_timer(self._epsilon_timer)
+            self._epsilon_timer = None
+        if config.ferrari_canny:
+            self._epsilon_timer = self.create_timer(1.0 / config.ferrari_canny_rate,
+                                                    self._on_epsilon_timer)
+
+    def _on_epsilon_timer(self) -> None:
+        # Epsilon of the latest sample (tens of ms of Qhull) on a worker thread, one at a time:
+        # the input callbacks go on meanwhile; /diagnostics reports the last value.
+        state = self.monitor.last_state
+        last = self.monitor.pipeline.last_epsilon
+        if state is None or (last is not None and last[0] == state.stamp_ns):
+            return
+        if self._epsilon_job is not None and not self._epsilon_job.done():
+            return
+        if self._epsilon_pool is None:
+            self._epsilon_pool = ThreadPoolExecutor(1, thread_name_prefix='grasp_epsilon')
+        self._epsilon_job = self._epsilon_pool.submit(self.monitor.pipeline.epsilon_of, state)
+
     def _on_tare(self, request: Trigger.Request, response: Trigger.Response
                  ) -> Trigger.Response:
         n = self.config.tare_samples
@@ -368,6 +402,9 @@ class GraspMonitorNode(Node):
             self._diag_timer.timer_period_ns = _period_ns(config.diagnostic_period)
         if config.stale_timeout != old.stale_timeout:
             self._watchdog_timer.timer_period_ns = _period_ns(self._watchdog_period(config))
+        if (config.ferrari_canny, config.ferrari_canny_rate) != (old.ferrari_canny,
+                                                                 old.ferrari_canny_rate):
+            self._set_epsilon_timer(config)
         self.get_logger().info('parameters updated')
 
 
