@@ -226,3 +226,37 @@ def test_epsilon_of_the_paper_grasp_is_the_support_function_of_its_geometry():
     h = (u @ W.T).max(axis=1)
     assert h.min() >= expected - 1e-12
     assert h.min() <= 1.5 * expected
+
+
+def test_samples_csv_appends_the_measures(tmp_path):
+    import csv
+
+    from grasp_stiffness_ros.bag.analyze import analyze
+    import yaml
+
+    bag = ROOT / 'bags' / 'three_finger_hold'
+    tree = yaml.safe_load((bag / 'grasp_monitor.yaml').read_text())
+    params = tree['/**']['ros__parameters']
+    params['ferrari_canny'] = True
+    params['object'].update({'mass': 0.7, 'inertia': [5e-4, 5e-4, 5e-4, 0.0, 0.0, 0.0]})
+    for f in params['fingers']:
+        params['contacts'][f].update({'force_noise_std': 0.02, 'torque_noise_std': 2e-4})
+    path = tmp_path / 'params.yaml'
+    path.write_text(yaml.safe_dump(tree))
+    analysis, status = analyze(bag, path, tmp_path / 'out', start_s=1.0, end_s=1.01)
+    assert status == 0
+    with open(tmp_path / 'out' / 'samples.csv', newline='') as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0][-4:] == ['alerts', 'index_std', 'natural_frequency_min', 'epsilon']
+    r = analysis.result
+    assert len(rows) - 1 == len(r.index) > 0
+    for row, std, f, eps in zip(rows[1:], r.index_std, r.natural_frequency_min, r.epsilon):
+        assert [float(v) for v in row[-3:]] == [std, f, eps]
+    assert np.all(r.index_std[r.in_contact.all(axis=1)] > 0.0)
+    # Off (the bag's own parameters): the columns are there, nan.
+    analysis, _ = analyze(bag, bag / 'grasp_monitor.yaml', tmp_path / 'off', start_s=1.0,
+                          end_s=1.01)
+    with open(tmp_path / 'off' / 'samples.csv', newline='') as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0][-3:] == ['index_std', 'natural_frequency_min', 'epsilon']
+    assert all(v == 'nan' for row in rows[1:] for v in row[-3:])

@@ -25,7 +25,13 @@ All three are off by default and then cost the pipeline one test per sample
   the contact points and the fingertip normals (the direction each finger pushes) in the
   grasp frame. It needs no load nor material: only where the contacts are.
 
-Costs (``benchmarks/bench_core.py``, optional runs) are in docs/benchmarks.md.
+Costs (``benchmarks/bench_core.py --measures``; measured on a shared 2-core machine some 15-30x
+slower than idle, so as ratios to the default update / batch sample of the same run): index_std
+~10x an update per sample read (3 x 12 probes of the scalar chain; with ``alert_confidence`` it
+is computed for every sample, else on first read of :attr:`GraspState.index_std`, i.e. by
+/diagnostics) and ~10x a batch sample; natural frequency about one more 6x6 eigenvalue problem
+(+30-100 % of an update, a few % of a batch sample); epsilon ~25 ms per sample (Qhull in 6-D,
+ferrari_canny.py), which is why the node runs it at ``ferrari_canny_rate`` only.
 """
 from __future__ import annotations
 

@@ -23,6 +23,12 @@ topic                       type                                     QoS
                                                                      and on every change
 ==========================  =======================================  =========================
 
+The optional measures (core/measures.py) are reported in the ``grasp`` status of
+``/diagnostics`` only (no topic of their own: a per-sample ``index_std`` would cost the 1 kHz
+path ~10x an update): ``index_std``, ``natural_frequency_min`` and ``epsilon`` with
+``epsilon_stamp_ns``, the sample it was computed on (``nan`` / 0 when off). Epsilon is computed
+at ``ferrari_canny_rate`` on the latest sample, on a worker thread.
+
 Service ``~/tare`` (std_srvs/Trigger) starts :meth:`MonitorCore.tare`. A watchdog on the node's
 clock (sim time aware) raises ``stale`` for every finger when all of them have been silent for
 ``stale_timeout``, and clears it on the next message. The outputs' history, depth and
