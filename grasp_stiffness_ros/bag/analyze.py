@@ -236,6 +236,11 @@ def write_samples_csv(path: Path, analysis: Analysis) -> None:
         cols.append(list(map(repr, r.contact_semi_major[:, j].tolist())))
         cols.append(list(map(repr, r.contact_semi_minor[:, j].tolist())))
         cols.append(list(map(str, r.hertz_caveat[:, j].astype(int).tolist())))
+    # -- optional measures (core/measures.py): 'nan' when off or unknown
+    for name in ('index_std', 'natural_frequency_min', 'epsilon'):
+        values = getattr(r, name)
+        header.append(name)
+        cols.append(list(map(repr, values.tolist())) if values is not None else ['nan'] * n)
     with open(path, 'w', encoding='utf-8', newline='') as fh:
         fh.write(','.join(header) + '\n')
         rows = zip(*cols) if n else ()
