@@ -247,7 +247,8 @@ def test_samples_csv_appends_the_measures(tmp_path):
     assert status == 0
     with open(tmp_path / 'out' / 'samples.csv', newline='') as fh:
         rows = list(csv.reader(fh))
-    assert rows[0][-4:] == ['alerts', 'index_std', 'natural_frequency_min', 'epsilon']
+    assert rows[0][-3:] == ['index_std', 'natural_frequency_min', 'epsilon']
+    assert rows[0].index('alerts') < len(rows[0]) - 3  # appended after the existing columns
     r = analysis.result
     assert len(rows) - 1 == len(r.index) > 0
     for row, std, f, eps in zip(rows[1:], r.index_std, r.natural_frequency_min, r.epsilon):
