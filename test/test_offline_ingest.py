@@ -77,12 +77,14 @@ def test_bundled_bags(bag):
     assert n > 2000
 
 
-@pytest.mark.parametrize('seed', range(6))
+@pytest.mark.parametrize('seed', range(8))
 def test_fuzzed_streams(seed):
     """Jitter, dropouts, reversed/duplicate stamps, NaN, wrong frames, silent fingers."""
     rng = np.random.default_rng(seed)
     values = load_parameters(ROOT / 'config' / 'three_finger_paper.yaml')
     values['contacts.f2.frame_id'] = 'f2_link'
+    if seed >= 6:
+        values['sync_slop'] = 0.0025  # wider than the period: a stamp may serve two windows
     values['tare_at_start'] = bool(seed % 2)
     values['tare_samples'] = 7
     values['wrench_filter_cutoff'] = 0.0 if seed < 4 else 40.0

@@ -195,3 +195,41 @@ def test_push_many_keeps_the_rule_state_for_later_pushes():
     # a stamp older than the last emitted reference is out of order, as after push()+flush()
     assert sync.push(0, 1000 * MS + 200 * MS, None) is None
     assert sync.push(0, 1000 * MS + 300 * MS, None) == []
+
+
+def test_push_many_in_pieces_equals_push_then_flush():
+    """push_many(final=False) piece by piece, then flush(): the samples of push() of each stamp."""
+    import numpy as np
+    rng = random.Random(5)
+    for trial in range(30):
+        F = rng.randint(1, 4)
+        slop = rng.choice([SLOP, 3 * MS])
+        streams = []
+        for f in range(F):
+            jitter = rng.choice([0, 200_000, 700_000])
+            s = sorted({2000 * MS + k * MS + rng.randrange(0, jitter + 1)
+                        for k in range(300) if rng.random() > rng.choice([0.0, 0.05])})
+            streams.append(s)
+        live = StampSynchronizer(F, slop, STALE)
+        events = sorted((t, f, k) for f, s in enumerate(streams) for k, t in enumerate(s))
+        expected = []
+        for t, f, k in events:
+            expected.extend(live.push(f, t, k) or [])
+        expected.extend(live.flush())
+        pieces = StampSynchronizer(F, slop, STALE)
+        got = []
+        start = 0
+        while start < len(events):
+            part = events[start:start + rng.randint(1, 60)]
+            start += len(part)
+            out = pieces.push_many(
+                [np.array([t for t, f, _ in part if f == j], dtype=np.int64) for j in range(F)],
+                [np.array([k for _, f, k in part if f == j], dtype=np.int64) for j in range(F)],
+                final=False)
+            got += [(int(out.stamp_ns[i]), out.index[i].tolist(), out.stale[i].tolist())
+                    for i in range(len(out))]
+        got += [(s.stamp_ns, [-1 if w is None else w for w in s.wrenches], list(s.stale))
+                for s in pieces.flush()]
+        assert got == [(s.stamp_ns, [-1 if w is None else w for w in s.wrenches], list(s.stale))
+                       for s in expected]
+        assert pieces.unmatched == live.unmatched

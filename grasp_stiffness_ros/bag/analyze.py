@@ -7,6 +7,23 @@ exactly as the node does live, and the samples are evaluated by the vectorised
 Writes ``samples.csv``, ``summary.json``, ``results.mcap`` and ``index.png`` (DESIGN.md section 6).
 Exit status: 0 success, 1 the bag broke part-way (what came before is written), 2 bad arguments or
 parameters.
+
+Streaming: the bag is read in windows (:func:`bag.reader.iter_wrench_windows`, about
+``window_messages`` messages each) and each window is gated, synchronised
+(:meth:`MonitorCore.ingest_window`, the undecided samples stay queued) and evaluated
+(``update_many`` continues the alert and contact state), so memory is bounded by the window;
+the result equals the whole-recording path :func:`run_pipeline` (``test/test_streaming.py``).
+The output writers get one window at a time through this interface::
+
+    out = Writer(out_dir, config, topics)             # opened before the first window
+    for each window:
+        out.write_window(window_result, events)      # BatchResult of the window's samples,
+                                                     # and the alert events raised or cleared
+                                                     # in it (AlertEvents.add, incremental)
+    out.close(summary)                               # the summary.json dict, written last
+
+``window_result`` is dropped after ``write_window`` (a writer keeps only what it needs).
+:class:`_Writers` implements it with today's writers.
 """
 from __future__ import annotations
 
@@ -17,7 +34,7 @@ import math
 from pathlib import Path
 import sys
 import time
-from typing import Any, Sequence
+from typing import Any, Iterable, Iterator, Sequence
 
 import numpy as np
 
@@ -26,9 +43,11 @@ from ..core.conventions import ALERT_LEVELS, FINGER_STATUS_NAMES, NS_PER_S
 from ..core.errors import GraspConfigError
 from ..core.monitor import MonitorCore
 from ..core.param_file import load_config
+from ..core.alerts import alert_message
+from ..core.batch import concatenate_results
 from ..core.state import BatchResult, GatheredWrenches
-from .errors import BagError, BagTruncatedError
-from .reader import read_wrenches
+from .errors import BagError
+from .reader import DEFAULT_WINDOW_MESSAGES, iter_wrench_windows, WrenchRecords
 
 PER_FINGER_COLUMNS = ('in_contact', 'contact_x', 'contact_y', 'contact_z', 'normal_x',
                       'normal_y', 'normal_z', 'normal_force', 'tangential_force', 'torsion')
@@ -45,28 +64,25 @@ class Analysis:
     """What one analysis produced (also what the tests inspect)."""
 
     config: GraspConfig
-    result: BatchResult
+    result: BatchResult | None  # None when analyze() ran with keep_result=False
     core: MonitorCore
     events: list[dict[str, Any]] = field(default_factory=list)
     error: str | None = None
     timings: dict[str, float] = field(default_factory=dict)
     topics: tuple[str, ...] = ()
+    #: (N,) stamps and index of every sample (what summary.json needs; default: ``result``'s)
+    stamp_ns: np.ndarray | None = None
+    index: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.stamp_ns is None and self.result is not None:
+            self.stamp_ns = self.result.stamp_ns
+            self.index = self.result.index
 
 
-def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
-                 progress: Any = None) -> tuple[BatchResult, MonitorCore]:
-    """
-    Gate, synchronise (recorded order) and evaluate every message of ``records``.
-
-    Parameters
-    ----------
-    config : GraspConfig
-    records : WrenchRecords
-        From :func:`bag.reader.read_wrenches`.
-    topics : sequence of str
-        Wrench topic of each finger, in ``fingers`` order.
-    """
-    core = MonitorCore(config)
+def _window_inputs(config: GraspConfig, records: WrenchRecords, topics: Sequence[str]
+                   ) -> tuple[list, list, list, np.ndarray, np.ndarray, list]:
+    """The arguments of :meth:`MonitorCore.ingest_recording` for ``records``' messages."""
     per_topic = [records.topics[t] for t in topics]
     frame_ok = []
     for finger, r in zip(config.contacts, per_topic):
@@ -77,19 +93,20 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
         topic_to_finger[records.topic_names.index(t)] = j
     order_finger = topic_to_finger[records.order_topic]
     keep = order_finger >= 0
-    if progress is not None:
-        progress(0, 2)
-    rec = core.ingest_recording([r.stamp_ns for r in per_topic], frame_ok,
-                                [r.wrench for r in per_topic], order_finger[keep],
-                                records.order_index[keep], [r.log_ns for r in per_topic])
+    return ([r.stamp_ns for r in per_topic], frame_ok, [r.wrench for r in per_topic],
+            order_finger[keep], records.order_index[keep], [r.log_ns for r in per_topic])
+
+
+def _evaluate(core: MonitorCore, rec: Any) -> BatchResult:
+    """Evaluate grouped samples (``RecordingSamples``), continuing the pipeline's state."""
     samples = rec.samples
     # Gathered block by block (no (N, F, 6) copy); lambda_min(K) is a samples.csv column,
     # computed here with the rest, not while writing.
     result = core.pipeline.update_many(
         samples.stamp_ns, GatheredWrenches(rec.corrected, samples.index), samples.stale,
         rec.rejected, raw_min_eigenvalue=True)
-    core.samples = len(samples)
-    for j in range(len(topics)):
+    core.samples += len(samples)
+    for j in range(len(core.names)):
         codes = result.status[:, j]
         for code, name in enumerate(FINGER_STATUS_NAMES):
             if name in ('ok', 'stale', 'missing'):
@@ -98,33 +115,89 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
             if n:
                 core.rejected[name] += n
                 core.finger_rejected[j][name] += n
+    return result
+
+
+def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
+                 progress: Any = None) -> tuple[BatchResult, MonitorCore]:
+    """
+    Gate, synchronise (recorded order) and evaluate every message of ``records`` at once.
+
+    The whole-recording path (the reference of :func:`iter_pipeline`).
+
+    Parameters
+    ----------
+    config : GraspConfig
+    records : WrenchRecords
+        From :func:`bag.reader.read_wrenches`.
+    topics : sequence of str
+        Wrench topic of each finger, in ``fingers`` order.
+    """
+    core = MonitorCore(config)
+    if progress is not None:
+        progress(0, 2)
+    rec = core.ingest_recording(*_window_inputs(config, records, topics))
+    result = _evaluate(core, rec)
     if progress is not None:
         progress(2, 2)
     return result, core
 
 
+def iter_pipeline(config: GraspConfig, windows: Iterable[WrenchRecords], topics: Sequence[str]
+                  ) -> Iterator[tuple[BatchResult, MonitorCore]]:
+    """
+    Gate, synchronise and evaluate a recording window by window; yield each window's result.
+
+    ``windows``: consecutive pieces of the recording (:func:`bag.reader.iter_wrench_windows`).
+    Yields ``(BatchResult of the samples decided in that window, core)``, then once more for
+    the samples decided at the end; concatenated (:func:`core.batch.concatenate_results`)
+    they equal :func:`run_pipeline` on the whole recording, and the core ends with the same
+    counters.
+    """
+    core = MonitorCore(config)
+    for records in windows:
+        rec = core.ingest_window(*_window_inputs(config, records, topics))
+        yield _evaluate(core, rec), core
+    yield _evaluate(core, core.finish()), core
+
+
+class AlertEvents:
+    """
+    :func:`alert_events` incrementally: the raise and clear events of consecutive results.
+
+    Carries the active set from one :meth:`add` to the next, so the events of the windows of a
+    recording, joined, are those of the whole result.
+    """
+
+    def __init__(self) -> None:
+        self.previous: tuple = ()
+
+    def add(self, result: BatchResult) -> list[dict[str, Any]]:
+        """Return the events of ``result``'s samples, in sample order."""
+        events: list[dict[str, Any]] = []
+        previous = self.previous
+        for i in np.flatnonzero(result.alerts_changed).tolist():
+            active = result.alerts[i]
+            now = set(active)
+            before = set(previous)
+            message = alert_message(active)
+            stamp = int(result.stamp_ns[i])
+            for kind, finger in [k for k in active if k not in before]:
+                events.append({'stamp_ns': stamp, 'kind': kind, 'finger': finger,
+                               'level': int(ALERT_LEVELS[kind]), 'message': message,
+                               'event': 'raised'})
+            for kind, finger in [k for k in previous if k not in now]:
+                events.append({'stamp_ns': stamp, 'kind': kind, 'finger': finger,
+                               'level': int(ALERT_LEVELS[kind]), 'message': message,
+                               'event': 'cleared'})
+            previous = active
+        self.previous = previous
+        return events
+
+
 def alert_events(result: BatchResult, fingers: Sequence[str]) -> list[dict[str, Any]]:
     """Raise and clear events of every alert (kind, finger), in sample order."""
-    events: list[dict[str, Any]] = []
-    previous: tuple = ()
-    changed = np.flatnonzero(result.alerts_changed)
-    for i in changed.tolist():
-        active = result.alerts[i]
-        now = set(active)
-        before = set(previous)
-        from ..core.alerts import alert_message
-        message = alert_message(active)
-        stamp = int(result.stamp_ns[i])
-        for kind, finger in [k for k in active if k not in before]:
-            events.append({'stamp_ns': stamp, 'kind': kind, 'finger': finger,
-                           'level': int(ALERT_LEVELS[kind]), 'message': message,
-                           'event': 'raised'})
-        for kind, finger in [k for k in previous if k not in now]:
-            events.append({'stamp_ns': stamp, 'kind': kind, 'finger': finger,
-                           'level': int(ALERT_LEVELS[kind]), 'message': message,
-                           'event': 'cleared'})
-        previous = active
-    return events
+    return AlertEvents().add(result)
 
 
 def _json_safe(value: Any) -> Any:
@@ -139,10 +212,12 @@ def _json_safe(value: Any) -> Any:
 
 def summary_dict(analysis: Analysis) -> dict[str, Any]:
     """summary.json content (DESIGN.md section 6 keys first)."""
-    r = analysis.result
-    n = len(r.stamp_ns)
-    index = r.index[np.isfinite(r.index)]
-    duration = float((r.stamp_ns[-1] - r.stamp_ns[0]) / NS_PER_S) if n > 1 else 0.0
+    stamps, values = analysis.stamp_ns, analysis.index
+    if stamps is None or values is None:
+        stamps, values = np.zeros(0, np.int64), np.zeros(0)
+    n = len(stamps)
+    index = values[np.isfinite(values)]
+    duration = float((stamps[-1] - stamps[0]) / NS_PER_S) if n > 1 else 0.0
     summary = {
         'samples': n,
         'duration_s': duration,
@@ -167,18 +242,19 @@ def summary_dict(analysis: Analysis) -> dict[str, Any]:
     return _json_safe(summary)
 
 
-def write_samples_csv(path: Path, analysis: Analysis) -> None:
-    """samples.csv with the DESIGN.md section 6 columns, round-trip float precision."""
-    r = analysis.result
-    fingers = analysis.config.fingers
+def _csv_header(fingers: Sequence[str]) -> str:
     header = ['stamp_ns', 'index', 'raw_min_eigenvalue', 'level'] + [f'eig_{i}' for i in range(6)]
     for f in fingers:
         header += [f'{f}.{c}' for c in PER_FINGER_COLUMNS]
     for f in fingers:
         header += [f'{f}.{c}' for c in EXTRA_FINGER_COLUMNS]
     header += ['alerts']
-    n = len(r.stamp_ns)
-    F = len(fingers)
+    return ','.join(header) + '\n'
+
+
+def _csv_lines(r: BatchResult, messages: dict[tuple, str]) -> Iterator[str]:
+    """samples.csv rows of ``r``'s samples (``messages``: a cache of quoted alert messages)."""
+    n, F = r.in_contact.shape
     # Columns as Python lists: repr(float) is the shortest round-trip form ('nan' for NaN).
     cols: list[list[str]] = [list(map(str, r.stamp_ns.tolist())),
                              list(map(repr, r.index.tolist())),
@@ -201,8 +277,6 @@ def write_samples_csv(path: Path, analysis: Analysis) -> None:
         cols.append([FINGER_STATUS_NAMES[c] for c in r.status[:, j].tolist()])
         cols.append(list(map(repr, r.friction_use[:, j].tolist())))
         cols.append(list(map(repr, r.hertz_ratio[:, j].tolist())))
-    from ..core.alerts import alert_message
-    messages: dict[tuple, str] = {}
     alert_col = []
     for active in r.alerts:
         m = messages.get(active)
@@ -210,29 +284,23 @@ def write_samples_csv(path: Path, analysis: Analysis) -> None:
             m = messages[active] = '"' + alert_message(active) + '"'
         alert_col.append(m)
     cols.append(alert_col)
+    rows = zip(*cols) if n else ()
+    return (','.join(row) + '\n' for row in rows)
+
+
+def write_samples_csv(path: Path, analysis: Analysis) -> None:
+    """samples.csv with the DESIGN.md section 6 columns, round-trip float precision."""
     with open(path, 'w', encoding='utf-8', newline='') as fh:
-        fh.write(','.join(header) + '\n')
-        rows = zip(*cols) if n else ()
-        fh.writelines(','.join(row) + '\n' for row in rows)
+        fh.write(_csv_header(analysis.config.fingers))
+        fh.writelines(_csv_lines(analysis.result, {}))
 
 
-def write_results_mcap(path: Path, analysis: Analysis) -> None:
-    """
-    results.mcap: the node's output topics, log time = input stamp (DESIGN.md section 6).
-
-    ``~/stability_index`` and ``~/stiffness`` every sample, ``~/contact_points`` every sample
-    (as the node publishes it, :func:`..ros.conversions.contact_slots`: the fingers in contact in
-    ``fingers`` order, a finger not in contact left out, quaternion with ``w >= 0``) and
-    ``~/alert`` on every change of the active set.
-    """
+def _write_results(writer: Any, r: BatchResult, cfg: GraspConfig) -> None:
+    """Write ``r``'s samples as the node's output topics (see :func:`write_results_mcap`)."""
     from scipy.spatial.transform import Rotation
 
-    from ..core.alerts import alert_message
-    from .results import ResultsWriter
     from ..cdr import pose_array_cdr, stiffness_cdr
 
-    r = analysis.result
-    cfg = analysis.config
     n, F = r.in_contact.shape
     shown = (r.in_contact & np.isfinite(r.point_grasp).all(axis=-1)
              & np.isfinite(r.frame_grasp).all(axis=(-2, -1)))
@@ -244,36 +312,114 @@ def write_results_mcap(path: Path, analysis: Analysis) -> None:
     position = r.point_grasp
     stamps = r.stamp_ns.tolist()
     index = r.index.tolist()
+    status_type = writer.types['diagnostic_msgs/msg/DiagnosticStatus']
+    key_value = writer.types['diagnostic_msgs/msg/KeyValue']
+    for i in range(n):
+        t = stamps[i]
+        writer.write_float64('/grasp_monitor/stability_index', t, index[i])
+        writer.write('/grasp_monitor/stiffness', t, stiffness_cdr(r.stiffness[i]))
+        writer.write('/grasp_monitor/contact_points', t,
+                     pose_array_cdr(t, cfg.grasp_frame, position[i][shown[i]],
+                                    quat[i][shown[i]]))
+        if r.alerts_changed[i]:
+            message = alert_message(r.alerts[i])
+            writer.write('/grasp_monitor/alert', t, status_type(
+                level=int(r.level[i]), name='grasp_monitor: grasp', message=message,
+                hardware_id='none', values=[key_value(key='alerts', value=message),
+                                            key_value(key='index', value=repr(index[i]))]))
+
+
+def write_results_mcap(path: Path, analysis: Analysis) -> None:
+    """
+    results.mcap: the node's output topics, log time = input stamp (DESIGN.md section 6).
+
+    ``~/stability_index`` and ``~/stiffness`` every sample, ``~/contact_points`` every sample
+    (as the node publishes it, :func:`..ros.conversions.contact_slots`: the fingers in contact in
+    ``fingers`` order, a finger not in contact left out, quaternion with ``w >= 0``) and
+    ``~/alert`` on every change of the active set.
+    """
+    from .results import ResultsWriter
+
     with ResultsWriter(path) as writer:
         writer.add_result_topics()
-        status_type = writer.types['diagnostic_msgs/msg/DiagnosticStatus']
-        key_value = writer.types['diagnostic_msgs/msg/KeyValue']
-        for i in range(n):
-            t = stamps[i]
-            writer.write_float64('/grasp_monitor/stability_index', t, index[i])
-            writer.write('/grasp_monitor/stiffness', t, stiffness_cdr(r.stiffness[i]))
-            writer.write('/grasp_monitor/contact_points', t,
-                         pose_array_cdr(t, cfg.grasp_frame, position[i][shown[i]],
-                                        quat[i][shown[i]]))
-            if r.alerts_changed[i]:
-                message = alert_message(r.alerts[i])
-                writer.write('/grasp_monitor/alert', t, status_type(
-                    level=int(r.level[i]), name='grasp_monitor: grasp', message=message,
-                    hardware_id='none', values=[key_value(key='alerts', value=message),
-                                                key_value(key='index', value=repr(index[i]))]))
+        _write_results(writer, analysis.result, analysis.config)
+
+
+def _write_png(path: Path, cfg: GraspConfig, stamps: np.ndarray, index: np.ndarray,
+               normal_force: np.ndarray, events: list[dict[str, Any]]) -> None:
+    from .plot import plot_index_samples
+
+    unit = 'N/m' if cfg.index == 'scaled' else 'SI'
+    plot_index_samples(path, stamps, index, normal_force, events,
+                       fingers=cfg.fingers, threshold=cfg.stability_threshold,
+                       min_contact_force=cfg.min_contact_force,
+                       index_label=f'index ({cfg.index}, {unit})')
 
 
 def write_index_png(path: Path, analysis: Analysis) -> None:
     """index.png: the index and per-finger normal force over time, alerts marked (bag/plot.py)."""
-    from .plot import plot_index_samples
-
     r = analysis.result
-    cfg = analysis.config
-    unit = 'N/m' if cfg.index == 'scaled' else 'SI'
-    plot_index_samples(path, r.stamp_ns, r.index, r.normal_force, analysis.events,
-                       fingers=cfg.fingers, threshold=cfg.stability_threshold,
-                       min_contact_force=cfg.min_contact_force,
-                       index_label=f'index ({cfg.index}, {unit})')
+    _write_png(path, analysis.config, r.stamp_ns, r.index, r.normal_force, analysis.events)
+
+
+class _Writers:
+    """
+    Today's four outputs, written window by window (the interface in the module docstring).
+
+    samples.csv and results.mcap are appended per window; for index.png and summary.json only
+    the stamps, the index and the normal forces are kept (about 40 bytes a sample).
+    """
+
+    def __init__(self, out: Path, config: GraspConfig) -> None:
+        from .results import ResultsWriter
+
+        self.out = out
+        self.config = config
+        self._csv = open(out / 'samples.csv', 'w', encoding='utf-8', newline='')
+        self._csv.write(_csv_header(config.fingers))
+        self._messages: dict[tuple, str] = {}
+        self._mcap = ResultsWriter(out / 'results.mcap')
+        self._mcap.__enter__()
+        self._mcap.add_result_topics()
+        self.stamp_ns: list[np.ndarray] = []
+        self.index: list[np.ndarray] = []
+        self._force: list[np.ndarray] = []
+        self.events: list[dict[str, Any]] = []
+        self.seconds = 0.0
+
+    def write_window(self, result: BatchResult, events: list[dict[str, Any]]) -> None:
+        """Append one window's samples (and its alert events)."""
+        t0 = time.perf_counter()
+        self._csv.writelines(_csv_lines(result, self._messages))
+        _write_results(self._mcap, result, self.config)
+        self.stamp_ns.append(result.stamp_ns.copy())
+        self.index.append(result.index.copy())
+        self._force.append(result.normal_force.copy())
+        self.events += events
+        self.seconds += time.perf_counter() - t0
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """Every sample's stamp and index so far."""
+        F = len(self.config.fingers)
+        if not self.stamp_ns:
+            return np.zeros(0, np.int64), np.zeros(0)
+        self.stamp_ns = [np.concatenate(self.stamp_ns)]
+        self.index = [np.concatenate(self.index)]
+        self._force = [np.concatenate(self._force).reshape(-1, F)]
+        return self.stamp_ns[0], self.index[0]
+
+    def close(self, summary: dict[str, Any] | None) -> None:
+        """Finish samples.csv, results.mcap and index.png; write ``summary`` (summary.json)."""
+        t0 = time.perf_counter()
+        self._csv.close()
+        self._mcap.__exit__(None, None, None)
+        stamps, index = self.arrays()
+        force = self._force[0] if self._force else np.zeros((0, len(self.config.fingers)))
+        _write_png(self.out / 'index.png', self.config, stamps, index, force, self.events)
+        self.seconds += time.perf_counter() - t0
+        if summary is not None:
+            summary['timings_s']['write'] = self.seconds
+            (self.out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
 
 
 class _Progress:
@@ -288,7 +434,7 @@ class _Progress:
         if pct != self._last:
             self._last = pct
             bar = '#' * (pct // 4)
-            sys.stderr.write(f'\ranalyze [{bar:<25}] {pct:3d}% ({done}/{total} messages)')
+            sys.stderr.write(f'\ranalyze [{bar:<25}] {pct:3d}% ({done}/{total})')
             if done >= total:
                 sys.stderr.write('\n')
             sys.stderr.flush()
@@ -296,9 +442,19 @@ class _Progress:
 
 def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
             start_s: float | None = None, end_s: float | None = None,
-            remap: dict[str, str] | None = None, quiet: bool = True) -> tuple[Analysis, int]:
+            remap: dict[str, str] | None = None, quiet: bool = True,
+            window_messages: int = DEFAULT_WINDOW_MESSAGES,
+            keep_result: bool = True) -> tuple[Analysis, int]:
     """
-    Analyse a bag and write the four outputs; return the analysis and the exit status.
+    Analyse a bag window by window and write the four outputs; return the analysis and status.
+
+    Parameters
+    ----------
+    window_messages : int, optional
+        About how many messages (all fingers) are read, evaluated and written at a time.
+    keep_result : bool, optional
+        Also join the windows' results into ``Analysis.result`` (for callers that inspect
+        it; memory then grows with the recording). ``grasp-stiffness analyze`` does not.
 
     Raises
     ------
@@ -312,32 +468,52 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
     topics = tuple(resolve_topic(remap.get(resolve_topic(f.wrench_topic),
                                            remap.get(f.wrench_topic, f.wrench_topic)))
                    for f in config.contacts)
-    timings: dict[str, float] = {}
-    t0 = time.perf_counter()
-    status = 0
-    error = None
-    try:
-        records = read_wrenches(Path(bag), list(topics), start_s=start_s, end_s=end_s)
-    except BagTruncatedError as err:
-        records = err.partial
-        status = 1
-        error = str(err)
-    timings['read_decode'] = time.perf_counter() - t0
-    t1 = time.perf_counter()
+    timings = {'read_decode': 0.0, 'compute': 0.0, 'write': 0.0}
     progress = _Progress(not quiet)
-    result, core = run_pipeline(config, records, topics, progress)
-    timings['compute'] = time.perf_counter() - t1
-    analysis = Analysis(config, result, core, alert_events(result, config.fingers), error,
-                        timings, topics)
+    windows = iter_wrench_windows(Path(bag), list(topics), start_s=start_s, end_s=end_s,
+                                  window_messages=window_messages, progress=progress)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    t2 = time.perf_counter()
-    write_samples_csv(out / 'samples.csv', analysis)
-    write_results_mcap(out / 'results.mcap', analysis)
-    write_index_png(out / 'index.png', analysis)
-    timings['write'] = time.perf_counter() - t2
-    (out / 'summary.json').write_text(json.dumps(summary_dict(analysis), indent=2) + '\n')
-    return analysis, status
+    writer = _Writers(out, config)
+    kept: list[BatchResult] = []
+    tracker = AlertEvents()
+    core = MonitorCore(config)
+    try:
+        source = _timed(windows, timings, 'read_decode')
+        t1 = time.perf_counter()
+        for result, core in iter_pipeline(config, source, topics):
+            timings['compute'] += time.perf_counter() - t1
+            writer.write_window(result, tracker.add(result))
+            if keep_result:
+                kept.append(result)
+            t1 = time.perf_counter()
+        timings['compute'] += time.perf_counter() - t1
+        timings['compute'] -= timings['read_decode']  # the reader ran inside the loop
+    except BaseException:
+        windows.close()
+        writer.close(None)
+        raise
+    error = None if windows.error is None else str(windows.error)
+    stamps, index = writer.arrays()
+    analysis = Analysis(config, concatenate_results(kept) if keep_result else None, core,
+                        writer.events, error, timings, topics, stamps, index)
+    writer.close(summary_dict(analysis))
+    timings['write'] = writer.seconds
+    return analysis, 0 if error is None else 1
+
+
+def _timed(items: Iterable[Any], timings: dict[str, float], key: str) -> Iterator[Any]:
+    """Yield from ``items``, adding the time spent producing them to ``timings[key]``."""
+    it = iter(items)
+    while True:
+        t0 = time.perf_counter()
+        try:
+            item = next(it)
+        except StopIteration:
+            timings[key] += time.perf_counter() - t0
+            return
+        timings[key] += time.perf_counter() - t0
+        yield item
 
 
 def add_analyze_arguments(parser: argparse.ArgumentParser) -> None:

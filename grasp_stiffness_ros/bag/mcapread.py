@@ -23,10 +23,10 @@ import numpy as np
 
 from .errors import BagTruncatedError
 from .mcapfile import ChunkError, ChunkMessages, McapFile
-from .records import WrenchCollector
+from .records import WrenchCollector, WrenchRecords
 from ..cdr import decode_wrench_stamped, WRENCH_STAMPED
 
-__all__ = ['MAX_NS', 'break_of', 'iter_mcap', 'read_fast', 'wrench_fields']
+__all__ = ['MAX_NS', 'break_of', 'iter_fast_windows', 'iter_mcap', 'read_fast', 'wrench_fields']
 
 #: The largest log time (ns): an open upper time bound.
 MAX_NS = 2**63 - 1
@@ -134,6 +134,25 @@ def read_fast(mcaps: Sequence[McapFile], typestore: Any, out: WrenchCollector, l
     the bad one are kept only when the chunk carries a CRC that matched: without one, bytes
     that still decode may be damaged too, so nothing of that chunk is kept.
     """
+    for _ in iter_fast_windows(mcaps, typestore, out, lo, hi, None, progress):
+        pass  # window_messages=None: everything stays in out
+
+
+def iter_fast_windows(mcaps: Sequence[McapFile], typestore: Any, out: WrenchCollector, lo: int,
+                      hi: int, window_messages: int | None,
+                      progress: Callable[[int, int], None] | None
+                      ) -> Iterator[WrenchRecords]:
+    """
+    :func:`read_fast` window by window: yield WrenchRecords of about ``window_messages``.
+
+    The windows are consecutive pieces of the whole read's order (log time, ties in the order
+    decoded). After each chunk, the messages logged before the earliest start time of the
+    chunks still to read are final (no later chunk holds an earlier message, and a message at
+    that very time may tie with one to come, so it waits); once there are ``window_messages``
+    of them they are yielded. ``window_messages=None``: nothing is yielded, everything stays
+    in ``out`` (what :func:`read_fast` does). At the end the rest stays in ``out`` too; a
+    break raises BagTruncatedError whose ``partial`` holds the messages not yielded.
+    """
     jobs = []
     for mcap in mcaps:
         wanted = {cid for cid, ch in mcap.channels.items() if ch.topic in out.topic_index}
@@ -145,6 +164,10 @@ def read_fast(mcaps: Sequence[McapFile], typestore: Any, out: WrenchCollector, l
                 continue
             jobs.append((mcap, chunk))
     total = sum(chunk.data_length for _, chunk in jobs)
+    # horizon[i]: earliest start time of the chunks after job i
+    horizon = [MAX_NS] * len(jobs)
+    for i in range(len(jobs) - 2, -1, -1):
+        horizon[i] = min(horizon[i + 1], int(jobs[i + 1][1].start_time))
     done = 0
     for mcap in mcaps:
         failure = _decode_part(typestore, out, mcap, mcap.read_loose(), lo, hi)
@@ -154,11 +177,15 @@ def read_fast(mcaps: Sequence[McapFile], typestore: Any, out: WrenchCollector, l
                                     where=f'message {index} of {topic} (outside chunks)',
                                     partial=out.finish()) from err
     with closing(_decompressed(jobs)) as chunks:
-        for mcap, chunk, raw in chunks:
+        for i, (mcap, chunk, raw) in enumerate(chunks):
             _read_chunk(typestore, out, mcap, chunk, raw, lo, hi)
             done += chunk.data_length
             if progress is not None:
                 progress(done, total)
+            if window_messages is not None and len(out) >= window_messages and i + 1 < len(jobs):
+                head = out.take_before(horizon[i])
+                if len(head):
+                    yield head
     for mcap in mcaps:
         if mcap.broken is not None:
             pos, problem = mcap.broken

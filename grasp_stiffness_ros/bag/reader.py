@@ -23,12 +23,16 @@ import yaml
 
 from .errors import BagError, BagTopicError, BagTruncatedError
 from .mcapfile import McapFile
-from .mcapread import break_of, iter_mcap, MAX_NS, read_fast, wrench_fields
+from .mcapread import break_of, iter_fast_windows, iter_mcap, MAX_NS, read_fast, wrench_fields
 from .records import TopicWrenches, WrenchCollector, WrenchRecords
 from ..cdr import WRENCH_STAMPED
 
-__all__ = ['BagSource', 'Progress', 'TopicWrenches', 'WrenchRecords', 'normalize_msgtype',
-           'read_wrenches']
+__all__ = ['BagSource', 'DEFAULT_WINDOW_MESSAGES', 'Progress', 'TopicWrenches', 'WrenchRecords',
+           'WrenchWindows', 'iter_wrench_windows', 'normalize_msgtype', 'read_wrenches']
+
+#: Messages per window of :func:`iter_wrench_windows` (about 2 s of a 3-finger 1 kHz grasp...
+#: times 3: 20 000 messages, a few MB of arrays per window).
+DEFAULT_WINDOW_MESSAGES = 20_000
 
 #: ``progress(done, total)``: called while reading, in bytes of chunk data for the MCAP fast path
 #: and in messages for the rosbags path.
@@ -347,27 +351,9 @@ def read_wrenches(path: str | Path, topics: Sequence[str], *, start_ns: int | No
     ValueError
         For an unknown engine, no topics, or both forms of a time bound.
     """
-    if engine not in ('auto', 'fast', 'rosbags'):
-        raise ValueError(f"engine must be 'auto', 'fast' or 'rosbags', not {engine!r}")
-    names = tuple(dict.fromkeys(topics))
-    if not names:
-        raise ValueError('no topics given')
-    if (start_ns is not None and start_s is not None) or (
-            end_ns is not None and end_s is not None):
-        raise ValueError('give each time bound either in ns or in s from the start, not both')
+    names = _check_arguments(topics, start_ns, end_ns, start_s, end_s, engine)
     with BagSource(path) as bag:
-        bag.check_topics(names, WRENCH_STAMPED)
-        origin = bag.start_ns or 0
-        if start_s is not None:
-            start_ns = origin + int(round(start_s * 1e9))
-        if end_s is not None:
-            end_ns = origin + int(round(end_s * 1e9))
-        lo = 0 if start_ns is None else max(int(start_ns), 0)
-        hi = MAX_NS if end_ns is None else int(end_ns)
-        use_fast = engine == 'fast' or (engine == 'auto' and bag.fast_capable)
-        if use_fast and not bag.fast_capable:
-            raise BagError(bag.path, 'the fast path reads only MCAP storage without rosbag2 '
-                                     'file/message compression')
+        lo, hi, use_fast = _plan(bag, names, start_ns, end_ns, start_s, end_s, engine)
         if not use_fast and bag.damaged is not None:
             err = bag.damaged
             raise BagTruncatedError(err.path, err.problem, where=err.where,
@@ -378,6 +364,180 @@ def read_wrenches(path: str | Path, topics: Sequence[str], *, start_ns: int | No
         else:
             _read_rosbags(bag, collector, lo, hi, progress)
         return collector.finish()
+
+
+def _check_arguments(topics: Sequence[str], start_ns: int | None, end_ns: int | None,
+                     start_s: float | None, end_s: float | None, engine: str
+                     ) -> tuple[str, ...]:
+    if engine not in ('auto', 'fast', 'rosbags'):
+        raise ValueError(f"engine must be 'auto', 'fast' or 'rosbags', not {engine!r}")
+    names = tuple(dict.fromkeys(topics))
+    if not names:
+        raise ValueError('no topics given')
+    if (start_ns is not None and start_s is not None) or (
+            end_ns is not None and end_s is not None):
+        raise ValueError('give each time bound either in ns or in s from the start, not both')
+    return names
+
+
+def _plan(bag: BagSource, names: Sequence[str], start_ns: int | None, end_ns: int | None,
+          start_s: float | None, end_s: float | None, engine: str) -> tuple[int, int, bool]:
+    """Check the topics; return the log-time bounds ``(lo, hi)`` and whether to read fast."""
+    bag.check_topics(names, WRENCH_STAMPED)
+    origin = bag.start_ns or 0
+    if start_s is not None:
+        start_ns = origin + int(round(start_s * 1e9))
+    if end_s is not None:
+        end_ns = origin + int(round(end_s * 1e9))
+    lo = 0 if start_ns is None else max(int(start_ns), 0)
+    hi = MAX_NS if end_ns is None else int(end_ns)
+    use_fast = engine == 'fast' or (engine == 'auto' and bag.fast_capable)
+    if use_fast and not bag.fast_capable:
+        raise BagError(bag.path, 'the fast path reads only MCAP storage without rosbag2 '
+                                 'file/message compression')
+    return lo, hi, use_fast
+
+
+# -- iter_wrench_windows ----------------------------------------------------------------------
+class WrenchWindows:
+    """
+    The WrenchStamped topics of a bag as consecutive windows (what :func:`iter_wrench_windows`
+    returns): iterate it once for :class:`WrenchRecords` of about ``window_messages`` messages
+    each, in the bag's recorded order; concatenated they are what :func:`read_wrenches` reads.
+
+    The bag is opened and its topics checked on construction (so a missing topic raises
+    before anything is read); it is closed when the iteration ends (or by :meth:`close`).
+    A break of the bag ends the iteration after the messages before it (the same ones
+    :func:`read_wrenches` keeps in ``partial``); the error is then in :attr:`error`.
+
+    Attributes
+    ----------
+    error : BagTruncatedError or None
+        Set when the iteration ended at a break.
+    engine : str
+        ``'fast'`` or ``'rosbags'``.
+    """
+
+    def __init__(self, path: str | Path, topics: Sequence[str], *,
+                 window_messages: int = DEFAULT_WINDOW_MESSAGES, start_ns: int | None = None,
+                 end_ns: int | None = None, start_s: float | None = None,
+                 end_s: float | None = None, progress: Progress | None = None,
+                 engine: str = 'auto') -> None:
+        self.names = _check_arguments(topics, start_ns, end_ns, start_s, end_s, engine)
+        if window_messages < 1:
+            raise ValueError('window_messages must be >= 1')
+        self.window_messages = int(window_messages)
+        self.error: BagTruncatedError | None = None
+        self._progress = progress
+        self._bag: BagSource | None = BagSource(path)
+        try:
+            self._lo, self._hi, use_fast = _plan(self._bag, self.names, start_ns, end_ns,
+                                                 start_s, end_s, engine)
+        except BaseException:
+            self.close()
+            raise
+        self.engine = 'fast' if use_fast else 'rosbags'
+        self._started = False
+
+    def close(self) -> None:
+        """Close the bag (the end of the iteration does it)."""
+        if self._bag is not None:
+            self._bag.close()
+            self._bag = None
+
+    def __enter__(self) -> WrenchWindows:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __iter__(self) -> Iterator[WrenchRecords]:
+        if self._started or self._bag is None:
+            raise RuntimeError('WrenchWindows can be iterated once')
+        self._started = True
+        bag = self._bag
+        try:
+            out = WrenchCollector(bag.path, self.names, self.engine)
+            try:
+                if self.engine == 'fast':
+                    yield from iter_fast_windows(bag.mcap_files(), bag.typestore, out, self._lo,
+                                                 self._hi, self.window_messages,
+                                                 self._progress)
+                elif bag.damaged is not None:
+                    err = bag.damaged
+                    raise BagTruncatedError(err.path, err.problem, where=err.where,
+                                            partial=out.finish())
+                else:
+                    yield from self._rosbags_windows(bag, out)
+                rest = out.finish()
+            except BagTruncatedError as err:
+                self.error = err
+                rest = err.partial
+            if rest is not None and len(rest):
+                yield rest
+        finally:
+            self.close()
+
+    def _rosbags_windows(self, bag: BagSource, out: WrenchCollector
+                         ) -> Iterator[WrenchRecords]:
+        """The rosbags path window by window (its messages come in order: cut by count)."""
+        total = sum(bag.message_count(t) for t in out.topics)
+        done = 0
+        topic_index = {t: i for i, t in enumerate(out.topics)}
+        rows: list[tuple[int, int, int, str, tuple[float, ...]]] = []
+        stream = bag.iter_raw(out.topics, self._lo, self._hi)
+        while True:
+            try:
+                item = next(stream, None)
+            except BagTruncatedError as err:
+                out.add_rows(rows)
+                raise BagTruncatedError(err.path, err.problem, where=err.where,
+                                        partial=out.finish()) from err
+            if item is None:
+                break
+            topic, log_ns, raw = item
+            try:
+                msg = bag.typestore.deserialize_cdr(raw, WRENCH_STAMPED)
+            except Exception as err:  # noqa: BLE001 - SerdeError and friends
+                out.add_rows(rows)
+                where = f'message {done} of the bag ({topic})'
+                raise BagTruncatedError(bag.path, f'cannot decode ({err})', topic=topic,
+                                        where=where, partial=out.finish()) from err
+            rows.append((topic_index[topic], log_ns) + wrench_fields(msg))
+            done += 1
+            if len(rows) >= self.window_messages:
+                out.add_rows(rows)
+                rows = []
+                if self._progress is not None:
+                    self._progress(done, total)
+                yield out.take_before(MAX_NS)
+        out.add_rows(rows)
+        if self._progress is not None:
+            self._progress(done, total)
+
+
+def iter_wrench_windows(path: str | Path, topics: Sequence[str], *,
+                        window_messages: int = DEFAULT_WINDOW_MESSAGES,
+                        start_ns: int | None = None, end_ns: int | None = None,
+                        start_s: float | None = None, end_s: float | None = None,
+                        progress: Progress | None = None, engine: str = 'auto'
+                        ) -> WrenchWindows:
+    """
+    Read WrenchStamped topics of a bag window by window (memory bounded by the window).
+
+    Arguments as :func:`read_wrenches`, plus ``window_messages``: about how many messages (all
+    topics together) each window holds (the fast path cuts between chunks, so a window may be
+    up to a chunk larger). Returns a :class:`WrenchWindows`: iterate it for the windows, then
+    look at its ``error``.
+
+    Raises
+    ------
+    BagTopicError, BagError, ValueError
+        As :func:`read_wrenches`, on construction.
+    """
+    return WrenchWindows(path, topics, window_messages=window_messages, start_ns=start_ns,
+                         end_ns=end_ns, start_s=start_s, end_s=end_s, progress=progress,
+                         engine=engine)
 
 
 def _read_rosbags(bag: BagSource, out: WrenchCollector, lo: int, hi: int,

@@ -125,6 +125,10 @@ class WrenchCollector:
         self.topic_index = {t: i for i, t in enumerate(self.topics)}
         self.engine = engine
         self.fallback_decoded = 0
+        self._reset()
+
+    def _reset(self) -> None:
+        """Forget every message collected (the decoding counter stays)."""
         n = len(self.topics)
         # Per topic, file-order pieces: (stamp, log, wrench, global frame code).
         self._pieces: list[list[tuple[NDArray[np.int64], NDArray[np.int64],
@@ -233,3 +237,48 @@ class WrenchCollector:
             g_topic, g_rank = g_topic[order], g_rank[order]
         return WrenchRecords(self.path, self.topics, series, g_topic.astype(np.int32),
                              g_rank, self.engine, self.fallback_decoded)
+
+    def __len__(self) -> int:
+        return int(self._counts.sum())
+
+    def take_before(self, horizon: int) -> WrenchRecords:
+        """
+        Return the messages with log time before ``horizon`` (in order) and keep the rest.
+
+        For reading a bag window by window: when every message still to come has a log time
+        at or after ``horizon``, the returned messages come first in the whole bag's order
+        (log time, ties in the order added), and the kept ones stay in front of those to come.
+        """
+        rec = self.finish()
+        M = len(rec)
+        log = np.empty(M, dtype=np.int64)
+        for t, name in enumerate(rec.topic_names):
+            mine = rec.order_topic == t
+            log[mine] = rec.topics[name].log_ns[rec.order_index[mine]]
+        k = int(np.searchsorted(log, horizon, side='left'))
+        if k == M:
+            self._reset()
+            return rec
+        head_counts = np.bincount(rec.order_topic[:k], minlength=len(rec.topic_names))
+        head: dict[str, TopicWrenches] = {}
+        tail_order = rec.order_topic[k:].astype(np.int64)
+        tail_index = rec.order_index[k:]
+        stamp = np.empty(M - k, dtype=np.int64)
+        wrench = np.empty((M - k, 6))
+        codes = np.empty(M - k, dtype=np.int32)
+        frame_ids: list[str] = []
+        for t, name in enumerate(rec.topic_names):
+            r = rec.topics[name]
+            c = int(head_counts[t])
+            head[name] = TopicWrenches(name, r.stamp_ns[:c], r.log_ns[:c], r.wrench[:c],
+                                       r.frame_index[:c], r.frame_ids)
+            mine = tail_order == t
+            rows = tail_index[mine]
+            stamp[mine] = r.stamp_ns[rows]
+            wrench[mine] = r.wrench[rows]
+            codes[mine] = r.frame_index[rows] + len(frame_ids)
+            frame_ids += r.frame_ids
+        self._reset()
+        self.add_arrays(tail_order, log[k:], stamp, wrench, codes, frame_ids)
+        return WrenchRecords(rec.path, rec.topic_names, head, rec.order_topic[:k],
+                             rec.order_index[:k], rec.engine, rec.fallback_decoded)

@@ -10,6 +10,7 @@ after block, vectorised (:meth:`BatchPath._batch_alerts`).
 from __future__ import annotations
 
 from concurrent.futures import Future
+import dataclasses
 from functools import partial
 from operator import add
 from typing import Callable, Sequence
@@ -105,8 +106,15 @@ class BatchPath:
         if raw_min_eigenvalue and not r.raw_is_index:
             r.raw_min = np.empty(N)
         # Contact-frame memory: the batch carries contact_frames' own last direction from
-        # block to block; self._previous_x keeps what the per-sample path would hold.
-        carry = list(self._previous_x)
+        # block to block; self._previous_x keeps what the per-sample path would hold. A batch
+        # that follows a batch (a recording evaluated window by window) continues from the
+        # previous batch's own direction, exactly as one batch would; after per-sample updates
+        # (which move self._previous_x), from self._previous_x.
+        memory = getattr(self, '_batch_memory', None)
+        if memory is not None and memory[0] == tuple(self._previous_x):
+            carry = list(memory[1])
+        else:
+            carry = list(self._previous_x)
         rejected = None if rejected is None else np.asarray(rejected, dtype=bool)
         step = max(1, int(chunk_size))
         blocks = [slice(start, min(N, start + step)) for start in range(0, N, step)]
@@ -123,6 +131,7 @@ class BatchPath:
                 else:
                     jobs.append((pool.submit(job), job))
         finish(jobs)
+        self._batch_memory = (tuple(self._previous_x), tuple(carry))
         # The alerts need the index: block after block, carrying their state.
         for rows in blocks:
             self._batch_alerts(r, rows, None if rejected is None else rejected[rows])
@@ -312,3 +321,28 @@ class BatchPath:
         for start, stop in zip(bounds, bounds[1:]):
             current = tuple(k for k, on in zip(keys, active[start].tolist()) if on)
             alerts += [current] * (stop - start)
+
+
+def concatenate_results(parts: Sequence[BatchResult]) -> BatchResult:
+    """
+    Join consecutive batches (e.g. the windows of a recording) into one :class:`BatchResult`.
+
+    Arrays are concatenated along the samples, the ``alerts`` lists joined; ``raw_min`` is
+    kept when every part has it. ``parts`` must not be empty.
+    """
+    if not parts:
+        raise ValueError('concatenate_results needs at least one part')
+    values = {}
+    for f in dataclasses.fields(BatchResult):
+        items = [getattr(p, f.name) for p in parts]
+        first = items[0]
+        if isinstance(first, np.ndarray):
+            values[f.name] = np.concatenate(items)
+        elif isinstance(first, list):
+            values[f.name] = [a for item in items for a in item]
+        elif f.name == 'raw_min':
+            values[f.name] = (None if any(v is None for v in items)
+                              else np.concatenate(items))
+        else:
+            values[f.name] = first
+    return BatchResult(**values)

@@ -143,7 +143,10 @@ class FingerGate:
         if self._tare_left and len(rows):
             take = min(self._tare_left, len(rows))
             raw = accepted_w[:take]
-            total = np.asarray(self._tare_sum) + raw.sum(axis=0)
+            # Summed one after the other, as the per-message path does: the same bias
+            # whatever batches (windows of a recording) the tare spans.
+            total = np.cumsum(np.vstack([np.asarray(self._tare_sum, dtype=float), raw]),
+                              axis=0)[-1]
             self._tare_count += take
             self._tare_left -= take
             self._tare_sum = total.tolist()

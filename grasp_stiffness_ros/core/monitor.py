@@ -7,7 +7,7 @@ recorded order. Both therefore produce the same samples, numbers and alerts.
 from __future__ import annotations
 
 from collections import Counter
-from typing import NamedTuple, Sequence
+from typing import Sequence
 
 import numpy as np
 
@@ -17,6 +17,10 @@ from .ingest import FingerGate
 from .pipeline import GraspPipeline
 from .state import GraspState
 from .sync import Sample, SampleArrays, StampSynchronizer
+from .windowed import (emission_of, finish_windows, ingest_window, RecordingSamples,
+                       WindowState)
+
+__all__ = ['MonitorCore', 'RecordingSamples']
 
 
 def _seconds_to_ns(seconds: float) -> int:
@@ -49,6 +53,7 @@ class MonitorCore:
         # Stamps of rejected messages not yet attributed to a sample (raises bad_input).
         self._pending: list[list[int]] = [[] for _ in self.names]
         self._unmatched_seen = [0] * len(self.names)
+        self._window: WindowState | None = None
         if config.tare_at_start:
             self.tare()
 
@@ -196,6 +201,35 @@ class MonitorCore:
                     self._pending[j].append(int(t))
         return RecordingSamples(samples, corrected, flags)
 
+    # -------------------------------------------------------------- offline, window by window
+    def ingest_window(self, stamps: Sequence[np.ndarray], frame_ok: Sequence[np.ndarray],
+                      wrenches: Sequence[np.ndarray], order_finger: np.ndarray,
+                      order_index: np.ndarray,
+                      arrivals: Sequence[np.ndarray] | None = None) -> RecordingSamples:
+        """
+        Gate and synchronise the next window of a recording; return the samples decided.
+
+        Arguments as :meth:`ingest_recording`, for the window's messages (consecutive windows
+        of the recording, in recorded order). The samples no later message can change are
+        returned (``index`` refers to the returned ``corrected`` arrays, which start with rows
+        carried from earlier windows); the rest stays queued. After the last window,
+        :meth:`finish` returns the remaining samples. Concatenated, the samples equal those of
+        :meth:`ingest_recording` on the whole recording (``test/test_streaming.py``); what is
+        carried is listed in :mod:`.windowed`.
+        """
+        return ingest_window(self, stamps, frame_ok, wrenches, order_finger, order_index,
+                             arrivals)
+
+    def finish(self) -> RecordingSamples:
+        """Return the samples still queued after the last :meth:`ingest_window` (the end)."""
+        return finish_windows(self)
+
+    def window_state(self) -> WindowState:
+        """The state a windowed recording carries besides the gates and the synchronizer."""
+        if self._window is None:
+            self._window = WindowState(len(self.names))
+        return self._window
+
     def _group(self, stamps, accepted, position, order_finger, order_index, arrivals
                ) -> tuple[SampleArrays, np.ndarray, list[list[tuple[int, int]]]]:
         F = len(self.names)
@@ -212,11 +246,8 @@ class MonitorCore:
             refs = grouped.reference_ns
             emitted = np.zeros(len(refs), dtype=np.int64)
             for j in range(F):
-                # the sample waits for finger j's first message at or after its reference
-                k = np.searchsorted(acc_stamps[j], refs, side='left')
-                pos = np.where(k < len(acc_stamps[j]),
-                               acc_position[j][np.minimum(k, len(acc_stamps[j]) - 1)], M)
-                emitted = np.maximum(emitted, pos)
+                emitted = np.maximum(emitted, emission_of(grouped.index[:, j], refs,
+                                                          acc_stamps[j], acc_position[j], M))
             emitted_at = np.maximum.accumulate(emitted) if len(refs) else emitted
             return (SampleArrays(grouped.stamp_ns, refs, index, grouped.stale), emitted_at,
                     [[] for _ in range(F)])
@@ -316,10 +347,3 @@ class MonitorCore:
         from .conventions import REJECT_REASONS
         return {reason: int(self.rejected.get(reason, 0)) for reason in REJECT_REASONS}
 
-
-class RecordingSamples(NamedTuple):
-    """What :meth:`MonitorCore.ingest_recording` returns."""
-
-    samples: SampleArrays  # index = position in that finger's arrays, -1 absent
-    corrected: list[np.ndarray]  # per finger (n_j, 6) corrected wrenches
-    rejected: np.ndarray  # bool (N, F): bad_input flags of each sample, as live

@@ -189,33 +189,77 @@ class StampSynchronizer:
         """Emit every sample still waiting (end of a recording)."""
         return self._drain(final=True)
 
-    def push_many(self, stamps: Sequence[np.ndarray]) -> SampleArrays:
+    def push_many(self, stamps: Sequence[np.ndarray], payloads: Sequence[np.ndarray] | None = None,
+                  arrivals: Sequence[np.ndarray] | None = None, *,
+                  final: bool = True) -> SampleArrays:
         """
-        Push whole recordings at once, then flush: the samples of :meth:`push` of every stamp
-        then :meth:`flush`, when no finger falls silent while others publish (offline use).
+        Push many stamps at once: the samples of :meth:`push` of every stamp (then :meth:`flush`).
 
-        ``stamps`` holds each finger's stamps, strictly increasing and newer than its previous
-        ones (the caller has gated them); the queues must be empty. The samples'
-        ``index`` refers to positions in these arrays.
+        Valid when no finger falls silent while others publish (offline use; the caller checks
+        it, :meth:`MonitorCore.ingest_window <.monitor.MonitorCore.ingest_window>`).
+
+        Parameters
+        ----------
+        stamps : sequence of F ndarray int64
+            Each finger's new stamps, strictly increasing and newer than its previous ones (the
+            caller has gated them).
+        payloads : sequence of F ndarray int64, optional
+            An integer per stamp, returned in the samples' ``index`` (default: the positions in
+            ``stamps``). Payloads already queued (by an earlier ``final=False`` call) must be
+            integers too.
+        arrivals : sequence of F ndarray int64, optional
+            Arrival times of the stamps (as ``arrival_ns`` of :meth:`push`), for later pushes.
+        final : bool, optional
+            True: then flush (every stamp is decided). False: decide only the samples that no
+            later stamp can change and keep the rest queued, exactly as :meth:`push` of each
+            stamp leaves them (see below).
+
+        Notes
+        -----
+        Why ``final=False`` decides exactly the samples :meth:`push` would have emitted: while no
+        finger is silent, :meth:`_drain` takes a step (reference ``r`` = the earliest waiting
+        stamp) only when every finger has a stamp waiting, and stops at the first step where a
+        finger's queue is empty. Such a step is final: every later stamp of a finger is newer
+        than that finger's waiting head (stamps increase per finger), so ``r`` stays the
+        minimum, a head within ``r + sync_slop`` stays the finger's earliest stamp in the
+        window, and a head beyond it keeps every later stamp beyond it too; staleness looks
+        back at consumed stamps only. A step at which some finger has nothing waiting is not
+        final (that finger's next stamp may lie in the window, or even set a smaller ``r``), so
+        it stays queued, as live. (A silent finger, which live goes on without after
+        ``stale_timeout``, is excluded by the caller; those stretches are pushed one by one.)
 
         While every finger's next stamp lies within ``sync_slop`` of the earliest (the usual
         case), each step of the rule takes one wrench of every finger, so runs of such steps
         are found with array operations; elsewhere the rule itself (:meth:`_take`) runs on the
         few stamps concerned.
         """
-        if self.pending():
-            raise RuntimeError('push_many() needs empty queues')
         F = self._count
         s = [np.asarray(a, dtype=np.int64) for a in stamps]
-        sizes = [len(a) for a in s]
+        pl = ([np.arange(len(a), dtype=np.int64) for a in s] if payloads is None
+              else [np.asarray(p, dtype=np.int64) for p in payloads])
         for j, a in enumerate(s):
             if len(a):
                 self._accept(j, int(a[0]))
                 self._accept(j, int(a[-1]))
+        if arrivals is not None:
+            self._note_arrivals(arrivals)
+        if self.pending():  # carried from an earlier call: they come first
+            s = [np.concatenate([np.array(q, dtype=np.int64), a])
+                 for q, a in zip(self._stamps, s)]
+            pl = [np.concatenate([np.array(q, dtype=np.int64), p])
+                  for q, p in zip(self._payloads, pl)]
+            for j in range(F):
+                self._stamps[j].clear()
+                self._payloads[j].clear()
+        sizes = [len(a) for a in s]
         pos = [0] * F
         parts: list[SampleArrays] = []
         run = 64  # lockstep steps tried at once; doubles while they succeed
-        while any(p < n for p, n in zip(pos, sizes)):
+
+        def more() -> bool:
+            left = [p < n for p, n in zip(pos, sizes)]
+            return any(left) if final else all(left)
+        while more():
             steps = min(n - p for p, n in zip(pos, sizes))
             if steps > 0:
                 steps = min(steps, run)
@@ -225,9 +269,8 @@ class StampSynchronizer:
                 together = latest - ref <= self.sync_slop_ns
                 k = steps if together.all() else int(np.argmin(together))
                 if k:
-                    base = np.asarray(pos, dtype=np.int64)
-                    parts.append(SampleArrays(latest[:k], ref[:k],
-                                              base + np.arange(k, dtype=np.int64)[:, None],
+                    index = np.stack([p[q:q + k] for p, q in zip(pl, pos)], axis=1)
+                    parts.append(SampleArrays(latest[:k], ref[:k], index,
                                               np.zeros((k, F), dtype=bool)))
                     for j in range(F):
                         pos[j] += k
@@ -237,17 +280,37 @@ class StampSynchronizer:
                     run = min(2 * run, 1 << 16)
                     continue
                 run = 64
-            taken = self._rule_steps(s, pos, sizes)
+            taken = self._rule_steps(s, pl, pos, sizes, final)
             parts.append(SampleArrays.from_samples(taken, F))
+        if not final:
+            for j in range(F):
+                self._stamps[j].extend(s[j][pos[j]:].tolist())
+                self._payloads[j].extend(pl[j][pos[j]:].tolist())
         return SampleArrays.concatenate(parts, F)
 
-    def _rule_steps(self, s: list[np.ndarray], pos: list[int], sizes: list[int],
-                    steps: int = 32) -> list[Sample]:
+    def _note_arrivals(self, arrivals: Sequence[np.ndarray]) -> None:
+        """Record arrival times as :meth:`push` of each would (arrays in arrival order)."""
+        firsts = [int(a[0]) for a in arrivals if len(a)]
+        if not firsts:
+            return
+        if self._first_arrival is None:
+            self._first_arrival = min(firsts)
+        for j, a in enumerate(arrivals):
+            if len(a):
+                self._arrived[j] = int(a[-1])
+        latest = max(int(a.max()) for a in arrivals if len(a))
+        if self._latest_arrival is None or latest > self._latest_arrival:
+            self._latest_arrival = latest
+
+    def _rule_steps(self, s: list[np.ndarray], pl: list[np.ndarray], pos: list[int],
+                    sizes: list[int], final: bool = True, steps: int = 32) -> list[Sample]:
         """
         Apply the rule (:meth:`_take`) for about ``steps`` steps from ``pos`` (advanced).
 
         Queues get every stamp up to a bound T; a step at reference r is decided by the stamps
         up to r + sync_slop alone, so it runs while r + sync_slop <= T (or nothing lies beyond T).
+        Not ``final``: a step also needs every finger to have a stamp left (see
+        :meth:`push_many`); the first step always has (the caller checks).
         """
         F = self._count
         before = sum(pos)
@@ -260,12 +323,15 @@ class StampSynchronizer:
                 stop = sizes[j] if bound is None else max(
                     pos[j], int(np.searchsorted(s[j], bound, side='right')))
                 self._stamps[j].extend(s[j][pos[j]:stop].tolist())
-                self._payloads[j].extend(range(pos[j], stop))
+                self._payloads[j].extend(pl[j][pos[j]:stop].tolist())
                 loaded.append(stop)
-            beyond = any(loaded[j] < sizes[j] for j in range(F))
+            exhausted = [loaded[j] == sizes[j] for j in range(F)]
+            beyond = not all(exhausted)
             out: list[Sample] = []
             queues = self._stamps
             while any(queues):
+                if not final and any(not q and done for q, done in zip(queues, exhausted)):
+                    break  # a finger with nothing left: its next stamp may change this step
                 ref = min(q[0] for q in queues if q)
                 if beyond and ref + self.sync_slop_ns > bound:
                     break
