@@ -1,6 +1,8 @@
 """
-MonitorCore.ingest_recording (the offline analysis) gives exactly the samples, corrected
-wrenches, bad_input flags and counters of MonitorCore.ingest called per message (the node).
+The offline analysis gives exactly the node's samples.
+
+MonitorCore.ingest_recording gives the samples, corrected wrenches, bad_input flags and
+counters of MonitorCore.ingest called per message (the node).
 """
 from pathlib import Path
 
@@ -126,6 +128,8 @@ def test_fuzzed_streams(seed):
 
 def test_backlogged_round_robin_delivery_gives_the_recorded_result():
     """
+    Deliver a backlog round-robin: the samples equal the recorded order.
+
     A node that falls behind takes one message per topic in turn (rclpy's executor), so a
     finger back from a dropout is processed far ahead of the others: with arrival times the
     synchronizer keeps waiting for the lagging fingers, and the samples equal the recorded order.

@@ -38,16 +38,16 @@ from typing import Any, Iterable, Iterator, Sequence
 
 import numpy as np
 
+from .errors import BagError
+from .reader import DEFAULT_WINDOW_MESSAGES, iter_wrench_windows, WrenchRecords
+from ..core.alerts import alert_message
+from ..core.batch import concatenate_results
 from ..core.config import GraspConfig
 from ..core.conventions import ALERT_LEVELS, FINGER_STATUS_NAMES, NS_PER_S
 from ..core.errors import GraspConfigError
 from ..core.monitor import MonitorCore
 from ..core.param_file import load_config
-from ..core.alerts import alert_message
-from ..core.batch import concatenate_results
 from ..core.state import BatchResult, GatheredWrenches
-from .errors import BagError
-from .reader import DEFAULT_WINDOW_MESSAGES, iter_wrench_windows, WrenchRecords
 
 PER_FINGER_COLUMNS = ('in_contact', 'contact_x', 'contact_y', 'contact_z', 'normal_x',
                       'normal_y', 'normal_z', 'normal_force', 'tangential_force', 'torsion')
@@ -55,7 +55,7 @@ EXTRA_FINGER_COLUMNS = ('status', 'friction_use', 'hertz_ratio')
 
 
 def resolve_topic(topic: str) -> str:
-    """A node in the root namespace resolves a relative topic ``f1/wrench`` to ``/f1/wrench``."""
+    """Resolve a relative topic ``f1/wrench`` to ``/f1/wrench`` (a node in the root namespace)."""
     return topic if topic.startswith('/') else '/' + topic
 
 
@@ -82,7 +82,7 @@ class Analysis:
 
 def _window_inputs(config: GraspConfig, records: WrenchRecords, topics: Sequence[str]
                    ) -> tuple[list, list, list, np.ndarray, np.ndarray, list]:
-    """The arguments of :meth:`MonitorCore.ingest_recording` for ``records``' messages."""
+    """Return the arguments of :meth:`MonitorCore.ingest_recording` for ``records``."""
     per_topic = [records.topics[t] for t in topics]
     frame_ok = []
     for finger, r in zip(config.contacts, per_topic):
@@ -128,10 +128,14 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
     Parameters
     ----------
     config : GraspConfig
+        The configuration.
     records : WrenchRecords
         From :func:`bag.reader.read_wrenches`.
     topics : sequence of str
         Wrench topic of each finger, in ``fingers`` order.
+    progress : callable, optional
+        ``progress(done, total)``.
+
     """
     core = MonitorCore(config)
     if progress is not None:
@@ -450,6 +454,18 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
 
     Parameters
     ----------
+    bag : str or Path
+        The bag (directory or bare storage file).
+    params : str or Path
+        The params YAML.
+    out_dir : str or Path
+        Output directory (created).
+    start_s, end_s : float, optional
+        Time bounds in seconds from the bag's first message.
+    remap : dict, optional
+        Configured topic -> topic read instead.
+    quiet : bool, optional
+        No progress bar.
     window_messages : int, optional
         About how many messages (all fingers) are read, evaluated and written at a time.
     keep_result : bool, optional
@@ -462,6 +478,7 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
         Invalid params file (exit status 2 at the command line).
     BagError
         The bag cannot be read at all, or a topic is missing / of the wrong type.
+
     """
     config = load_config(params)
     remap = remap or {}
@@ -541,7 +558,8 @@ def run_analyze(args: argparse.Namespace) -> int:
         remap[old] = new
     try:
         analysis, status = analyze(args.bag, args.params, args.out, start_s=args.start,
-                                   end_s=args.end, remap=remap, quiet=args.quiet)
+                                   end_s=args.end, remap=remap, quiet=args.quiet,
+                                   keep_result=False)
     except GraspConfigError as err:
         print(f'error: {args.params}: {err}', file=sys.stderr)
         return 2

@@ -12,6 +12,7 @@ Examples
 >>> records = read_wrenches('bags/pinch', ['/f1/wrench', '/f2/wrench'])   # doctest: +SKIP
 >>> f1 = records['/f1/wrench']; f1.wrench.shape                            # doctest: +SKIP
 (20000, 6)
+
 """
 from __future__ import annotations
 
@@ -47,6 +48,7 @@ def normalize_msgtype(msgtype: str) -> str:
     --------
     >>> normalize_msgtype('geometry_msgs/WrenchStamped')
     'geometry_msgs/msg/WrenchStamped'
+
     """
     parts = msgtype.split('/')
     if len(parts) == 2:
@@ -84,6 +86,7 @@ class BagSource:
     ------
     BagError
         If the path does not exist or is no readable bag.
+
     """
 
     def __init__(self, path: str | Path) -> None:
@@ -192,7 +195,7 @@ class BagSource:
     # -- metadata ---------------------------------------------------------------------------
     @property
     def fast_capable(self) -> bool:
-        """True when the storage can be read directly (MCAP without rosbag2 file compression)."""
+        """Whether the storage can be read directly (MCAP without rosbag2 file compression)."""
         return self.storage == 'mcap' and self.compression_mode in ('', 'none')
 
     @property
@@ -223,6 +226,7 @@ class BagSource:
         ------
         BagTopicError
             Naming the first missing or mistyped topic and listing the bag's topics.
+
         """
         for topic in topics:
             if topic not in self._topics:
@@ -257,6 +261,7 @@ class BagSource:
         ------
         BagError
             If the bytes do not decode as ``msgtype``.
+
         """
         try:
             return self.typestore.deserialize_cdr(raw, normalize_msgtype(msgtype))
@@ -281,6 +286,7 @@ class BagSource:
             If a requested topic is not in the bag.
         BagTruncatedError
             After the last readable message, when the bag breaks part-way.
+
         """
         wanted = set(self._topics if topics is None else topics)
         self.check_topics(wanted)
@@ -350,6 +356,7 @@ def read_wrenches(path: str | Path, topics: Sequence[str], *, start_ns: int | No
         The bag cannot be opened at all.
     ValueError
         For an unknown engine, no topics, or both forms of a time bound.
+
     """
     names = _check_arguments(topics, start_ns, end_ns, start_s, end_s, engine)
     with BagSource(path) as bag:
@@ -401,8 +408,9 @@ def _plan(bag: BagSource, names: Sequence[str], start_ns: int | None, end_ns: in
 # -- iter_wrench_windows ----------------------------------------------------------------------
 class WrenchWindows:
     """
-    The WrenchStamped topics of a bag as consecutive windows (what :func:`iter_wrench_windows`
-    returns): iterate it once for :class:`WrenchRecords` of about ``window_messages`` messages
+    The WrenchStamped topics of a bag as consecutive windows (:func:`iter_wrench_windows`).
+
+    Iterate it once for :class:`WrenchRecords` of about ``window_messages`` messages
     each, in the bag's recorded order; concatenated they are what :func:`read_wrenches` reads.
 
     The bag is opened and its topics checked on construction (so a missing topic raises
@@ -416,6 +424,7 @@ class WrenchWindows:
         Set when the iteration ended at a break.
     engine : str
         ``'fast'`` or ``'rosbags'``.
+
     """
 
     def __init__(self, path: str | Path, topics: Sequence[str], *,
@@ -480,7 +489,7 @@ class WrenchWindows:
 
     def _rosbags_windows(self, bag: BagSource, out: WrenchCollector
                          ) -> Iterator[WrenchRecords]:
-        """The rosbags path window by window (its messages come in order: cut by count)."""
+        """Read through rosbags window by window (its messages come in order: cut by count)."""
         total = sum(bag.message_count(t) for t in out.topics)
         done = 0
         topic_index = {t: i for i, t in enumerate(out.topics)}
@@ -534,6 +543,7 @@ def iter_wrench_windows(path: str | Path, topics: Sequence[str], *,
     ------
     BagTopicError, BagError, ValueError
         As :func:`read_wrenches`, on construction.
+
     """
     return WrenchWindows(path, topics, window_messages=window_messages, start_ns=start_ns,
                          end_ns=end_ns, start_s=start_s, end_s=end_s, progress=progress,

@@ -36,6 +36,7 @@ class TopicWrenches:
         Index of each message's ``header.frame_id`` in ``frame_ids``.
     frame_ids : tuple of str
         The distinct frame ids of this topic, in order of first appearance.
+
     """
 
     topic: str
@@ -82,6 +83,7 @@ class WrenchRecords:
         ``'fast'`` (direct MCAP + vectorised CDR) or ``'rosbags'``.
     fallback_decoded : int
         Messages of the fast path that the vectorised decoder left to rosbags.
+
     """
 
     path: Path
@@ -117,6 +119,7 @@ class WrenchCollector:
         The requested topics.
     engine : str
         Recorded in the result.
+
     """
 
     def __init__(self, path: Path, topics: Sequence[str], engine: str) -> None:

@@ -75,14 +75,18 @@ class BatchPath:
         Parameters
         ----------
         stamps_ns : array-like of int, shape (N,)
+            Sample stamps [ns].
         wrenches : ndarray, shape (N, F, 6), or GatheredWrenches
             Corrected wrenches; a row of NaN marks an absent finger (stale or missing).
         stale : ndarray of bool, shape (N, F), optional
+            Fingers silent for longer than ``stale_timeout``.
         rejected : ndarray of bool, shape (N, F), optional
+            Fingers with a message rejected since the previous sample (``bad_input``).
         chunk_size : int, optional
             Samples evaluated together (a speed setting; the results do not depend on it).
         raw_min_eigenvalue : bool, optional
             Compute :attr:`BatchResult.raw_min_eigenvalue` with the batch (else on demand).
+
         """
         cfg = self.config
         if not isinstance(wrenches, GatheredWrenches):

@@ -1,8 +1,8 @@
 """
 Per-finger message gate: the checks and corrections a wrench gets before synchronisation.
 
-In order: finite and plausible (``bad_input``), expected ``frame_id`` (``wrong_frame``), stamp newer
-than the finger's previous one (``out_of_order``); then the correction
+In order: finite and plausible (``bad_input``), expected ``frame_id`` (``wrong_frame``), stamp
+newer than the finger's previous one (``out_of_order``); then the correction
 ``w = wrench_sign * (w_raw - bias)`` (bias from ``~/tare``) and an optional first-order low-pass on
 the stamps (``wrench_filter_cutoff``). Rejected messages are counted and dropped; nothing here
 raises on bad data.
@@ -30,6 +30,7 @@ def wrench_problem(wrench: Sequence[float], max_force: float, max_torque: float)
         ``[fx, fy, fz, tx, ty, tz]`` in N and N*m.
     max_force, max_torque : float
         Plausibility limits on ``|f|`` (N) and ``|m|`` (N*m).
+
     """
     fx, fy, fz, tx, ty, tz = wrench
     f2 = fx * fx + fy * fy + fz * fz
@@ -51,6 +52,7 @@ class FingerGate:
         Required ``header.frame_id``; '' accepts any.
     wrench_sign : float
         +1.0 when the driver reports the object-on-fingertip wrench, -1.0 for the reaction.
+
     """
 
     expected_frame: str = ''
@@ -97,6 +99,7 @@ class FingerGate:
         Parameters
         ----------
         stamps : ndarray int64 (n,)
+            Header stamps [ns].
         frame_ok : ndarray bool (n,)
             The message's frame_id is the expected one (ignored when none is expected).
         wrenches : ndarray (n, 6)
@@ -109,6 +112,7 @@ class FingerGate:
             Corrected wrenches (NaN rows where rejected). Counts by reason are in
             ``last_batch_rejections`` and added to ``rejected``; the gate's state (last stamp,
             tare, filter) advances exactly as ``n`` single calls would.
+
         """
         w = np.asarray(wrenches, dtype=float)
         n = len(stamps)
@@ -191,7 +195,7 @@ class FingerGate:
 
     @property
     def taring(self) -> bool:
-        """True while a tare is collecting samples."""
+        """Whether a tare is collecting samples."""
         return self._tare_left > 0
 
     def _collect_tare(self, wrench: Sequence[float]) -> None:

@@ -35,6 +35,7 @@ class MonitorCore:
     ----------
     config : GraspConfig
         Validated configuration.
+
     """
 
     def __init__(self, config: GraspConfig) -> None:
@@ -91,7 +92,9 @@ class MonitorCore:
 
     def take_rejected(self, sample: Sample) -> list[bool]:
         """
-        Per finger: does a message rejected so far belong to this sample? (consumes them)
+        Return per finger whether a message rejected so far belongs to this sample.
+
+        Consumes those messages.
 
         A rejected message raises ``bad_input`` at the first evaluated sample whose reference
         stamp is newer than its own. That sample needs a later message of the same finger (or
@@ -162,6 +165,7 @@ class MonitorCore:
         waits for every finger before each sample, so grouping the whole recording at once
         with the same rule (:meth:`StampSynchronizer.push_many`) gives the same samples;
         otherwise the messages are pushed one by one exactly as live.
+
         """
         F = len(self.names)
         corrected, accepted = [], []
@@ -225,7 +229,7 @@ class MonitorCore:
         return finish_windows(self)
 
     def window_state(self) -> WindowState:
-        """The state a windowed recording carries besides the gates and the synchronizer."""
+        """Return the state a windowed recording carries besides the gates and the sync."""
         if self._window is None:
             self._window = WindowState(len(self.names))
         return self._window
@@ -275,8 +279,12 @@ class MonitorCore:
                 late)
 
     def _never_silent(self, acc_stamps, acc_position) -> bool:
-        """True when, at every arrival, every finger's last stamp is within stale_timeout of
-        the newest stamp so far (the streaming synchronizer then never stops waiting)."""
+        """
+        Return True when no finger falls silent in the recording.
+
+        That is: at every arrival, every finger's last stamp is within stale_timeout of the
+        newest stamp so far (the streaming synchronizer then never stops waiting).
+        """
         F = len(acc_stamps)
         if any(len(a) == 0 for a in acc_stamps) or self.sync.pending():
             return False
@@ -306,7 +314,7 @@ class MonitorCore:
 
     @property
     def taring(self) -> bool:
-        """True while any finger is still collecting its tare."""
+        """Whether any finger is still collecting its tare."""
         return any(g.taring for g in self.gates)
 
     def reconfigure(self, config: GraspConfig) -> None:
@@ -346,4 +354,3 @@ class MonitorCore:
         """Rejection counts by reason (every reason present, zeros included)."""
         from .conventions import REJECT_REASONS
         return {reason: int(self.rejected.get(reason, 0)) for reason in REJECT_REASONS}
-

@@ -7,8 +7,8 @@ node and the offline analysis produce the same samples:
 * The reference stamp ``r`` of the next sample is the earliest stamp waiting in any finger's queue.
 * A finger is *present* when its earliest waiting stamp lies within ``r + sync_slop`` (stamps older
   than ``r`` cannot wait: ``r`` is the minimum). That wrench is the one nearest ``r``.
-* A finger is *stale* when it has no stamp in ``[r - stale_timeout, r + sync_slop]``: it counts as not
-  in contact and raises the ``stale`` alert.
+* A finger is *stale* when it has no stamp in ``[r - stale_timeout, r + sync_slop]``: it counts as
+  not in contact and raises the ``stale`` alert.
 * Otherwise the finger is *missing* (a recent stamp exists, but none in the window): the sample is
   incomplete, its wrenches are dropped and counted as ``unmatched``.
 
@@ -43,6 +43,7 @@ class Sample(NamedTuple):
         Per finger (in ``fingers`` order) the payload pushed with the stamp, or None when absent.
     stale : tuple of bool
         Per finger: silent for longer than ``stale_timeout`` at this sample.
+
     """
 
     stamp_ns: int
@@ -54,7 +55,9 @@ class Sample(NamedTuple):
 @dataclass(frozen=True)
 class SampleArrays:
     """
-    Many samples as arrays (what :meth:`StampSynchronizer.push_many` returns), N samples, F fingers.
+    Many samples as arrays (what :meth:`StampSynchronizer.push_many` returns).
+
+    N samples, F fingers.
 
     Attributes
     ----------
@@ -63,6 +66,7 @@ class SampleArrays:
     index : ndarray int64 (N, F)
         Per finger the position of its wrench in that finger's input, -1 when absent.
     stale : ndarray bool (N, F)
+
     """
 
     stamp_ns: np.ndarray
@@ -112,6 +116,7 @@ class StampSynchronizer:
     wait_timeout_ns : int, optional
         With arrival times: how long nothing of a finger must arrive before the others go on
         without it (``sync_wait_timeout``, at least ``stale_timeout``; 0 = stamps only).
+
     """
 
     def __init__(self, finger_count: int, sync_slop_ns: int, stale_timeout_ns: int,
@@ -232,6 +237,7 @@ class StampSynchronizer:
         case), each step of the rule takes one wrench of every finger, so runs of such steps
         are found with array operations; elsewhere the rule itself (:meth:`_take`) runs on the
         few stamps concerned.
+
         """
         F = self._count
         s = [np.asarray(a, dtype=np.int64) for a in stamps]
@@ -347,7 +353,7 @@ class StampSynchronizer:
             steps *= 2  # r + sync_slop passed T before any step: look further ahead
 
     def pending(self) -> int:
-        """Number of payloads waiting in the queues."""
+        """Return the number of payloads waiting in the queues."""
         return sum(len(q) for q in self._stamps)
 
     def _drain(self, final: bool) -> list[Sample]:
