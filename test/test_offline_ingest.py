@@ -12,8 +12,10 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """
-MonitorCore.ingest_recording (the offline analysis) gives exactly the samples, corrected
-wrenches, bad_input flags and counters of MonitorCore.ingest called per message (the node).
+The offline analysis gives exactly the node's samples.
+
+MonitorCore.ingest_recording gives the samples, corrected wrenches, bad_input flags and
+counters of MonitorCore.ingest called per message (the node).
 """
 from pathlib import Path
 
@@ -90,12 +92,14 @@ def test_bundled_bags(bag):
     assert n > 2000
 
 
-@pytest.mark.parametrize('seed', range(6))
+@pytest.mark.parametrize('seed', range(8))
 def test_fuzzed_streams(seed):
     """Jitter, dropouts, reversed/duplicate stamps, NaN, wrong frames, silent fingers."""
     rng = np.random.default_rng(seed)
     values = load_parameters(ROOT / 'config' / 'three_finger_paper.yaml')
     values['contacts.f2.frame_id'] = 'f2_link'
+    if seed >= 6:
+        values['sync_slop'] = 0.0025  # wider than the period: a stamp may serve two windows
     values['tare_at_start'] = bool(seed % 2)
     values['tare_samples'] = 7
     values['wrench_filter_cutoff'] = 0.0 if seed < 4 else 40.0
@@ -137,6 +141,8 @@ def test_fuzzed_streams(seed):
 
 def test_backlogged_round_robin_delivery_gives_the_recorded_result():
     """
+    Deliver a backlog round-robin: the samples equal the recorded order.
+
     A node that falls behind takes one message per topic in turn (rclpy's executor), so a
     finger back from a dropout is processed far ahead of the others: with arrival times the
     synchronizer keeps waiting for the lagging fingers, and the samples equal the recorded order.

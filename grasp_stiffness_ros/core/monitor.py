@@ -20,7 +20,7 @@ recorded order. Both therefore produce the same samples, numbers and alerts.
 from __future__ import annotations
 
 from collections import Counter
-from typing import NamedTuple, Sequence
+from typing import Sequence
 
 import numpy as np
 
@@ -32,6 +32,10 @@ from .poses import (
     check_pose, PoseHistory, recorded_poses, RecordedPoses, sample_pose_index, SamplePoses)
 from .state import GraspState
 from .sync import Sample, SampleArrays, StampSynchronizer
+from .windowed import (emission_of, finish_windows, ingest_window, RecordingSamples,
+                       WindowState)
+
+__all__ = ['MonitorCore', 'RecordingSamples']
 
 
 def _seconds_to_ns(seconds: float) -> int:
@@ -46,6 +50,7 @@ class MonitorCore:
     ----------
     config : GraspConfig
         Validated configuration.
+
     """
 
     def __init__(self, config: GraspConfig) -> None:
@@ -70,6 +75,7 @@ class MonitorCore:
         self._posed = any(h is not None for h in self.pose_histories)
         self._pose_timeout_ns = _seconds_to_ns(config.pose_timeout)
         self._recorded_poses: list[RecordedPoses | None] = [None] * len(self.names)
+        self._window: WindowState | None = None
         if config.tare_at_start:
             self.tare()
 
@@ -107,7 +113,9 @@ class MonitorCore:
 
     def take_rejected(self, sample: Sample) -> list[bool]:
         """
-        Per finger: does a message rejected so far belong to this sample? (consumes them)
+        Return per finger whether a message rejected so far belongs to this sample.
+
+        Consumes those messages.
 
         A rejected message raises ``bad_input`` at the first evaluated sample whose reference
         stamp is newer than its own. That sample needs a later message of the same finger (or
@@ -298,6 +306,7 @@ class MonitorCore:
         waits for every finger before each sample, so grouping the whole recording at once
         with the same rule (:meth:`StampSynchronizer.push_many`) gives the same samples;
         otherwise the messages are pushed one by one exactly as live.
+
         """
         F = len(self.names)
         corrected, accepted = [], []
@@ -337,6 +346,35 @@ class MonitorCore:
                     self._pending[j].append(int(t))
         return RecordingSamples(samples, corrected, flags)
 
+    # -------------------------------------------------------------- offline, window by window
+    def ingest_window(self, stamps: Sequence[np.ndarray], frame_ok: Sequence[np.ndarray],
+                      wrenches: Sequence[np.ndarray], order_finger: np.ndarray,
+                      order_index: np.ndarray,
+                      arrivals: Sequence[np.ndarray] | None = None) -> RecordingSamples:
+        """
+        Gate and synchronise the next window of a recording; return the samples decided.
+
+        Arguments as :meth:`ingest_recording`, for the window's messages (consecutive windows
+        of the recording, in recorded order). The samples no later message can change are
+        returned (``index`` refers to the returned ``corrected`` arrays, which start with rows
+        carried from earlier windows); the rest stays queued. After the last window,
+        :meth:`finish` returns the remaining samples. Concatenated, the samples equal those of
+        :meth:`ingest_recording` on the whole recording (``test/test_streaming.py``); what is
+        carried is listed in :mod:`.windowed`.
+        """
+        return ingest_window(self, stamps, frame_ok, wrenches, order_finger, order_index,
+                             arrivals)
+
+    def finish(self) -> RecordingSamples:
+        """Return the samples still queued after the last :meth:`ingest_window` (the end)."""
+        return finish_windows(self)
+
+    def window_state(self) -> WindowState:
+        """Return the state a windowed recording carries besides the gates and the sync."""
+        if self._window is None:
+            self._window = WindowState(len(self.names))
+        return self._window
+
     def _group(self, stamps, accepted, position, order_finger, order_index, arrivals
                ) -> tuple[SampleArrays, np.ndarray, list[list[tuple[int, int]]]]:
         F = len(self.names)
@@ -353,11 +391,8 @@ class MonitorCore:
             refs = grouped.reference_ns
             emitted = np.zeros(len(refs), dtype=np.int64)
             for j in range(F):
-                # the sample waits for finger j's first message at or after its reference
-                k = np.searchsorted(acc_stamps[j], refs, side='left')
-                pos = np.where(k < len(acc_stamps[j]),
-                               acc_position[j][np.minimum(k, len(acc_stamps[j]) - 1)], M)
-                emitted = np.maximum(emitted, pos)
+                emitted = np.maximum(emitted, emission_of(grouped.index[:, j], refs,
+                                                          acc_stamps[j], acc_position[j], M))
             emitted_at = np.maximum.accumulate(emitted) if len(refs) else emitted
             return (SampleArrays(grouped.stamp_ns, refs, index, grouped.stale), emitted_at,
                     [[] for _ in range(F)])
@@ -385,8 +420,12 @@ class MonitorCore:
                 late)
 
     def _never_silent(self, acc_stamps, acc_position) -> bool:
-        """True when, at every arrival, every finger's last stamp is within stale_timeout of
-        the newest stamp so far (the streaming synchronizer then never stops waiting)."""
+        """
+        Return True when no finger falls silent in the recording.
+
+        That is: at every arrival, every finger's last stamp is within stale_timeout of the
+        newest stamp so far (the streaming synchronizer then never stops waiting).
+        """
         F = len(acc_stamps)
         if any(len(a) == 0 for a in acc_stamps) or self.sync.pending():
             return False
@@ -416,7 +455,7 @@ class MonitorCore:
 
     @property
     def taring(self) -> bool:
-        """True while any finger is still collecting its tare."""
+        """Whether any finger is still collecting its tare."""
         return any(g.taring for g in self.gates)
 
     def reconfigure(self, config: GraspConfig) -> None:
@@ -457,11 +496,3 @@ class MonitorCore:
         """Rejection counts by reason (every reason present, zeros included)."""
         from .conventions import REJECT_REASONS
         return {reason: int(self.rejected.get(reason, 0)) for reason in REJECT_REASONS}
-
-
-class RecordingSamples(NamedTuple):
-    """What :meth:`MonitorCore.ingest_recording` returns."""
-
-    samples: SampleArrays  # index = position in that finger's arrays, -1 absent
-    corrected: list[np.ndarray]  # per finger (n_j, 6) corrected wrenches
-    rejected: np.ndarray  # bool (N, F): bad_input flags of each sample, as live
