@@ -63,7 +63,7 @@ setup(
     install_requires=['setuptools', 'numpy>=1.24', 'scipy>=1.10', 'pyyaml>=6'],
     extras_require={
         'bags': ['rosbags>=0.11', 'mcap>=1.2', 'mcap-ros2-support>=0.5', 'zstandard',
-                 'lz4', 'matplotlib>=3.6'],
+                 'lz4', 'matplotlib>=3.6', 'pyarrow'],
         'test': ['pytest', 'hypothesis'],
     },
     zip_safe=True,

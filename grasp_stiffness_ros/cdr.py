@@ -34,6 +34,12 @@ Little-endian template serializers, byte-identical to rosbags' and rclpy's and ~
 building message objects: :func:`float64_cdr` (``std_msgs/msg/Float64``),
 :func:`float64_multiarray_cdr` and :func:`stiffness_cdr` (``std_msgs/msg/Float64MultiArray``),
 :func:`pose_array_cdr` and :func:`pose_array_cdr_values` (``geometry_msgs/msg/PoseArray``).
+Their ``*_many`` twins (:func:`float64_cdr_many`, :func:`float64_multiarray_cdr_many`,
+:func:`stiffness_cdr_many`, :func:`pose_array_cdr_many`) encode n messages at once into the
+rows of one uint8 array (the analyzer's results.mcap, a window of samples at a time).
+
+(About 600 lines: every CDR layout the package reads or writes is kept in this one module, so
+that the byte-level rules are stated once.)
 """
 from __future__ import annotations
 
@@ -47,7 +53,8 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = ['WrenchBatch', 'decode_wrench_stamped', 'decode_wrench_stamped_messages',
            'wrench_stamped_from_cdr', 'WRENCH_STAMPED', 'float64_cdr', 'float64_multiarray_cdr',
-           'stiffness_cdr', 'pose_array_cdr', 'pose_array_cdr_values']
+           'stiffness_cdr', 'pose_array_cdr', 'pose_array_cdr_values', 'float64_cdr_many',
+           'float64_multiarray_cdr_many', 'stiffness_cdr_many', 'pose_array_cdr_many']
 
 WRENCH_STAMPED = 'geometry_msgs/msg/WrenchStamped'
 
@@ -75,6 +82,7 @@ class WrenchBatch:
     ok : ndarray of bool, shape (k,)
         False for a message this decoder cannot read (other encapsulation, bad length, invalid
         string); its other fields are zero and ``frame_index`` is -1.
+
     """
 
     stamp_ns: NDArray[np.int64]
@@ -158,6 +166,7 @@ def decode_wrench_stamped(buffer: bytes | bytearray | memoryview | NDArray[np.ui
     ------
     ValueError
         If a payload extends past the end of ``buffer``.
+
     """
     u8 = np.frombuffer(buffer, dtype=np.uint8)
     offs = np.asarray(offsets, dtype=np.int64)
@@ -232,6 +241,7 @@ def wrench_stamped_from_cdr(data: bytes | memoryview
         ``stamp_ns = sec * 10**9 + nanosec``; ``wrench`` the 6 floats ``[f; m]`` as stored.
         None when this decoder cannot read the payload (other encapsulation, bad lengths,
         invalid string): the caller then uses a full deserialiser, which decodes it or raises.
+
     """
     size = len(data)
     if size < _HEAD + 1 + _WRENCH_BYTES or data[0] != 0:
@@ -318,6 +328,7 @@ def decode_wrench_stamped_messages(payloads: Sequence[bytes | memoryview]) -> Wr
     -------
     WrenchBatch
         The decoded fields, in the order of ``payloads``.
+
     """
     lengths = np.fromiter((len(p) for p in payloads), dtype=np.int64, count=len(payloads))
     offsets = np.zeros(len(payloads), dtype=np.int64)
@@ -398,6 +409,7 @@ def float64_multiarray_cdr(data: ArrayLike, dims: Sequence[tuple[str, int, int]]
         The layout's ``MultiArrayDimension`` entries.
     data_offset : int
         ``layout.data_offset``.
+
     """
     flat = np.ascontiguousarray(data, dtype='<f8').reshape(-1)
     key = (tuple((str(a), int(b), int(c)) for a, b, c in dims), int(data_offset), flat.size)
@@ -432,6 +444,7 @@ def pose_array_cdr(stamp_ns: int, frame_id: str, positions: ArrayLike,
         Pose positions.
     quaternions : array_like, shape (F, 4)
         Pose orientations ``(x, y, z, w)``.
+
     """
     pos = np.asarray(positions, dtype=np.float64).reshape(-1, 3)
     quat = np.asarray(quaternions, dtype=np.float64).reshape(-1, 4)
@@ -474,3 +487,116 @@ def _pose_array_head(stamp_ns: int, frame_id: str, count: int) -> bytes:
 
 _POSE_TAIL_CACHE: dict[tuple[str, int], bytes] = {}
 _STAMP = struct.Struct('<iI')
+
+
+# -- vectorised encoding: one fixed-width row of bytes per message -----------------------------
+# For the analyzer's results.mcap: n messages of one type become one (n, width) uint8 array (a
+# message that is shorter than the width leaves its tail unused, see ``lengths``), built with a
+# few numpy assignments instead of n calls. Row i equals the scalar encoder's bytes of message i.
+_CDR_LE_U8 = np.frombuffer(_CDR_LE, dtype=np.uint8)
+
+
+def _put(rows: NDArray[np.uint8], at: int, dtype: str, values: ArrayLike) -> None:
+    """Store ``values`` (n, k) of ``dtype`` (a little-endian numpy type) at byte ``at`` of rows."""
+    values = np.asarray(values)
+    k = values.shape[1] if values.ndim > 1 else 1
+    size = np.dtype(dtype).itemsize
+    rows[:, at:at + k * size].view(dtype)[:] = values.reshape(len(rows), k)
+
+
+def float64_cdr_many(values: ArrayLike) -> NDArray[np.uint8]:
+    """
+    Return :func:`float64_cdr` of each value, as rows.
+
+    Parameters
+    ----------
+    values : array_like of float, shape (n,)
+        The ``data`` of each ``std_msgs/msg/Float64``.
+
+    Returns
+    -------
+    ndarray of uint8, shape (n, 12)
+        Row i is ``float64_cdr(values[i])``.
+
+    """
+    v = np.asarray(values, dtype=np.float64).reshape(-1)
+    rows = np.empty((v.shape[0], 12), dtype=np.uint8)
+    rows[:, :4] = _CDR_LE_U8
+    _put(rows, 4, '<f8', v)
+    return rows
+
+
+def float64_multiarray_cdr_many(data: ArrayLike, dims: Sequence[tuple[str, int, int]] = (),
+                                data_offset: int = 0) -> NDArray[np.uint8]:
+    """
+    Return :func:`float64_multiarray_cdr` of each of n arrays of one shape, as rows.
+
+    Parameters
+    ----------
+    data : array_like of float, shape (n, ...)
+        Message i's data is ``data[i]`` flattened in C order.
+    dims, data_offset
+        The layout shared by every message, as :func:`float64_multiarray_cdr`.
+
+    Returns
+    -------
+    ndarray of uint8, shape (n, P + 8 m)
+        ``m = data[i].size``; row i is ``float64_multiarray_cdr(data[i], dims, data_offset)``.
+
+    """
+    flat = np.asarray(data, dtype=np.float64)
+    flat = flat.reshape(flat.shape[0], -1)
+    prefix = np.frombuffer(float64_multiarray_cdr(np.zeros(flat.shape[1]), dims, data_offset),
+                           dtype=np.uint8)[:-8 * flat.shape[1] or None]
+    rows = np.empty((flat.shape[0], prefix.shape[0] + 8 * flat.shape[1]), dtype=np.uint8)
+    rows[:, :prefix.shape[0]] = prefix
+    if flat.shape[1]:
+        _put(rows, prefix.shape[0], '<f8', flat)
+    return rows
+
+
+def stiffness_cdr_many(stiffness: ArrayLike) -> NDArray[np.uint8]:
+    """Return :func:`stiffness_cdr` of each 6x6 matrix of ``stiffness`` (n, 6, 6), as rows."""
+    return float64_multiarray_cdr_many(np.asarray(stiffness).reshape(-1, 36), _STIFFNESS_DIMS)
+
+
+def pose_array_cdr_many(stamp_ns: ArrayLike, frame_id: str, poses: ArrayLike,
+                        counts: ArrayLike) -> tuple[NDArray[np.uint8], NDArray[np.int64]]:
+    """
+    Return :func:`pose_array_cdr` of n ``geometry_msgs/msg/PoseArray`` messages, as rows.
+
+    Parameters
+    ----------
+    stamp_ns : array_like of int, shape (n,)
+        ``header.stamp`` of each message [ns].
+    frame_id : str
+        ``header.frame_id`` (shared).
+    poses : array_like of float, shape (n, F, 7)
+        ``x, y, z, qx, qy, qz, qw`` per pose; message i holds the first ``counts[i]`` of its F.
+    counts : array_like of int, shape (n,)
+        Poses per message, ``0 <= counts[i] <= F``.
+
+    Returns
+    -------
+    rows : ndarray of uint8, shape (n, width)
+        Row i starts with the bytes of message i (the rest of the row is unused).
+    lengths : ndarray of int64, shape (n,)
+        Bytes of message i (what ``pose_array_cdr`` returns for it).
+
+    """
+    stamps = np.asarray(stamp_ns, dtype=np.int64).reshape(-1)
+    p = np.asarray(poses, dtype=np.float64)
+    n, F = stamps.shape[0], p.shape[1]
+    c = np.asarray(counts, dtype=np.int64).reshape(-1)
+    empty = len(_pose_array_head(0, frame_id, 0))     # head of a message without poses
+    head = len(_pose_array_head(0, frame_id, 1))      # ... with poses (+ padding to 8)
+    rows = np.zeros((n, head + 56 * F), dtype=np.uint8)
+    rows[:, :head] = np.frombuffer(_pose_array_head(0, frame_id, 1), dtype=np.uint8)
+    sec, nsec = np.divmod(stamps, _NS)
+    _put(rows, 4, '<i4', sec)
+    _put(rows, 8, '<u4', nsec)
+    _put(rows, empty - 4, '<u4', c)
+    if F:
+        _put(rows, head, '<f8', p.reshape(n, 7 * F))
+    lengths = np.where(c > 0, head + 56 * c, empty)
+    return rows, lengths

@@ -115,3 +115,47 @@ def test_errors_name_file_and_topic(tmp_path):
             out.add_topic('/a', 'std_msgs/msg/String')
     with pytest.raises(BagError, match='cannot write'):
         ResultsWriter(tmp_path / 'missing_dir' / 'r.mcap')
+
+
+def test_write_rows_is_the_same_file_as_writing_one_by_one(tmp_path):
+    """Rows of CDR (variable lengths, extras after some samples) against write() per message."""
+    from grasp_stiffness_ros.cdr import float64_cdr_many, pose_array_cdr_many
+    rng = np.random.default_rng(7)
+    n = 700
+    stamps = T0 + np.arange(n, dtype=np.int64) * 1_000_000
+    values = rng.standard_normal(n)
+    poses = rng.standard_normal((n, 3, 7))
+    counts = rng.integers(0, 4, n)
+    status = T['diagnostic_msgs/msg/DiagnosticStatus']
+    alerts = {0: 'first', 5: 'a', 6: 'b', 333: 'c', n - 1: 'last'}
+    for chunk_size in (4096, 1 << 20):
+        with ResultsWriter(tmp_path / 'one.mcap', chunk_size=chunk_size) as out:
+            out.add_result_topics()
+            for i in range(n):
+                t = int(stamps[i])
+                out.write_float64('/grasp_monitor/stability_index', t, values[i])
+                out.write('/grasp_monitor/contact_points', t, pose_array_cdr(
+                    t, 'object', poses[i, :counts[i], :3], poses[i, :counts[i], 3:]))
+                if i in alerts:
+                    out.write('/grasp_monitor/alert', t, status(
+                        level=1, name='g', message=alerts[i], hardware_id='', values=[]))
+            count = out.message_count
+        with ResultsWriter(tmp_path / 'rows.mcap', chunk_size=chunk_size) as out:
+            out.add_result_topics()
+            extra = {i: [('/grasp_monitor/alert',
+                          status(level=1, name='g', message=m, hardware_id='', values=[]))]
+                     for i, m in alerts.items()}
+            for lo, hi in ((0, 1), (1, 250), (250, 251), (251, n)):   # in several calls
+                out.write_rows(stamps[lo:hi], [
+                    ('/grasp_monitor/stability_index', float64_cdr_many(values[lo:hi]), None),
+                    ('/grasp_monitor/contact_points',
+                     *pose_array_cdr_many(stamps[lo:hi], 'object', poses[lo:hi],
+                                          counts[lo:hi]))],
+                    {i - lo: m for i, m in extra.items() if lo <= i < hi}, block=100)
+            assert out.message_count == count
+        assert (tmp_path / 'rows.mcap').read_bytes() == (tmp_path / 'one.mcap').read_bytes()
+    with ResultsWriter(tmp_path / 'bad.mcap') as out:
+        out.add_result_topics()
+        with pytest.raises(BagError, match='per-sample topic'):
+            rows = [('/grasp_monitor/alert', float64_cdr_many([1, 2]), None)]
+            out.write_rows(stamps[:2], rows, {0: [('/grasp_monitor/alert', float64_cdr(1.0))]})

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import dataclass, field
-import json
 import math
 from pathlib import Path
 import sys
@@ -21,14 +20,15 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from .errors import BagError, BagTruncatedError
+from .outputs import AnalysisOutputs, FORMATS, Progress
+from .reader import read_wrenches
 from ..core.config import GraspConfig
 from ..core.conventions import ALERT_LEVELS, FINGER_STATUS_NAMES, NS_PER_S
 from ..core.errors import GraspConfigError
 from ..core.monitor import MonitorCore
 from ..core.param_file import load_config
 from ..core.state import BatchResult, GatheredWrenches
-from .errors import BagError, BagTruncatedError
-from .reader import read_wrenches
 
 PER_FINGER_COLUMNS = ('in_contact', 'contact_x', 'contact_y', 'contact_z', 'normal_x',
                       'normal_y', 'normal_z', 'normal_force', 'tangential_force', 'torsion')
@@ -36,7 +36,7 @@ EXTRA_FINGER_COLUMNS = ('status', 'friction_use', 'hertz_ratio')
 
 
 def resolve_topic(topic: str) -> str:
-    """A node in the root namespace resolves a relative topic ``f1/wrench`` to ``/f1/wrench``."""
+    """Resolve a topic as a node in the root namespace does (``f1/wrench``: ``/f1/wrench``)."""
     return topic if topic.startswith('/') else '/' + topic
 
 
@@ -61,10 +61,14 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
     Parameters
     ----------
     config : GraspConfig
+        The analysis' parameters.
     records : WrenchRecords
         From :func:`bag.reader.read_wrenches`.
     topics : sequence of str
         Wrench topic of each finger, in ``fingers`` order.
+    progress : callable, optional
+        ``progress(done, total)`` before and after the computation.
+
     """
     core = MonitorCore(config)
     per_topic = [records.topics[t] for t in topics]
@@ -168,137 +172,48 @@ def summary_dict(analysis: Analysis) -> dict[str, Any]:
 
 
 def write_samples_csv(path: Path, analysis: Analysis) -> None:
-    """samples.csv with the DESIGN.md section 6 columns, round-trip float precision."""
-    r = analysis.result
-    fingers = analysis.config.fingers
-    header = ['stamp_ns', 'index', 'raw_min_eigenvalue', 'level'] + [f'eig_{i}' for i in range(6)]
-    for f in fingers:
-        header += [f'{f}.{c}' for c in PER_FINGER_COLUMNS]
-    for f in fingers:
-        header += [f'{f}.{c}' for c in EXTRA_FINGER_COLUMNS]
-    header += ['alerts']
-    n = len(r.stamp_ns)
-    F = len(fingers)
-    # Columns as Python lists: repr(float) is the shortest round-trip form ('nan' for NaN).
-    cols: list[list[str]] = [list(map(str, r.stamp_ns.tolist())),
-                             list(map(repr, r.index.tolist())),
-                             list(map(repr, r.raw_min_eigenvalue.tolist())),
-                             list(map(str, r.level.tolist()))]
-    cols += [list(map(repr, r.eigenvalues[:, i].tolist())) for i in range(6)]
-    contact = r.in_contact
-    for j in range(F):
-        point = np.where(contact[:, j, None], r.point[:, j], np.nan)
-        normal = np.where(contact[:, j, None], r.normal[:, j], np.nan)
-        cols.append(list(map(str, contact[:, j].astype(int).tolist())))
-        cols += [list(map(repr, point[:, i].tolist())) for i in range(3)]
-        cols += [list(map(repr, normal[:, i].tolist())) for i in range(3)]
-        cols.append(list(map(repr, r.normal_force[:, j].tolist())))
-        cols.append(list(map(repr, np.where(contact[:, j], r.tangential_force[:, j],
-                                            np.nan).tolist())))
-        cols.append(list(map(repr, np.where(contact[:, j], r.torsion[:, j],
-                                            np.nan).tolist())))
-    for j in range(F):
-        cols.append([FINGER_STATUS_NAMES[c] for c in r.status[:, j].tolist()])
-        cols.append(list(map(repr, r.friction_use[:, j].tolist())))
-        cols.append(list(map(repr, r.hertz_ratio[:, j].tolist())))
-    from ..core.alerts import alert_message
-    messages: dict[tuple, str] = {}
-    alert_col = []
-    for active in r.alerts:
-        m = messages.get(active)
-        if m is None:
-            m = messages[active] = '"' + alert_message(active) + '"'
-        alert_col.append(m)
-    cols.append(alert_col)
-    with open(path, 'w', encoding='utf-8', newline='') as fh:
-        fh.write(','.join(header) + '\n')
-        rows = zip(*cols) if n else ()
-        fh.writelines(','.join(row) + '\n' for row in rows)
+    """samples.csv of a whole analysis (:class:`bag.outputs.SamplesCsv`, one window)."""
+    from .outputs import sample_columns, SamplesCsv
+    writer = SamplesCsv(path, sample_columns(analysis.config))
+    writer.write(analysis.result)
+    writer.close()
 
 
 def write_results_mcap(path: Path, analysis: Analysis) -> None:
-    """
-    results.mcap: the node's output topics, log time = input stamp (DESIGN.md section 6).
-
-    ``~/stability_index`` and ``~/stiffness`` every sample, ``~/contact_points`` every sample
-    (as the node publishes it, :func:`..ros.conversions.contact_slots`: the fingers in contact in
-    ``fingers`` order, a finger not in contact left out, quaternion with ``w >= 0``) and
-    ``~/alert`` on every change of the active set.
-    """
-    from scipy.spatial.transform import Rotation
-
-    from ..core.alerts import alert_message
-    from .results import ResultsWriter
-    from ..cdr import pose_array_cdr, stiffness_cdr
-
-    r = analysis.result
-    cfg = analysis.config
-    n, F = r.in_contact.shape
-    shown = (r.in_contact & np.isfinite(r.point_grasp).all(axis=-1)
-             & np.isfinite(r.frame_grasp).all(axis=(-2, -1)))
-    quat = np.zeros((n, F, 4))
-    quat[..., 3] = 1.0
-    if shown.any():
-        quat[shown] = Rotation.from_matrix(r.frame_grasp[shown]).as_quat()
-        quat[quat[..., 3] < 0.0] *= -1.0  # the node's sign (conversions.quaternion_from_matrix)
-    position = r.point_grasp
-    stamps = r.stamp_ns.tolist()
-    index = r.index.tolist()
-    with ResultsWriter(path) as writer:
-        writer.add_result_topics()
-        status_type = writer.types['diagnostic_msgs/msg/DiagnosticStatus']
-        key_value = writer.types['diagnostic_msgs/msg/KeyValue']
-        for i in range(n):
-            t = stamps[i]
-            writer.write_float64('/grasp_monitor/stability_index', t, index[i])
-            writer.write('/grasp_monitor/stiffness', t, stiffness_cdr(r.stiffness[i]))
-            writer.write('/grasp_monitor/contact_points', t,
-                         pose_array_cdr(t, cfg.grasp_frame, position[i][shown[i]],
-                                        quat[i][shown[i]]))
-            if r.alerts_changed[i]:
-                message = alert_message(r.alerts[i])
-                writer.write('/grasp_monitor/alert', t, status_type(
-                    level=int(r.level[i]), name='grasp_monitor: grasp', message=message,
-                    hardware_id='none', values=[key_value(key='alerts', value=message),
-                                                key_value(key='index', value=repr(index[i]))]))
+    """results.mcap of a whole analysis (:class:`bag.outputs.ResultsMcap`, one window)."""
+    from .outputs import ResultsMcap
+    writer = ResultsMcap(path, analysis.config.grasp_frame)
+    writer.write(analysis.result)
+    writer.close()
 
 
 def write_index_png(path: Path, analysis: Analysis) -> None:
-    """index.png: the index and per-finger normal force over time, alerts marked (bag/plot.py)."""
-    from .plot import plot_index_samples
-
-    r = analysis.result
-    cfg = analysis.config
-    unit = 'N/m' if cfg.index == 'scaled' else 'SI'
-    plot_index_samples(path, r.stamp_ns, r.index, r.normal_force, analysis.events,
-                       fingers=cfg.fingers, threshold=cfg.stability_threshold,
-                       min_contact_force=cfg.min_contact_force,
-                       index_label=f'index ({cfg.index}, {unit})')
+    """index.png of a whole analysis (:class:`bag.outputs.IndexPlot`, one window)."""
+    from .outputs import IndexPlot
+    plot = IndexPlot(analysis.config)
+    plot.add(analysis.result, analysis.events)
+    plot.draw(path)
 
 
-class _Progress:
-    def __init__(self, enabled: bool) -> None:
-        self.enabled = enabled and sys.stderr.isatty()
-        self._last = -1
-
-    def __call__(self, done: int, total: int) -> None:
-        if not self.enabled or total <= 0:
-            return
-        pct = int(100 * done / total)
-        if pct != self._last:
-            self._last = pct
-            bar = '#' * (pct // 4)
-            sys.stderr.write(f'\ranalyze [{bar:<25}] {pct:3d}% ({done}/{total} messages)')
-            if done >= total:
-                sys.stderr.write('\n')
-            sys.stderr.flush()
+def _bag_bytes(bag: Path) -> int:
+    """Return the bag's size on disk [bytes] (the progress bar's total)."""
+    try:
+        if bag.is_dir():
+            return sum(p.stat().st_size for p in bag.iterdir() if p.is_file())
+        return bag.stat().st_size
+    except OSError:
+        return 0
 
 
 def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
             start_s: float | None = None, end_s: float | None = None,
-            remap: dict[str, str] | None = None, quiet: bool = True) -> tuple[Analysis, int]:
+            remap: dict[str, str] | None = None, quiet: bool = True,
+            format: str = 'csv') -> tuple[Analysis, int]:  # noqa: A002 - fleet passes format=
     """
     Analyse a bag and write the four outputs; return the analysis and the exit status.
+
+    ``format`` is that of the samples table, ``'csv'`` (samples.csv) or ``'parquet'``
+    (samples.parquet); ``quiet=False`` shows a progress bar on a terminal.
 
     Raises
     ------
@@ -306,37 +221,46 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
         Invalid params file (exit status 2 at the command line).
     BagError
         The bag cannot be read at all, or a topic is missing / of the wrong type.
+
     """
     config = load_config(params)
     remap = remap or {}
     topics = tuple(resolve_topic(remap.get(resolve_topic(f.wrench_topic),
                                            remap.get(f.wrench_topic, f.wrench_topic)))
                    for f in config.contacts)
+    if format not in FORMATS:
+        raise ValueError(f'unknown format {format!r} (expected one of {", ".join(FORMATS)})')
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     status = 0
     error = None
+    progress = Progress(_bag_bytes(Path(bag)), not quiet)
     try:
-        records = read_wrenches(Path(bag), list(topics), start_s=start_s, end_s=end_s)
+        records = read_wrenches(Path(bag), list(topics), start_s=start_s, end_s=end_s,
+                                progress=progress.reader(0.5))
     except BagTruncatedError as err:
         records = err.partial
         status = 1
         error = str(err)
     timings['read_decode'] = time.perf_counter() - t0
     t1 = time.perf_counter()
-    progress = _Progress(not quiet)
-    result, core = run_pipeline(config, records, topics, progress)
+    result, core = run_pipeline(config, records, topics, progress.reader(0.3))
     timings['compute'] = time.perf_counter() - t1
     analysis = Analysis(config, result, core, alert_events(result, config.fingers), error,
                         timings, topics)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    # The outputs, one window (the whole recording): bag/outputs.py.
     t2 = time.perf_counter()
-    write_samples_csv(out / 'samples.csv', analysis)
-    write_results_mcap(out / 'results.mcap', analysis)
-    write_index_png(out / 'index.png', analysis)
-    timings['write'] = time.perf_counter() - t2
-    (out / 'summary.json').write_text(json.dumps(summary_dict(analysis), indent=2) + '\n')
+    outputs = AnalysisOutputs(out_dir, config, format=format)
+    try:
+        outputs.write_window(result, analysis.events)
+        timings['write'] = time.perf_counter() - t2
+        outputs.close(summary_dict(analysis))
+    except BaseException as err:  # noqa: B902 - Ctrl-C too: the files stay .partial
+        timings['write'] = time.perf_counter() - t2
+        outputs.abort(summary_dict(analysis), error=f'interrupted: {type(err).__name__}')
+        raise
+    finally:
+        progress.finish()
     return analysis, status
 
 
@@ -351,6 +275,8 @@ def add_analyze_arguments(parser: argparse.ArgumentParser) -> None:
                         help='seconds from the bag start to stop at')
     parser.add_argument('--remap', action='append', default=[], metavar='OLD:=NEW',
                         help='read topic NEW for the configured topic OLD (repeatable)')
+    parser.add_argument('--format', choices=FORMATS, default='csv',
+                        help='samples table: samples.csv (default) or samples.parquet (zstd)')
     parser.add_argument('--quiet', action='store_true', help='no progress bar or summary')
 
 
@@ -365,7 +291,8 @@ def run_analyze(args: argparse.Namespace) -> int:
         remap[old] = new
     try:
         analysis, status = analyze(args.bag, args.params, args.out, start_s=args.start,
-                                   end_s=args.end, remap=remap, quiet=args.quiet)
+                                   end_s=args.end, remap=remap, quiet=args.quiet,
+                                   format=args.format)
     except GraspConfigError as err:
         print(f'error: {args.params}: {err}', file=sys.stderr)
         return 2
@@ -386,5 +313,5 @@ def run_analyze(args: argparse.Namespace) -> int:
         for ev in s['alerts']:
             print(f"  {ev['stamp_ns']}  {ev['event']:<7} {ev['kind']} {ev['finger']}")
         print(f"rejected: { {k: v for k, v in s['rejected'].items() if v} }")
-        print(f'wrote {args.out}/samples.csv, summary.json, results.mcap, index.png')
+        print(f'wrote {args.out}/samples.{args.format}, summary.json, results.mcap, index.png')
     return status

@@ -4,7 +4,10 @@ A lean indexed MCAP writer for many small messages.
 The structural records (header, schemas, channels, chunks, chunk indexes, statistics, summary
 offsets, footer) are serialized by the ``mcap`` library's record classes; only the per-message
 work is done here, one ``struct.pack`` and two list appends per message, which is about five times
-faster than ``mcap.writer.Writer.add_message``. The output follows the MCAP specification:
+faster than ``mcap.writer.Writer.add_message``; :meth:`McapWriter.add_records` appends a whole
+block of message records built with numpy (:func:`message_headers`) in a few array operations,
+splitting it into chunks exactly where adding its messages one by one would.
+The output follows the MCAP specification:
 zstd chunks with CRCs, a MessageIndex per channel after each chunk, and a summary with the
 schemas, channels, Statistics and chunk indexes, plus summary offsets.
 """
@@ -16,11 +19,48 @@ import zlib
 
 import numpy as np
 
-__all__ = ['McapWriter']
+__all__ = ['McapWriter', 'MESSAGE_HEADER', 'message_headers']
 
 _MAGIC = b'\x89MCAP0\r\n'
 _MSG = struct.Struct('<BQHIQQ')   # opcode, record length, channel, sequence, log, publish
+#: A Message record's 31 bytes before its data (the layout of ``_MSG``), as a numpy dtype.
+MESSAGE_HEADER = np.dtype({'names': ['opcode', 'length', 'channel', 'sequence', 'log_time',
+                                     'publish_time'],
+                           'formats': ['u1', '<u8', '<u2', '<u4', '<u8', '<u8'],
+                           'offsets': [0, 1, 9, 11, 15, 23], 'itemsize': 31})
 _MSG_INDEX = struct.Struct('<BQHI')
+
+
+def message_headers(channel: int | np.ndarray, sequence: np.ndarray, log_time: np.ndarray,
+                    data_length: int | np.ndarray) -> np.ndarray:
+    """
+    Return the Message record headers of n messages as rows of bytes.
+
+    Parameters
+    ----------
+    channel : int or ndarray (n,)
+        Channel id of each message.
+    sequence : ndarray of int, shape (n,)
+        Sequence numbers.
+    log_time : ndarray of int, shape (n,)
+        Log times [ns] (also the publish times).
+    data_length : int or ndarray (n,)
+        Bytes of each message's data.
+
+    Returns
+    -------
+    ndarray of uint8, shape (n, 31)
+        Row i followed by message i's data is its Message record.
+
+    """
+    head = np.empty(len(sequence), dtype=MESSAGE_HEADER)
+    head['opcode'] = 5
+    head['length'] = np.asarray(data_length, dtype=np.int64) + 22
+    head['channel'] = channel
+    head['sequence'] = sequence
+    head['log_time'] = log_time
+    head['publish_time'] = log_time
+    return head.view(np.uint8).reshape(len(head), MESSAGE_HEADER.itemsize)
 
 
 class McapWriter:
@@ -37,6 +77,7 @@ class McapWriter:
         The header's library string.
     chunk_size : int
         Uncompressed bytes after which a chunk is closed.
+
     """
 
     def __init__(self, stream: BinaryIO, *, profile: str, library: str,
@@ -55,6 +96,8 @@ class McapWriter:
         self._parts: list[bytes] = []
         self._size = 0
         self._index: dict[int, list[int]] = {}
+        # Blocks of add_records in the open chunk: (channel, log_time, offset in chunk) arrays.
+        self._blocks: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self._chunk_start = 2**64 - 1
         self._chunk_end = 0
         self.message_count = 0
@@ -119,6 +162,83 @@ class McapWriter:
         if self._size >= self._chunk_size:
             self.flush_chunk()
 
+    def add_records(self, records: bytes | np.ndarray, starts: np.ndarray, channel: np.ndarray,
+                    log_time: np.ndarray) -> None:
+        """
+        Append complete Message records (header and data, :func:`message_headers`) in order.
+
+        The chunks are closed after the same messages as with :meth:`add_message` one by one.
+
+        Parameters
+        ----------
+        records : bytes-like
+            The records, back to back.
+        starts : ndarray of int, shape (k,)
+            Byte offset of each record in ``records`` (increasing, ``starts[0] == 0``).
+        channel : ndarray of int, shape (k,)
+            Channel id of each record (its counts go to the Statistics).
+        log_time : ndarray of int, shape (k,)
+            Log time of each record [ns] (the chunk's time range and message index).
+
+        """
+        buf = memoryview(records)   # slices of it are views, not copies
+        if buf.ndim != 1 or buf.format != 'B':
+            buf = buf.cast('B')
+        starts = np.asarray(starts, dtype=np.int64)
+        k = len(starts)
+        if not k:
+            return
+        channel = np.asarray(channel, dtype=np.int64)
+        log_time = np.asarray(log_time, dtype=np.uint64)
+        ends = np.append(starts[1:], len(buf))
+        for cid, n in zip(*np.unique(channel, return_counts=True)):
+            self._counts[int(cid)] += int(n)
+        self.message_count += k
+        p = 0
+        while p < k:
+            # First record after which the open chunk reaches chunk_size (as add_message does).
+            need = self._chunk_size - self._size + int(starts[p])
+            j = min(int(np.searchsorted(ends, need, 'left')), k - 1)
+            full = int(ends[j]) - int(starts[p]) + self._size >= self._chunk_size
+            sl = slice(p, j + 1)
+            self._parts.append(buf[int(starts[p]):int(ends[j])])
+            self._blocks.append((channel[sl], log_time[sl],
+                                 starts[sl] - int(starts[p]) + self._size))
+            self._chunk_start = min(self._chunk_start, int(log_time[sl].min()))
+            self._chunk_end = max(self._chunk_end, int(log_time[sl].max()))
+            self._size += int(ends[j]) - int(starts[p])
+            if full:
+                self.flush_chunk()
+            p = j + 1
+
+    def _index_entries(self) -> list[tuple[int, bytes]]:
+        """Return each channel's message index entries of the open chunk, in file order."""
+        if not self._blocks:
+            return [(cid, np.asarray(flat, dtype='<u8').tobytes())
+                    for cid, flat in self._index.items()]
+        channels = [b[0] for b in self._blocks]
+        times = [b[1] for b in self._blocks]
+        offsets = [b[2] for b in self._blocks]
+        for cid, flat in self._index.items():
+            pairs = np.asarray(flat, dtype=np.uint64).reshape(-1, 2)
+            channels.append(np.full(len(pairs), cid))
+            times.append(pairs[:, 0])
+            offsets.append(pairs[:, 1].astype(np.int64))
+        ch = np.concatenate(channels)
+        t = np.concatenate(times)
+        off = np.concatenate(offsets)
+        order = np.argsort(off, kind='stable')
+        ch, t, off = ch[order], t[order], off[order]
+        out = []
+        ids, first = np.unique(ch, return_index=True)
+        for cid in ids[np.argsort(first)].tolist():  # channels in order of first appearance
+            sel = ch == cid
+            entries = np.empty((int(sel.sum()), 2), dtype='<u8')
+            entries[:, 0] = t[sel]
+            entries[:, 1] = off[sel]
+            out.append((cid, entries.tobytes()))
+        return out
+
     def flush_chunk(self) -> None:
         """Close the open chunk (if it has messages) and write its message indexes."""
         if not self._size:
@@ -138,8 +258,7 @@ class McapWriter:
         chunk_length = self._offset - chunk_start
         index_start = self._offset
         offsets: dict[int, int] = {}
-        for channel_id, flat in self._index.items():
-            entries = np.asarray(flat, dtype='<u8').tobytes()
+        for channel_id, entries in self._index_entries():
             offsets[channel_id] = self._offset
             self._write(_MSG_INDEX.pack(7, 6 + len(entries), channel_id, len(entries)))
             self._write(entries)
@@ -152,6 +271,7 @@ class McapWriter:
         self._end = max(self._end, self._chunk_end)
         self._parts = []
         self._index = {}
+        self._blocks = []
         self._size = 0
         self._chunk_start = 2**64 - 1
         self._chunk_end = 0

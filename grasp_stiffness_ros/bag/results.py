@@ -11,11 +11,17 @@ Messages are rosbags typestore objects (``writer.types['std_msgs/msg/Float64'](d
 already-serialized CDR bytes. The hot topics have template serializers in
 :mod:`grasp_stiffness_ros.cdr` (:func:`~grasp_stiffness_ros.cdr.float64_cdr`, ``stiffness_cdr``,
 ``pose_array_cdr``) that are byte-identical to rosbags' and ~20x faster.
+
+:meth:`ResultsWriter.write_rows` writes many samples at once: per topic one row of CDR bytes per
+sample (:mod:`grasp_stiffness_ros.cdr`'s ``*_many`` encoders), interleaved sample by sample into
+MCAP records with numpy (no per-message Python), the same file as writing them one by one.
 """
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping, Sequence
+
+import numpy as np
 
 from .errors import BagError
 from ..cdr import float64_cdr
@@ -59,6 +65,7 @@ class ResultsWriter:
     >>> with ResultsWriter(tmp / 'results.mcap') as out:               # doctest: +SKIP
     ...     out.add_topic('/grasp_monitor/stability_index', 'std_msgs/msg/Float64')
     ...     out.write_float64('/grasp_monitor/stability_index', stamp_ns, 1234.5)
+
     """
 
     def __init__(self, path: str | Path, *, chunk_size: int = 1 << 20) -> None:
@@ -95,6 +102,7 @@ class ResultsWriter:
             ``pkg/msg/Type`` known to the Jazzy typestore.
         latched : bool, optional
             Record transient-local depth-1 QoS (default: True for DiagnosticStatus alerts).
+
         """
         if topic in self._channels:
             if self._channels[topic][1] != msgtype:
@@ -135,20 +143,128 @@ class ResultsWriter:
             Log time in nanoseconds (the analyzer uses the input stamp).
         message : rosbags message object, or bytes-like CDR
             Serialized with the typestore unless already bytes.
+
         """
         try:
             channel, msgtype = self._channels[topic]
         except KeyError:
             raise BagError(self.path, 'topic not added (call add_topic first)',
                            topic=topic) from None
-        if isinstance(message, (bytes, bytearray, memoryview)):
-            data = bytes(message)
-        else:
-            data = bytes(self.typestore.serialize_cdr(message, msgtype))
+        data = self._serialize(message, msgtype)
         seq = self._sequence[topic]
         self._sequence[topic] = seq + 1
         self._writer.add_message(channel, int(log_time_ns), data, int(log_time_ns), seq)
         self.message_count += 1
+
+    def _serialize(self, message: Any, msgtype: str) -> bytes:
+        if isinstance(message, (bytes, bytearray, memoryview)):
+            return bytes(message)
+        return bytes(self.typestore.serialize_cdr(message, msgtype))
+
+    def _channel(self, topic: str) -> int:
+        try:
+            return self._channels[topic][0]
+        except KeyError:
+            raise BagError(self.path, 'topic not added (call add_topic first)',
+                           topic=topic) from None
+
+    def write_rows(self, log_time_ns: np.ndarray,
+                   parts: Sequence[tuple[str, np.ndarray, np.ndarray | None]],
+                   extra: Mapping[int, Sequence[tuple[str, Any]]] | None = None, *,
+                   block: int = 8192) -> None:
+        """
+        Write n samples' messages: sample by sample, each part's message, then its extras.
+
+        The file equals :meth:`write` called for every message in that order.
+
+        Parameters
+        ----------
+        log_time_ns : ndarray of int, shape (n,)
+            Log time of each sample's messages [ns].
+        parts : sequence of (topic, rows, lengths)
+            One message per sample on ``topic``: row i of ``rows`` (uint8, (n, width)) holds
+            sample i's CDR bytes, its first ``lengths[i]`` bytes (``lengths`` None: all).
+        extra : mapping {sample index: [(topic, message), ...]}, optional
+            Messages written after sample i's parts (as :meth:`write` takes them), on topics
+            that are not among ``parts``.
+        block : int
+            Samples encoded at a time (bounds the memory of a long call).
+
+        """
+        from .mcapwrite import message_headers
+
+        log = np.asarray(log_time_ns, dtype=np.int64)
+        n = len(log)
+        extra = dict(extra or {})
+        part_topics = [topic for topic, _, _ in parts]
+        channels = [self._channel(topic) for topic in part_topics]
+        for messages in extra.values():
+            for topic, _ in messages:
+                self._channel(topic)
+                if topic in part_topics:
+                    raise BagError(self.path, 'an extra message on a per-sample topic',
+                                   topic=topic)
+        for lo in range(0, n, block):
+            hi = min(n, lo + block)
+            rows, lens = [], []
+            for (topic, data, lengths), channel in zip(parts, channels):
+                data = data[lo:hi]
+                size = (np.full(hi - lo, data.shape[1], np.int64) if lengths is None
+                        else np.asarray(lengths[lo:hi], np.int64))
+                seq = self._sequence[topic] + np.arange(hi - lo)
+                self._sequence[topic] += hi - lo
+                rows += [message_headers(channel, seq, log[lo:hi], size), data]
+                lens += [np.full(hi - lo, 31, np.int64), size]
+            self._write_block(log[lo:hi], rows, lens, channels,
+                              {i - lo: extra[i] for i in sorted(extra) if lo <= i < hi})
+        self.message_count += n * len(parts) + sum(len(m) for m in extra.values())
+
+    def _write_block(self, log: np.ndarray, rows: list[np.ndarray], lens: list[np.ndarray],
+                     channels: list[int], extra: dict[int, Sequence[tuple[str, Any]]]) -> None:
+        """Interleave one block's rows (header, data, header, data, ...) into MCAP records."""
+        from .mcapwrite import message_headers
+
+        n, parts = len(log), len(channels)
+        mat = np.concatenate(rows, axis=1)
+        if all(bool(np.all(size == r.shape[1])) for r, size in zip(rows, lens)):
+            flat = mat.reshape(-1)
+        else:
+            mask = np.concatenate([np.arange(r.shape[1]) < size[:, None]
+                                   for r, size in zip(rows, lens)], axis=1)
+            flat = mat[mask]
+        rec_len = np.stack([lens[2 * p] + lens[2 * p + 1] for p in range(parts)],
+                           axis=1).reshape(-1)
+        rec_ch = np.tile(np.asarray(channels, np.int64), n)
+        rec_t = np.repeat(log, parts)
+        pieces: list[Any] = []
+        if extra:
+            row_end = np.cumsum(rec_len.reshape(n, parts).sum(axis=1))
+            at, add_len, add_ch, add_t = [], [], [], []
+            done = 0
+            for i, messages in extra.items():
+                pieces.append(flat[done:int(row_end[i])])
+                done = int(row_end[i])
+                for topic, message in messages:
+                    channel, msgtype = self._channels[topic]
+                    data = self._serialize(message, msgtype)
+                    seq = self._sequence[topic]
+                    self._sequence[topic] = seq + 1
+                    head = message_headers(channel, np.array([seq]), log[i:i + 1], len(data))
+                    pieces += [head.tobytes(), data]
+                    at.append((i + 1) * parts)
+                    add_len.append(31 + len(data))
+                    add_ch.append(channel)
+                    add_t.append(int(log[i]))
+            pieces.append(flat[done:])
+            rec_len = np.insert(rec_len, at, add_len)
+            rec_ch = np.insert(rec_ch, at, add_ch)
+            rec_t = np.insert(rec_t, at, add_t)
+            records: Any = b''.join(pieces)
+        else:
+            records = flat
+        starts = np.zeros(len(rec_len), np.int64)
+        np.cumsum(rec_len[:-1], out=starts[1:])
+        self._writer.add_records(records, starts, rec_ch, rec_t)
 
     def write_float64(self, topic: str, log_time_ns: int, value: float) -> None:
         """Write a ``std_msgs/msg/Float64`` from a float (template serializer)."""
