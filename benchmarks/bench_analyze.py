@@ -1,29 +1,35 @@
 #!/usr/bin/env python3
 """
-Offline analysis speed: ``analyze`` on a 10-minute, 3-finger, 1 kHz bag (DESIGN.md section 7).
+Offline analysis speed, end to end: ``analyze`` as a user runs it (docs/design.md §7).
 
 The bag is the bundled ``three_finger_hold`` grasp (squeeze, hold, disturbance, noise) repeated
 to the requested length with shifted stamps, written as a rosbag2 MCAP bag with zstd chunks.
-Timed, median of ``--runs`` runs each:
+Measured in the same run, median of ``--runs`` runs each:
 
-* ``analyze`` read + decode + compute: :func:`bag.reader.read_wrenches` then
-  :func:`bag.analyze.run_pipeline` (gate, synchronise, per-sample pipeline, alerts): the same
-  work as ``grasp-stiffness analyze`` before it writes its files;
-* writing the outputs (samples.csv, results.mcap, index.png, summary.json), reported separately;
+* end to end: the command ``grasp-stiffness analyze BAG --params P --out DIR --quiet`` as a
+  subprocess (a fresh interpreter: imports, reading, computing and writing every default output,
+  samples.csv, results.mcap, index.png, summary.json), wall time;
+* its phases, from the summary.json it writes (``timings_s``: ``read_decode``, ``compute``,
+  ``write`` and the writers' ``write_samples``, ``write_results``, ``write_plot``);
 * baseline: a plain rosbags ``AnyReader`` deserialize-and-loop over the same messages (no
-  computation at all).
+  computation, nothing written);
+* peak RSS of the analyze process (``os.wait4``'s rusage of that child) at two bag lengths
+  (``--rss-minutes``), to show the memory is bounded.
 
-Targets: >= 250 000 messages/s and >= 5x the baseline, on the median run; every run is printed,
-the first one (fresh process memory: slow to first-touch on some VMs) too.
+Targets: end to end >= 3x the baseline, read + decode + compute >= 5x the baseline, peak RSS
+<= 500 MB at both lengths and within 15 % of each other.
 
-    .venv/bin/python benchmarks/bench_analyze.py [--minutes 10] [--runs 3]
+    .venv/bin/python benchmarks/bench_analyze.py [--minutes 10] [--runs 3] [--rss-minutes 3 30]
 """
 from __future__ import annotations
 
 import argparse
+import json
+import os
 from pathlib import Path
 import shutil
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -34,13 +40,12 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / 'benchmarks'))
 
-import bench_read  # noqa: E402
+import bench_read  # noqa: E402, I100
 from bench_read import _payloads  # noqa: E402
-from grasp_stiffness_ros.bag import analyze as an  # noqa: E402
 from grasp_stiffness_ros.bag.reader import read_wrenches  # noqa: E402
-from grasp_stiffness_ros.core.param_file import load_config  # noqa: E402
 
 SOURCE = ROOT / 'bags' / 'three_finger_hold'
+PARAMS = SOURCE / 'grasp_monitor.yaml'
 TOPICS = ('/f1/wrench', '/f2/wrench', '/f3/wrench')
 
 
@@ -76,11 +81,37 @@ def generate(path: Path, minutes: float) -> int:
     return len(order)
 
 
-def analyse(bag: Path, config):
-    records = read_wrenches(bag, list(TOPICS))
-    t_read = time.perf_counter()
-    result, core = an.run_pipeline(config, records, TOPICS)
-    return records, result, core, t_read
+def analyze_command(bag: Path, out: Path) -> list[str]:
+    """Return the user's command line (the console script when installed, else ``-m``)."""
+    script = shutil.which('grasp-stiffness')
+    head = [script] if script else [sys.executable, '-m', 'grasp_stiffness_ros']
+    return head + ['analyze', str(bag), '--params', str(PARAMS), '--out', str(out), '--quiet']
+
+
+def run_analyze(bag: Path, out: Path) -> tuple[float, int, dict]:
+    """Run the command once; return wall time [s], peak RSS [bytes] and summary.json."""
+    if out.exists():
+        shutil.rmtree(out)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        [str(ROOT)] + [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p]))
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(analyze_command(bag, out), env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t0
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    err = proc.stderr.read().decode(errors='replace')
+    proc.stderr.close()
+    if proc.returncode != 0:
+        raise SystemExit(f'analyze exited with {proc.returncode}: {err}')
+    rss = usage.ru_maxrss * 1024   # kilobytes on Linux
+    return wall, rss, json.loads((out / 'summary.json').read_text())
+
+
+def run_baseline(bag: Path) -> int:
+    """Plain rosbags: deserialize every message and pull its fields into Python lists."""
+    bench_read.TOPICS = TOPICS
+    return bench_read.run_baseline(bag)
 
 
 def main() -> int:
@@ -88,73 +119,74 @@ def main() -> int:
     parser.add_argument('--minutes', type=float, default=10.0)
     parser.add_argument('--runs', type=int, default=3)
     parser.add_argument('--baseline-runs', type=int, default=1)
+    parser.add_argument('--rss-minutes', type=float, nargs=2, default=(3.0, 30.0),
+                        metavar=('SHORT', 'LONG'))
+    parser.add_argument('--keep', type=Path, help='keep the generated bags in this folder')
     args = parser.parse_args()
-    config = load_config(SOURCE / 'grasp_monitor.yaml')
     tmp = Path(tempfile.mkdtemp(prefix='bench_analyze_'))
-    try:
-        bag = tmp / 'bag'
-        t0 = time.perf_counter()
-        total = generate(bag, args.minutes)
+    bags_dir = args.keep or tmp
+    bags_dir.mkdir(parents=True, exist_ok=True)
+
+    def bag_of(minutes: float) -> tuple[Path, int]:
+        bag = bags_dir / f'bag_{minutes:g}min'
+        if not bag.exists():
+            t0 = time.perf_counter()
+            generate(bag, minutes)
+            print(f'bag {minutes:g} min: generated in {time.perf_counter() - t0:.0f} s')
         size = sum(p.stat().st_size for p in bag.iterdir())
-        print(f'bag: {total:,} messages, {size / 1e6:.0f} MB (generated in '
-              f'{time.perf_counter() - t0:.0f} s)')
-        runs, reads, computes = [], [], []
-        records = result = core = None
+        return bag, size
+
+    try:
+        bag, size = bag_of(args.minutes)
+        print('command: ' + ' '.join(analyze_command(bag, tmp / 'out')))
+        walls, rss, phases = [], [], []
         for _ in range(args.runs):
-            # The previous run's arrays are released first: held, they would double the
-            # memory and make every run pay for fresh pages (see the first run's figure).
-            records = result = core = None
-            t0 = time.perf_counter()
-            records, result, core, t_read = analyse(bag, config)
-            t1 = time.perf_counter()
-            runs.append(t1 - t0)
-            reads.append(t_read - t0)
-            computes.append(t1 - t_read)
-        samples = len(result.stamp_ns)
-        med = statistics.median(runs)
-        rate = total / med
-        print(f'analyze read+decode+compute: median {med:.2f} s '
-              f'(read {statistics.median(reads):.2f} s, compute '
-              f'{statistics.median(computes):.2f} s) -> {rate:,.0f} messages/s, '
-              f'{samples:,} samples')
-        print('  runs: ' + ', '.join(f'{t:.2f} s (read {r:.2f})' for t, r in zip(runs, reads))
-              + f'; the first, in a fresh process, first-touches ~0.8 GB of new memory: '
-              f'{total / runs[0]:,.0f} messages/s')
-        out = tmp / 'out'
-        out.mkdir()
-        analysis = an.Analysis(config, result, core, an.alert_events(result, config.fingers),
-                               None, {}, TOPICS)
-        timings = {}
-        for name, fn in (('samples.csv', an.write_samples_csv),
-                         ('results.mcap', an.write_results_mcap),
-                         ('index.png', an.write_index_png)):
-            t0 = time.perf_counter()
-            fn(out / name, analysis)
-            timings[name] = time.perf_counter() - t0
-        print('output writing (separate): ' + ', '.join(f'{k} {v:.2f} s'
-                                                      for k, v in timings.items()))
+            wall, peak, summary = run_analyze(bag, tmp / 'out')
+            walls.append(wall)
+            rss.append(peak)
+            phases.append(summary['timings_s'])
+        samples = summary['samples']
+        med = statistics.median(walls)
+
+        def phase(key: str) -> float:
+            return statistics.median(p.get(key, float('nan')) for p in phases)
+
+        analysis = statistics.median(p['read_decode'] + p['compute'] for p in phases)
+        print(f'{args.minutes:g} min bag: {size / 1e6:.0f} MB, {samples:,} samples')
+        print(f'end to end (analyze --quiet, all outputs): median {med:.2f} s; runs '
+              + ', '.join(f'{w:.2f}' for w in walls))
+        print(f"  summary.json phases (median): read+decode {phase('read_decode'):.2f} s, "
+              f"compute {phase('compute'):.2f} s, write {phase('write'):.2f} s (samples.csv "
+              f"{phase('write_samples'):.2f}, results.mcap {phase('write_results'):.2f}, "
+              f"index.png {phase('write_plot'):.2f}); startup and the rest "
+              f"{med - analysis - phase('write'):.2f} s")
         base_times = []
         for _ in range(args.baseline_runs):
             t0 = time.perf_counter()
             n = run_baseline(bag)
             base_times.append(time.perf_counter() - t0)
-        assert n == total
         base = statistics.median(base_times)
         print(f'baseline rosbags deserialize-and-loop: median {base:.2f} s -> '
-              f'{total / base:,.0f} messages/s')
-        ratio = base / med
-        print(f'analyze / baseline: {ratio:.1f}x')
-        ok = rate >= 250_000 and ratio >= 5.0
-        print('targets met (>= 250 000 msg/s, >= 5x)' if ok else 'TARGETS NOT MET')
+              f'{n / base:,.0f} messages/s')
+        e2e_ratio, analysis_ratio = base / med, base / analysis
+        print(f'end to end / baseline: {e2e_ratio:.1f}x (target >= 3x); read+decode+compute '
+              f'/ baseline: {analysis_ratio:.1f}x (target >= 5x)')
+        peaks = {}
+        for minutes in args.rss_minutes:
+            if minutes == args.minutes:
+                peaks[minutes] = statistics.median(rss)
+                continue
+            short_bag, _ = bag_of(minutes)
+            peaks[minutes] = run_analyze(short_bag, tmp / 'out_rss')[1]
+        (short, p_short), (long_, p_long) = sorted(peaks.items())
+        print(f'peak RSS: {p_short / 1e6:.0f} MB at {short:g} min, {p_long / 1e6:.0f} MB at '
+              f'{long_:g} min (target <= 500 MB, within 15 %)')
+        ok_rss = max(p_short, p_long) <= 500e6 and p_long <= 1.15 * p_short
+        ok = e2e_ratio >= 3.0 and analysis_ratio >= 5.0 and ok_rss
+        print('targets met' if ok else 'TARGETS NOT MET')
         return 0 if ok else 1
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-
-
-def run_baseline(bag: Path) -> int:
-    """Plain rosbags: deserialize every message and pull its fields into Python lists."""
-    bench_read.TOPICS = TOPICS
-    return bench_read.run_baseline(bag)
 
 
 if __name__ == '__main__':

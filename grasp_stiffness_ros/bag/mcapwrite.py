@@ -77,18 +77,21 @@ class McapWriter:
         The header's library string.
     chunk_size : int
         Uncompressed bytes after which a chunk is closed.
+    level : int
+        zstd compression level; 1 (the default) compresses the analyzer's results about 2.5x
+        faster than zstd's default 3, for files a few percent larger.
 
     """
 
     def __init__(self, stream: BinaryIO, *, profile: str, library: str,
-                 chunk_size: int = 1 << 20) -> None:
+                 chunk_size: int = 1 << 20, level: int = 1) -> None:
         import zstandard
         from mcap.data_stream import RecordBuilder
         from mcap.records import Header
 
         self._stream = stream
         self._chunk_size = chunk_size
-        self._compress = zstandard.ZstdCompressor().compress
+        self._compress = zstandard.ZstdCompressor(level=level).compress
         self._schemas: list[object] = []
         self._channels: list[object] = []
         self._chunk_indexes: list[object] = []
