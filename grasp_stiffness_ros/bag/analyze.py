@@ -249,17 +249,15 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
     analysis = Analysis(config, result, core, alert_events(result, config.fingers), error,
                         timings, topics)
     # The outputs, one window (the whole recording): bag/outputs.py.
-    t2 = time.perf_counter()
     outputs = AnalysisOutputs(out_dir, config, format=format)
     try:
         outputs.write_window(result, analysis.events)
-        timings['write'] = time.perf_counter() - t2
-        outputs.close(summary_dict(analysis))
+        outputs.close(summary_dict(analysis))   # summary.json gets the write timings
     except BaseException as err:  # noqa: B902 - Ctrl-C too: the files stay .partial
-        timings['write'] = time.perf_counter() - t2
         outputs.abort(summary_dict(analysis), error=f'interrupted: {type(err).__name__}')
         raise
     finally:
+        timings.update(outputs.timings, write=sum(outputs.timings.values()))
         progress.finish()
     return analysis, status
 
