@@ -23,13 +23,12 @@ The output writers get one window at a time through this interface::
     out.close(summary)                               # the summary.json dict, written last
 
 ``window_result`` is dropped after ``write_window`` (a writer keeps only what it needs).
-:class:`_Writers` implements it with today's writers.
+:class:`_Outputs` implements it with :class:`bag.outputs.AnalysisOutputs`.
 """
 from __future__ import annotations
 
 import argparse
 from dataclasses import dataclass, field
-import json
 import math
 from pathlib import Path
 import sys
@@ -39,6 +38,7 @@ from typing import Any, Iterable, Iterator, Sequence
 import numpy as np
 
 from .errors import BagError
+from .outputs import AnalysisOutputs, FORMATS, Progress
 from .poses import feed_poses, read_finger_poses
 from .reader import DEFAULT_WINDOW_MESSAGES, iter_wrench_windows, WrenchRecords
 from ..core.alerts import alert_message
@@ -49,13 +49,6 @@ from ..core.errors import GraspConfigError
 from ..core.monitor import MonitorCore
 from ..core.param_file import load_config
 from ..core.state import BatchResult, GatheredWrenches
-
-PER_FINGER_COLUMNS = ('in_contact', 'contact_x', 'contact_y', 'contact_z', 'normal_x',
-                      'normal_y', 'normal_z', 'normal_force', 'tangential_force', 'torsion')
-EXTRA_FINGER_COLUMNS = ('status', 'friction_use', 'hertz_ratio')
-CONTACT_FINGER_COLUMNS = ('normal_stiffness', 'contact_semi_major', 'contact_semi_minor',
-                          'hertz_caveat')
-MEASURE_COLUMNS = ('index_std', 'natural_frequency_min', 'epsilon')
 
 
 def resolve_topic(topic: str) -> str:
@@ -255,224 +248,83 @@ def summary_dict(analysis: Analysis) -> dict[str, Any]:
     return _json_safe(summary)
 
 
-def _csv_header(fingers: Sequence[str]) -> str:
-    header = ['stamp_ns', 'index', 'raw_min_eigenvalue', 'level'] + [f'eig_{i}' for i in range(6)]
-    for f in fingers:
-        header += [f'{f}.{c}' for c in PER_FINGER_COLUMNS]
-    for f in fingers:
-        header += [f'{f}.{c}' for c in EXTRA_FINGER_COLUMNS]
-    header += ['alerts']
-    # Contact-mechanics columns (issue #12), appended after the others.
-    for f in fingers:
-        header += [f'{f}.{c}' for c in CONTACT_FINGER_COLUMNS]
-    header += list(MEASURE_COLUMNS)
-    return ','.join(header) + '\n'
-
-
-def _csv_lines(r: BatchResult, messages: dict[tuple, str]) -> Iterator[str]:
-    """samples.csv rows of ``r``'s samples (``messages``: a cache of quoted alert messages)."""
-    n, F = r.in_contact.shape
-    # Columns as Python lists: repr(float) is the shortest round-trip form ('nan' for NaN).
-    cols: list[list[str]] = [list(map(str, r.stamp_ns.tolist())),
-                             list(map(repr, r.index.tolist())),
-                             list(map(repr, r.raw_min_eigenvalue.tolist())),
-                             list(map(str, r.level.tolist()))]
-    cols += [list(map(repr, r.eigenvalues[:, i].tolist())) for i in range(6)]
-    contact = r.in_contact
-    for j in range(F):
-        point = np.where(contact[:, j, None], r.point[:, j], np.nan)
-        normal = np.where(contact[:, j, None], r.normal[:, j], np.nan)
-        cols.append(list(map(str, contact[:, j].astype(int).tolist())))
-        cols += [list(map(repr, point[:, i].tolist())) for i in range(3)]
-        cols += [list(map(repr, normal[:, i].tolist())) for i in range(3)]
-        cols.append(list(map(repr, r.normal_force[:, j].tolist())))
-        cols.append(list(map(repr, np.where(contact[:, j], r.tangential_force[:, j],
-                                            np.nan).tolist())))
-        cols.append(list(map(repr, np.where(contact[:, j], r.torsion[:, j],
-                                            np.nan).tolist())))
-    for j in range(F):
-        cols.append([FINGER_STATUS_NAMES[c] for c in r.status[:, j].tolist()])
-        cols.append(list(map(repr, r.friction_use[:, j].tolist())))
-        cols.append(list(map(repr, r.hertz_ratio[:, j].tolist())))
-    alert_col = []
-    for active in r.alerts:
-        m = messages.get(active)
-        if m is None:
-            m = messages[active] = '"' + alert_message(active) + '"'
-        alert_col.append(m)
-    cols.append(alert_col)
-    for j in range(F):  # CONTACT_FINGER_COLUMNS
-        cols.append(list(map(repr, r.normal_stiffness[:, j].tolist())))
-        cols.append(list(map(repr, r.contact_semi_major[:, j].tolist())))
-        cols.append(list(map(repr, r.contact_semi_minor[:, j].tolist())))
-        cols.append(list(map(str, r.hertz_caveat[:, j].astype(int).tolist())))
-    # -- optional measures (core/measures.py): 'nan' when off or unknown
-    for name in MEASURE_COLUMNS:
-        values = getattr(r, name)
-        cols.append(list(map(repr, values.tolist())) if values is not None else ['nan'] * n)
-    rows = zip(*cols) if n else ()
-    return (','.join(row) + '\n' for row in rows)
-
-
 def write_samples_csv(path: Path, analysis: Analysis) -> None:
-    """samples.csv with the DESIGN.md section 6 columns, round-trip float precision."""
-    with open(path, 'w', encoding='utf-8', newline='') as fh:
-        fh.write(_csv_header(analysis.config.fingers))
-        fh.writelines(_csv_lines(analysis.result, {}))
-
-
-def _write_results(writer: Any, r: BatchResult, cfg: GraspConfig) -> None:
-    """Write ``r``'s samples as the node's output topics (see :func:`write_results_mcap`)."""
-    from scipy.spatial.transform import Rotation
-
-    from ..cdr import pose_array_cdr, stiffness_cdr
-
-    n, F = r.in_contact.shape
-    shown = (r.in_contact & np.isfinite(r.point_grasp).all(axis=-1)
-             & np.isfinite(r.frame_grasp).all(axis=(-2, -1)))
-    quat = np.zeros((n, F, 4))
-    quat[..., 3] = 1.0
-    if shown.any():
-        quat[shown] = Rotation.from_matrix(r.frame_grasp[shown]).as_quat()
-        quat[quat[..., 3] < 0.0] *= -1.0  # the node's sign (conversions.quaternion_from_matrix)
-    position = r.point_grasp
-    stamps = r.stamp_ns.tolist()
-    index = r.index.tolist()
-    status_type = writer.types['diagnostic_msgs/msg/DiagnosticStatus']
-    key_value = writer.types['diagnostic_msgs/msg/KeyValue']
-    for i in range(n):
-        t = stamps[i]
-        writer.write_float64('/grasp_monitor/stability_index', t, index[i])
-        writer.write('/grasp_monitor/stiffness', t, stiffness_cdr(r.stiffness[i]))
-        writer.write('/grasp_monitor/contact_points', t,
-                     pose_array_cdr(t, cfg.grasp_frame, position[i][shown[i]],
-                                    quat[i][shown[i]]))
-        if r.alerts_changed[i]:
-            message = alert_message(r.alerts[i])
-            writer.write('/grasp_monitor/alert', t, status_type(
-                level=int(r.level[i]), name='grasp_monitor: grasp', message=message,
-                hardware_id='none', values=[key_value(key='alerts', value=message),
-                                            key_value(key='index', value=repr(index[i]))]))
+    """samples.csv of a whole analysis (:class:`bag.outputs.SamplesCsv`, one window)."""
+    from .outputs import sample_columns, SamplesCsv
+    writer = SamplesCsv(path, sample_columns(analysis.config))
+    writer.write(analysis.result)
+    writer.close()
 
 
 def write_results_mcap(path: Path, analysis: Analysis) -> None:
-    """
-    results.mcap: the node's output topics, log time = input stamp (DESIGN.md section 6).
-
-    ``~/stability_index`` and ``~/stiffness`` every sample, ``~/contact_points`` every sample
-    (as the node publishes it, :func:`..ros.conversions.contact_slots`: the fingers in contact in
-    ``fingers`` order, a finger not in contact left out, quaternion with ``w >= 0``) and
-    ``~/alert`` on every change of the active set.
-    """
-    from .results import ResultsWriter
-
-    with ResultsWriter(path) as writer:
-        writer.add_result_topics()
-        _write_results(writer, analysis.result, analysis.config)
-
-
-def _write_png(path: Path, cfg: GraspConfig, stamps: np.ndarray, index: np.ndarray,
-               normal_force: np.ndarray, events: list[dict[str, Any]]) -> None:
-    from .plot import plot_index_samples
-
-    unit = 'N/m' if cfg.index == 'scaled' else 'SI'
-    plot_index_samples(path, stamps, index, normal_force, events,
-                       fingers=cfg.fingers, threshold=cfg.stability_threshold,
-                       min_contact_force=cfg.min_contact_force,
-                       index_label=f'index ({cfg.index}, {unit})')
+    """results.mcap of a whole analysis (:class:`bag.outputs.ResultsMcap`, one window)."""
+    from .outputs import ResultsMcap
+    writer = ResultsMcap(path, analysis.config.grasp_frame)
+    writer.write(analysis.result)
+    writer.close()
 
 
 def write_index_png(path: Path, analysis: Analysis) -> None:
-    """index.png: the index and per-finger normal force over time, alerts marked (bag/plot.py)."""
-    r = analysis.result
-    _write_png(path, analysis.config, r.stamp_ns, r.index, r.normal_force, analysis.events)
+    """index.png of a whole analysis (:class:`bag.outputs.IndexPlot`, one window)."""
+    from .outputs import IndexPlot
+    plot = IndexPlot(analysis.config)
+    plot.add(analysis.result, analysis.events)
+    plot.draw(path)
 
 
-class _Writers:
+def _bag_bytes(bag: Path) -> int:
+    """Return the bag's size on disk [bytes] (the progress bar's total)."""
+    try:
+        if bag.is_dir():
+            return sum(p.stat().st_size for p in bag.iterdir() if p.is_file())
+        return bag.stat().st_size
+    except OSError:
+        return 0
+
+
+class _Outputs:
     """
-    Today's four outputs, written window by window (the interface in the module docstring).
+    :class:`bag.outputs.AnalysisOutputs` fed window by window, plus what the summary needs.
 
-    samples.csv and results.mcap are appended per window; for index.png and summary.json only
-    the stamps, the index and the normal forces are kept (about 40 bytes a sample).
+    Only the stamps and the index of every sample are kept (16 bytes a sample: the summary's
+    exact median needs them); every output file is appended per window.
     """
 
-    def __init__(self, out: Path, config: GraspConfig) -> None:
-        from .results import ResultsWriter
-
-        self.out = out
-        self.config = config
-        self._csv = open(out / 'samples.csv', 'w', encoding='utf-8', newline='')
-        self._csv.write(_csv_header(config.fingers))
-        self._messages: dict[tuple, str] = {}
-        self._mcap = ResultsWriter(out / 'results.mcap')
-        self._mcap.__enter__()
-        self._mcap.add_result_topics()
+    def __init__(self, out: Path, config: GraspConfig, fmt: str) -> None:
+        self.files = AnalysisOutputs(out, config, format=fmt)
         self.stamp_ns: list[np.ndarray] = []
         self.index: list[np.ndarray] = []
-        self._force: list[np.ndarray] = []
         self.events: list[dict[str, Any]] = []
-        self.seconds = 0.0
 
     def write_window(self, result: BatchResult, events: list[dict[str, Any]]) -> None:
-        """Append one window's samples (and its alert events)."""
-        t0 = time.perf_counter()
-        self._csv.writelines(_csv_lines(result, self._messages))
-        _write_results(self._mcap, result, self.config)
+        """Append one window's samples (and its alert events) to every output."""
+        self.files.write_window(result, events)
         self.stamp_ns.append(result.stamp_ns.copy())
         self.index.append(result.index.copy())
-        self._force.append(result.normal_force.copy())
         self.events += events
-        self.seconds += time.perf_counter() - t0
 
     def arrays(self) -> tuple[np.ndarray, np.ndarray]:
         """Every sample's stamp and index so far."""
-        F = len(self.config.fingers)
         if not self.stamp_ns:
             return np.zeros(0, np.int64), np.zeros(0)
         self.stamp_ns = [np.concatenate(self.stamp_ns)]
         self.index = [np.concatenate(self.index)]
-        self._force = [np.concatenate(self._force).reshape(-1, F)]
         return self.stamp_ns[0], self.index[0]
 
-    def close(self, summary: dict[str, Any] | None) -> None:
-        """Finish samples.csv, results.mcap and index.png; write ``summary`` (summary.json)."""
-        t0 = time.perf_counter()
-        self._csv.close()
-        self._mcap.__exit__(None, None, None)
-        stamps, index = self.arrays()
-        force = self._force[0] if self._force else np.zeros((0, len(self.config.fingers)))
-        _write_png(self.out / 'index.png', self.config, stamps, index, force, self.events)
-        self.seconds += time.perf_counter() - t0
-        if summary is not None:
-            summary['timings_s']['write'] = self.seconds
-            (self.out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
-
-
-class _Progress:
-    def __init__(self, enabled: bool) -> None:
-        self.enabled = enabled and sys.stderr.isatty()
-        self._last = -1
-
-    def __call__(self, done: int, total: int) -> None:
-        if not self.enabled or total <= 0:
-            return
-        pct = int(100 * done / total)
-        if pct != self._last:
-            self._last = pct
-            bar = '#' * (pct // 4)
-            sys.stderr.write(f'\ranalyze [{bar:<25}] {pct:3d}% ({done}/{total})')
-            if done >= total:
-                sys.stderr.write('\n')
-            sys.stderr.flush()
+    @property
+    def seconds(self) -> float:
+        """Time spent writing so far [s]."""
+        return sum(self.files.timings.values())
 
 
 def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
             start_s: float | None = None, end_s: float | None = None,
             remap: dict[str, str] | None = None, quiet: bool = True,
             window_messages: int = DEFAULT_WINDOW_MESSAGES,
-            keep_result: bool = True) -> tuple[Analysis, int]:
+            keep_result: bool = True,
+            format: str = 'csv') -> tuple[Analysis, int]:  # noqa: A002 - fleet passes format=
     """
-    Analyse a bag window by window and write the four outputs; return the analysis and status.
+    Analyse a bag window by window and write the outputs; return the analysis and status.
 
     Parameters
     ----------
@@ -493,6 +345,8 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
     keep_result : bool, optional
         Also join the windows' results into ``Analysis.result`` (for callers that inspect
         it; memory then grows with the recording). ``grasp-stiffness analyze`` does not.
+    format : {'csv', 'parquet'}, optional
+        The samples table: ``samples.csv`` or ``samples.parquet`` (bag/outputs.py).
 
     Raises
     ------
@@ -503,17 +357,19 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
 
     """
     config = load_config(params)
+    if format not in FORMATS:
+        raise ValueError(f'unknown format {format!r} (expected one of {", ".join(FORMATS)})')
     remap = remap or {}
     topics = tuple(resolve_topic(remap.get(resolve_topic(f.wrench_topic),
                                            remap.get(f.wrench_topic, f.wrench_topic)))
                    for f in config.contacts)
     timings = {'read_decode': 0.0, 'compute': 0.0, 'write': 0.0}
-    progress = _Progress(not quiet)
+    progress = Progress(_bag_bytes(Path(bag)), not quiet)
     windows = iter_wrench_windows(Path(bag), list(topics), start_s=start_s, end_s=end_s,
-                                  window_messages=window_messages, progress=progress)
+                                  window_messages=window_messages, progress=progress.reader())
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    writer = _Writers(out, config)
+    writer = _Outputs(out, config, format)
     kept: list[BatchResult] = []
     tracker = AlertEvents()
     core = MonitorCore(config)
@@ -522,23 +378,30 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
         t1 = time.perf_counter()
         poses = read_finger_poses(Path(bag), config, remap, start_s=start_s, end_s=end_s)
         for result, core in iter_pipeline(config, source, topics, poses):
-            timings['compute'] += time.perf_counter() - t1
+            t2 = time.perf_counter()
+            timings['compute'] += t2 - t1
             writer.write_window(result, tracker.add(result))
             if keep_result:
                 kept.append(result)
             t1 = time.perf_counter()
+            timings['write'] += t1 - t2
         timings['compute'] += time.perf_counter() - t1
         timings['compute'] -= timings['read_decode']  # the reader ran inside the loop
-    except BaseException:
+    except BaseException as err:  # noqa: B902 - Ctrl-C too: the files stay .partial
         windows.close()
-        writer.close(None)
+        stamps, index = writer.arrays()
+        analysis = Analysis(config, None, core, writer.events, f'interrupted: {err!r}',
+                            timings, topics, stamps, index)
+        writer.files.abort(summary_dict(analysis), error=f'interrupted: {type(err).__name__}')
+        progress.close()
         raise
     error = None if windows.error is None else str(windows.error)
     stamps, index = writer.arrays()
     analysis = Analysis(config, concatenate_results(kept) if keep_result else None, core,
                         writer.events, error, timings, topics, stamps, index)
-    writer.close(summary_dict(analysis))
-    timings['write'] = writer.seconds
+    writer.files.close(summary_dict(analysis))
+    timings.update(writer.files.timings, write=writer.seconds)
+    progress.finish()
     return analysis, 0 if error is None else 1
 
 
@@ -567,6 +430,8 @@ def add_analyze_arguments(parser: argparse.ArgumentParser) -> None:
                         help='seconds from the bag start to stop at')
     parser.add_argument('--remap', action='append', default=[], metavar='OLD:=NEW',
                         help='read topic NEW for the configured topic OLD (repeatable)')
+    parser.add_argument('--format', choices=FORMATS, default='csv',
+                        help='samples table: samples.csv (default) or samples.parquet (zstd)')
     parser.add_argument('--quiet', action='store_true', help='no progress bar or summary')
 
 
@@ -582,7 +447,7 @@ def run_analyze(args: argparse.Namespace) -> int:
     try:
         analysis, status = analyze(args.bag, args.params, args.out, start_s=args.start,
                                    end_s=args.end, remap=remap, quiet=args.quiet,
-                                   keep_result=False)
+                                   keep_result=False, format=args.format)
     except GraspConfigError as err:
         print(f'error: {args.params}: {err}', file=sys.stderr)
         return 2
@@ -603,5 +468,5 @@ def run_analyze(args: argparse.Namespace) -> int:
         for ev in s['alerts']:
             print(f"  {ev['stamp_ns']}  {ev['event']:<7} {ev['kind']} {ev['finger']}")
         print(f"rejected: { {k: v for k, v in s['rejected'].items() if v} }")
-        print(f'wrote {args.out}/samples.csv, summary.json, results.mcap, index.png')
+        print(f'wrote {args.out}/samples.{args.format}, summary.json, results.mcap, index.png')
     return status
