@@ -15,7 +15,7 @@
 """
 Core speed: one 3-finger update (sensing, stiffness, K, eigen, alerts) and the batch API.
 
-Targets (DESIGN.md section 7): per-sample update median <= 50 us; batch >= 200 000 samples/s.
+Targets (docs/design.md §7): per-sample update median <= 50 us; batch >= 200 000 samples/s.
 The batch figure is the median of the calls after the first in the process (the first also pays
 for first-touching its result memory, reported beside it). Baseline run alongside: a
 straightforward numpy implementation of the same sample (per-contact

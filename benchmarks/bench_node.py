@@ -13,7 +13,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """
-Node speed (DESIGN.md section 7): the live ``grasp_monitor`` node against a bare rclpy relay.
+Node speed (docs/design.md §7): the live ``grasp_monitor`` node against a bare rclpy relay.
 
 Four runs, each with fresh processes in a private ROS domain (localhost discovery only):
 
@@ -50,7 +50,7 @@ Observed with this Fast DDS: a reader holds at most 5000 samples per topic (Fast
 ``max_samples``), so a ``--depth`` above 5000 does not deepen the input queue; a backlog beyond
 about 5 s is pushed back onto the publisher by reliable flow control (its tick lateness grows).
 
-Verdict (DESIGN.md section 7): zero lost samples for the node at reliable QoS (every sent tick
+Verdict (docs/design.md §7): zero lost samples for the node at reliable QoS (every sent tick
 arrives, on both ``~/contact_points`` and ``~/stability_index``, with the sent stamps) and node
 p99 (the larger of its ``~/stability_index`` and ``~/contact_points`` p99) <= 1.5 x relay p99
 (same run, same QoS). Exit 0 when met, 1 otherwise, 2 on a set-up error.

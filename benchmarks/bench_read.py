@@ -15,7 +15,7 @@
 Benchmark: the fast bag reader against a plain rosbags deserialize-and-loop baseline.
 
 Generates a 10-minute, 3-finger, 1 kHz WrenchStamped bag (rosbag2 directory, MCAP, zstd chunk
-compression, as DESIGN.md §6 specifies) in a temporary directory with the rosbags Writer, then
+compression, as docs/design.md §6 specifies) in a temporary directory with the rosbags Writer, then
 times, 3 runs each, median reported:
 
 * ``fast``: ``read_wrenches(bag, topics)`` (direct MCAP chunks + vectorised CDR), giving arrays;

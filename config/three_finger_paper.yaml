@@ -1,4 +1,4 @@
-# The paper's Section V grasp (Dong et al.; CONTACT_MECHANICS.md section 4.1): three rubber
+# The paper's Section V grasp (Dong et al.; docs/contact_mechanics.md §4.1): three rubber
 # fingertips (Table I rubber, sphere R1 = 10 mm) hold a 40 mm-radius aluminium sphere; the
 # contacts lie on the x-z great circle at d (sin t, 0, -cos t), t = pi/2, 7 pi/6, 11 pi/6,
 # d = 40 mm from the object centre (the grasp_frame origin).
@@ -27,7 +27,7 @@
     model: soft_finger                 # soft_finger | paper
     normal_stiffness: tangent          # tangent (2 a E*) | secant (paper eq. 39)
     partial_slip: true                 # Mindlin / Lubkin softening under tangential load
-    geometric_stiffness: false         # preload/curvature term off (CONTACT_MECHANICS section 5)
+    geometric_stiffness: false         # preload/curvature term off (docs/contact_mechanics.md §5)
     friction_coefficient: 0.8          # rubber on aluminium
     index: scaled                      # lambda_min(S K S), S = diag(I, I/L), in N/m
     characteristic_length: 0.04        # m; L = d, the contact distance from the centre
@@ -37,7 +37,7 @@
     ferrari_canny_rate: 10.0           # Hz, epsilon rate in the node (latest sample)
     min_contact_force: 0.2             # N; below it a finger is not in contact
     # Threshold that fits this grasp: for the symmetric grasp at normal force P per finger the
-    # scaled index is (3/2)(kt + k_tau / L^2) (CONTACT_MECHANICS sections 4.3, 4.6), and with
+    # scaled index is (3/2)(kt + k_tau / L^2) (docs/contact_mechanics.md §4.3, 4.6), and with
     # kt proportional to a ~ P^(1/3) it grows only slowly with P:
     #   P = 0.2 N: 4725 N/m,  1 N: 8085 N/m,  2 N: 10191 N/m,  5 N: 13849 N/m,  10 N: 17476 N/m.
     # 9000 N/m is crossed at about 1.4 N: a squeeze below ~1.4 N per finger raises `unstable`,
@@ -54,7 +54,7 @@
     sync_wait_timeout: 0.5             # s; longest wait (arrival time) for a lagging finger
     # a / R1 reaches 0.2 at about 4.5 N on this soft 10 mm tip (0.21 at 5 N, 0.26 at 10 N), so
     # the hertz_validity caveat shows in the upper half of the paper's 0-10 N range: Hertz is
-    # only approximate there (CONTACT_MECHANICS section 1.8).
+    # only approximate there (docs/contact_mechanics.md §1.8).
     hertz_validity_ratio: 0.2
     hertz_validity_alert: false        # true: the hertz_validity caveat is also an alert (WARN)
     tare_samples: 100                  # samples averaged per finger by ~/tare

@@ -23,7 +23,7 @@
     model: soft_finger                 # soft_finger | paper
     normal_stiffness: tangent          # tangent (2 a E*) | secant (paper eq. 39)
     partial_slip: true                 # Mindlin / Lubkin softening under tangential load
-    geometric_stiffness: false         # preload/curvature term off (CONTACT_MECHANICS section 5)
+    geometric_stiffness: false         # preload/curvature term off (docs/contact_mechanics.md §5)
     friction_coefficient: 0.8          # silicone on PLA (conservative)
     index: scaled                      # lambda_min(S K S), S = diag(I, I/L), in N/m
     characteristic_length: 0.03        # m; L = the sphere radius = contact distance d
@@ -36,7 +36,7 @@
     # translations 2 kn (y) and 2 kt (x, z), rotations about x and z 2 kt d^2, but rotation about
     # the pinch axis y is resisted by the two torsional stiffnesses only: 2 k_tau. Scaled by L
     # that is 2 k_tau / L^2, by far the smallest eigenvalue. With k_tau0 = 4 (G*/E*) P Rc
-    # (CONTACT_MECHANICS section 1.5): at the dome pole both principal radii are
+    # (docs/contact_mechanics.md §1.5): at the dome pole both principal radii are
     # 12^2/10 = 14.4 mm, Rc = 1/(1/14.4 + 1/30) mm = 9.73 mm, silicone on PLA G*/E* = 0.255, so
     # k_tau0 = 0.0099 P N m/rad and the index = 2 k_tau / L^2 = 22 N/m per newton of grip:
     #   P = 1 N: 22 N/m,  2 N: 44 N/m,  5 N: 110 N/m,  10 N: 221 N/m

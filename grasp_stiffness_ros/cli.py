@@ -15,7 +15,7 @@
 The ``grasp-stiffness`` command: analyze, replay, simulate, reproduce, demo, params.
 
 Each subcommand lives in its own module; this file only wires the argument parsers. Exit status
-(DESIGN.md section 6): 0 success, 1 a bag broke part-way (what came before is written), 2 bad
+(docs/design.md §6): 0 success, 1 a bag broke part-way (what came before is written), 2 bad
 arguments or parameters.
 """
 from __future__ import annotations

@@ -60,7 +60,7 @@ written with rosbags `Writer(version=9, storage_plugin=StoragePlugin.MCAP)`. MCA
 zstd-compressed** (rosbags `CompressionMode.STORAGE`; `metadata.yaml` declares no rosbag2
 file/message compression). Every connection has `offered_qos_profiles` reliable / volatile /
 keep_last 10. Beside them, `grasp_monitor.yaml` is the scenario's parameter file in the
-DESIGN.md section 4 layout (`/**: ros__parameters:`), the first `*.yaml` in sorted order:
+docs/design.md §4 layout (`/**: ros__parameters:`), the first `*.yaml` in sorted order:
 
 ```
 grasp-stiffness analyze bags/three_finger_hold \\
@@ -79,7 +79,7 @@ messages either. The tick of a sample is `(stamp - start) // 1 ms`.
 Event JSON: `{"kind": alert kind, "finger": name or "" (grasp-wide), "start_ns": int,
 "end_ns": int or null (lasts to the end), "note": str, "reason": rejection reason for
 bad_input ("bad_input", "wrong_frame", "out_of_order"), else ""}`. Windows come from the true
-state at each 1 kHz tick with DESIGN.md's formulas and the bag's `grasp_monitor.yaml`: friction
+state at each 1 kHz tick with docs/design.md's formulas and the bag's `grasp_monitor.yaml`: friction
 use, the radial measure of `(|f_t|/(mu P), |tau|/((3 pi/16) mu P a))` to the Hertzian limit
 surface (the simulator's own 2-D quadrature of it), above `slip_warning_ratio` (slip_risk), P
 below `min_contact_force` after contact (contact_lost), `a / min(R1, |R2|)` above
@@ -131,7 +131,7 @@ _TOPICS: tuple[tuple[str, str, str], ...] = (
      'the true normal force P >= 0 [N]'),
     ('/ground_truth/<finger>/torsion', 'std_msgs/msg/Float64',
      'the true torsion [N m], signed about the outward fingertip normal, of the '
-     'object-on-fingertip wrench (what DESIGN.md section 6 `torsion` reports)'),
+     'object-on-fingertip wrench (what docs/design.md §6 `torsion` reports)'),
     ('/ground_truth/external_wrench', 'geometry_msgs/msg/WrenchStamped',
      'external wrench on the object (weight share + disturbance), frame_id `object` (grasp '
      'frame), about its origin; one per 1 kHz tick, stamped and logged at the tick'),

@@ -11,7 +11,7 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""Alert set with clearing hysteresis, levels and the message format of DESIGN.md section 5."""
+"""Alert set with clearing hysteresis, levels and the message format of docs/design.md §5."""
 from grasp_stiffness_ros.core.alerts import alert_level, alert_message, AlertTracker
 from grasp_stiffness_ros.core.conventions import Level
 

@@ -14,7 +14,7 @@
 """
 Tests of grasp_stiffness_ros.core.contact_stiffness against independent results.
 
-References: the hand-worked tables of shared/docs/CONTACT_MECHANICS.md (§1.6, §1.7), closed-form
+References: the hand-worked tables of docs/contact_mechanics.md (§1.6, §1.7), closed-form
 identities, finite differences of the load-displacement laws (Hertz; Johnson 1985 eq. 7.44), and
 the exact torsion solution of §1.6 evaluated here by direct quadrature of the elliptic
 integrals (not with the module's table).
@@ -63,7 +63,7 @@ def contact(obj: str, R2: float, P: float) -> dict[str, float]:
 
 
 # ------------------------------------------------------------------------------------------
-# CONTACT_MECHANICS §1.7 table (rubber tip R1 = 10 mm)
+# docs/contact_mechanics.md §1.7 table (rubber tip R1 = 10 mm)
 # ------------------------------------------------------------------------------------------
 
 TABLE_17 = [
@@ -269,7 +269,7 @@ def test_stick_ratio_limits_and_asymptotes():
     eps = 1e-6
     assert 1.0 - cs.stick_radius_ratio_torsion(eps) == pytest.approx(
         eps * 3.0 * math.pi / 32.0, rel=1e-3)
-    # Near full slip: 1 - Mz/Mzmax -> (64 / (9 pi^2)) x^3 (CONTACT_MECHANICS §1.6).
+    # Near full slip: 1 - Mz/Mzmax -> (64 / (9 pi^2)) x^3 (docs/contact_mechanics.md §1.6).
     for gap in (1e-5, 1e-6):
         assert cs.stick_radius_ratio_torsion(1.0 - gap) ** 3 / gap == pytest.approx(
             9.0 * math.pi ** 2 / 64.0, rel=2e-3)

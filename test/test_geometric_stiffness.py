@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """
-Tests of grasp_stiffness_ros.core.geometric_stiffness (CONTACT_MECHANICS §5).
+Tests of grasp_stiffness_ros.core.geometric_stiffness (docs/contact_mechanics.md §5).
 
 The reference is a finite-difference Hessian of the exact Hertz energy of a rigid fingertip
 pressing on a curved object that moves by a small twist, in exponential coordinates
@@ -39,7 +39,7 @@ from scipy.spatial.transform import Rotation
 
 SEED = 777
 R1 = 0.010                      # fingertip radius, m
-E_STAR = 3.3332e6               # rubber tip on aluminium, Pa (CONTACT_MECHANICS §1.7)
+E_STAR = 3.3332e6               # rubber tip on aluminium, Pa (docs/contact_mechanics.md §1.7)
 RUBBER = (2.5e6, 8.3e5, 0.5)    # paper Table I: E, G, nu
 AL = (7.1e10, 2.67e10, 0.33)
 
@@ -208,7 +208,7 @@ def test_flat_limit_against_very_large_sphere():
 
 @pytest.mark.parametrize('rho', [0.02, -0.02, 0.04, -0.04, 0.1, math.inf])
 def test_central_contact_closed_form(rho):
-    # p = -d z (the normal passes through O): CONTACT_MECHANICS §5 simplified form.
+    # p = -d z (the normal passes through O): docs/contact_mechanics.md §5 simplified form.
     d = 0.04
     z = np.array([0.6, 0.0, -0.8])
     N = np.eye(3) - np.outer(z, z)
@@ -246,7 +246,7 @@ def test_zero_load_symmetry_broadcasting_and_shapes():
 
 
 # ------------------------------------------------------------------------------------------
-# Symmetric three-finger grasp of CONTACT_MECHANICS §4.1 / §5
+# Symmetric three-finger grasp of docs/contact_mechanics.md §4.1 / §5
 # ------------------------------------------------------------------------------------------
 # Contacts at d (sin t, 0, -cos t), t = pi/2, 7 pi/6, 11 pi/6 (paper eq. 60-61 decoded): all
 # three lie on the x-z great circle, so the grasp-plane normal is the y axis. Every contact

@@ -73,7 +73,7 @@ def test_table_i_exactly_as_tabulated(name):
 
 @pytest.mark.parametrize('name', sorted(TABLE_I))
 def test_table_i_consistent_with_isotropy(name):
-    # CONTACT_MECHANICS 1.1: the tabulated G agree with E / (2 (1 + nu)) to within 0.5 %.
+    # docs/contact_mechanics.md §1.1: the tabulated G agree with E / (2 (1 + nu)) to within 0.5 %.
     e, g, nu = TABLE_I[name]
     assert abs(g / (e / (2 * (1 + nu))) - 1) < 0.005
 

@@ -66,7 +66,7 @@ def squeeze_wrenches(P, tangential=None, torsion=None):
 
 
 def test_symmetric_grasp_matches_closed_form_numbers():
-    # CONTACT_MECHANICS.md section 4.3, P = 5 N convex: [22.16, 22.16, 44.20 N m/rad;
+    # docs/contact_mechanics.md §4.3, P = 5 N convex: [22.16, 22.16, 44.20 N m/rad;
     # 27 623, 34 612, 34 612 N/m] (independent numbers, computed by hand there).
     cfg = config_from_parameters(paper_grasp_parameters(index='raw'))
     state = GraspPipeline(cfg).update(0, squeeze_wrenches(5.0))

@@ -460,7 +460,7 @@ def test_index_matches_contact_mechanics_4_6():
     truth = sim.ground_truth(scn.get_scenario('three_finger_hold'))
     k = int(np.argmin(np.abs(truth.normal_force[0, :1700] - 5.0)))
     assert np.allclose(truth.normal_force[:, k], 5.0)
-    assert truth.index[k] == pytest.approx(13849, rel=1e-3)     # CONTACT_MECHANICS 4.6
+    assert truth.index[k] == pytest.approx(13849, rel=1e-3)     # docs/contact_mechanics.md §4.6
 
 
 def test_contacts_are_off_the_apex():

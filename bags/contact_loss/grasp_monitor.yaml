@@ -1,6 +1,6 @@
 # grasp_monitor parameters of the simulated scenario 'contact_loss':
 # f3 releases its contact; f1 and f2 hold alone.
-# Written by `grasp-stiffness simulate contact_loss` (DESIGN.md section 4 layout).
+# Written by `grasp-stiffness simulate contact_loss` (docs/design.md §4 layout).
 /**:
   ros__parameters:
     grasp_frame: object
@@ -26,7 +26,7 @@
     object: {material: aluminium}
     contacts:
       f1:
-        wrench_topic: /f1/wrench
+        wrench_topic: f1/wrench
         frame_id: f1_ft_link
         wrench_sign: 1.0
         sensor_position: [0.06173777120880567, 0.0024949402898131116, -4.456038123852696e-19]
@@ -36,7 +36,7 @@
         fingertip_material: rubber
         object_radius: 0.04
       f2:
-        wrench_topic: /f2/wrench
+        wrench_topic: f2/wrench
         frame_id: f2_ft_link
         wrench_sign: 1.0
         sensor_position: [-0.029970440646502, -0.0017364125938481934, 0.05414237673253781]
@@ -46,7 +46,7 @@
         fingertip_material: rubber
         object_radius: 0.04
       f3:
-        wrench_topic: /f3/wrench
+        wrench_topic: f3/wrench
         frame_id: f3_ft_link
         wrench_sign: 1.0
         sensor_position: [-0.03186116000543983, 0.0008839759811966193, -0.05431912251371877]

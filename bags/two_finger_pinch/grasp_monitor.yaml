@@ -1,6 +1,6 @@
 # grasp_monitor parameters of the simulated scenario 'two_finger_pinch':
 # parallel gripper, two ellipsoidal rubber pads, 30 mm PLA sphere, lift.
-# Written by `grasp-stiffness simulate two_finger_pinch` (DESIGN.md section 4 layout).
+# Written by `grasp-stiffness simulate two_finger_pinch` (docs/design.md §4 layout).
 /**:
   ros__parameters:
     grasp_frame: object
@@ -26,7 +26,7 @@
     object: {material: pla}
     contacts:
       left:
-        wrench_topic: /left/wrench
+        wrench_topic: left/wrench
         frame_id: left_ft_link
         wrench_sign: 1.0
         sensor_position: [0.0003496736831927009, 0.0538423839626003, 0.0018080888746014891]
@@ -36,7 +36,7 @@
         fingertip_material: rubber
         object_radius: 0.03
       right:
-        wrench_topic: /right/wrench
+        wrench_topic: right/wrench
         frame_id: right_ft_link
         wrench_sign: -1.0
         sensor_position: [0.00031868720206432665, -0.05395854205257526, -0.0009220593837913367]

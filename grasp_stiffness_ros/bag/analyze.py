@@ -1,10 +1,23 @@
+# Copyright 2026 grasp_stiffness_ros developers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """
 ``grasp-stiffness analyze BAG --params FILE --out DIR``: the node's pipeline on a bag, no DDS.
 
 The messages are gated and synchronised by :class:`core.monitor.MonitorCore` in recorded order,
 exactly as the node does live, and the samples are evaluated by the vectorised
 :meth:`core.pipeline.GraspPipeline.update_many` (same numbers as the node's per-sample path).
-Writes ``samples.csv``, ``summary.json``, ``results.mcap`` and ``index.png`` (DESIGN.md section 6).
+Writes ``samples.csv``, ``summary.json``, ``results.mcap`` and ``index.png`` (docs/design.md §6).
 Exit status: 0 success, 1 the bag broke part-way (what came before is written), 2 bad arguments or
 parameters.
 
@@ -217,7 +230,7 @@ def _json_safe(value: Any) -> Any:
 
 
 def summary_dict(analysis: Analysis) -> dict[str, Any]:
-    """summary.json content (DESIGN.md section 6 keys first)."""
+    """summary.json content (docs/design.md §6 keys first)."""
     stamps, values = analysis.stamp_ns, analysis.index
     if stamps is None or values is None:
         stamps, values = np.zeros(0, np.int64), np.zeros(0)
@@ -422,7 +435,7 @@ def _timed(items: Iterable[Any], timings: dict[str, float], key: str) -> Iterato
 def add_analyze_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``grasp-stiffness analyze``."""
     parser.add_argument('bag', help='rosbag2 directory or a bare .mcap / .db3 file')
-    parser.add_argument('--params', required=True, help='params YAML (DESIGN.md section 4)')
+    parser.add_argument('--params', required=True, help='params YAML (docs/design.md §4)')
     parser.add_argument('--out', required=True, help='output directory (created)')
     parser.add_argument('--start', type=float, default=None,
                         help='seconds from the bag start to begin at')

@@ -41,7 +41,7 @@ from ..cdr import float64_cdr
 
 __all__ = ['ResultsWriter', 'RESULT_TOPICS']
 
-#: The analyzer's output topics and their types (DESIGN.md §5).
+#: The analyzer's output topics and their types (docs/design.md §5).
 RESULT_TOPICS: dict[str, str] = {
     '/grasp_monitor/stability_index': 'std_msgs/msg/Float64',
     '/grasp_monitor/stiffness': 'std_msgs/msg/Float64MultiArray',

@@ -16,7 +16,7 @@ Alert conditions, the active alert set with hysteresis, the level and the alert 
 
 Raising is immediate; clearing needs the release condition on ``alert_clear_samples`` consecutive
 samples, and for the threshold kinds the release condition sits beyond a relative band
-``alert_hysteresis`` (DESIGN.md section 5). Levels per kind: :data:`conventions.ALERT_LEVELS`.
+``alert_hysteresis`` (docs/design.md §5). Levels per kind: :data:`conventions.ALERT_LEVELS`.
 
 =====================  ======  ==============================================================
 kind                   level   raised when / released when
@@ -70,7 +70,7 @@ class AlertTracker:
 
     @property
     def active(self) -> tuple[AlertKey, ...]:
-        """Active alerts in canonical order (kind order of DESIGN.md, then finger order)."""
+        """Active alerts in canonical order (kind order of docs/design.md, then finger order)."""
         return self._sorted
 
     def step(self, raised: Iterable[AlertKey], released: Iterable[AlertKey]) -> bool:

@@ -17,7 +17,7 @@ Contact frame from vectors, and Z-Y-Z angles by atan2 (paper eq. 13-18, correcte
 The contact frame ``R = [x y z]`` (columns, expressed in the sensor frame) has ``z`` along the
 outward fingertip normal (pointing into the object) and ``x`` along the tangential force when it is
 well defined. It is built from vectors, never from the paper's eq. (18) Euler angles, which lose
-quadrants, are 0/0 at ``n_z = +-1`` and undefined at ``f_t = 0`` (CONTACT_MECHANICS.md section 3):
+quadrants, are 0/0 at ``n_z = +-1`` and undefined at ``f_t = 0`` (docs/contact_mechanics.md §3):
 
 1. ``z = n / |n|``;
 2. ``x`` = the tangential force projected on the tangent plane, normalised, when that projection
@@ -71,7 +71,7 @@ def contact_frame(normal: Sequence[float], tangential_force: Sequence[float],
     Contact frame ``R = [x y z]`` from the normal and the tangential force (paper eq. 13-17).
 
     Replaces the Euler-angle construction of paper eq. (13)-(18) (Bicchi, Salisbury & Brock 1993,
-    IJRR 12(3) for the sensed contact) by the vector construction of CONTACT_MECHANICS.md
+    IJRR 12(3) for the sensed contact) by the vector construction of docs/contact_mechanics.md
     section 3; see the module docstring for the exact rule. Pure Python floats (scalar path).
 
     Parameters
@@ -180,7 +180,7 @@ def contact_frames(normals: Any, tangential_forces: Any, eps: float = TANGENT_EP
 
     The same rule and the same floating-point operations as :func:`contact_frame` called
     sequentially, where ``previous_x`` of sample ``i`` is the last well-defined tangential
-    direction among samples ``< i`` (forward fill, vectorised; CONTACT_MECHANICS.md section 3,
+    direction among samples ``< i`` (forward fill, vectorised; docs/contact_mechanics.md §3,
     replacing the Euler angles of paper eq. 18; Bicchi, Salisbury & Brock 1993, IJRR 12(3) for
     the sensed contact).
 
@@ -353,7 +353,7 @@ def zyz_angles(rotation: Any) -> tuple[Any, Any, Any]:
     """
     Intrinsic Z-Y-Z Euler angles of ``R = Rz(phi) Ry(psi) Rz(gamma)`` by atan2 (paper eq. 16-18).
 
-    CONTACT_MECHANICS.md section 3 replaces the paper's eq. (18) (acos/atan, which lose the
+    docs/contact_mechanics.md §3 replaces the paper's eq. (18) (acos/atan, which lose the
     quadrant and are 0/0 at ``n_z = +-1``; Bicchi, Salisbury & Brock 1993, IJRR 12(3) for the
     sensed normal) by ``phi = atan2(R12, R02)``, ``psi = atan2(sqrt(R02^2 + R12^2), R22)`` and
     ``gamma = atan2(R21, -R20)`` (0-based indices). ``gamma`` is evaluated as the equal angle

@@ -20,7 +20,7 @@ and the spin moment ``tau`` of a soft-finger contact (Bicchi, Salisbury & Brock 
 12(3)): ``f = f_c`` and ``m = tau n + c x f`` with ``c`` on the fingertip ellipsoid (paper
 eq. 4-5).
 
-Method: the continuous t-form of ``CONTACT_MECHANICS.md`` section 2.3. With the ellipsoid mapped
+Method: the continuous t-form of ``docs/contact_mechanics.md`` section 2.3. With the ellipsoid mapped
 to the unit sphere (``c' = A (c - o)``, ``f' = A f / det A``, ``m' = A^-1 (m - o x f)``),
 ``t = f'.c'`` solves ``t^4 + (M - F) t^2 - s^2 = 0`` (``F = |f'|^2``, ``M = |m'|^2``,
 ``s = f'.m'``); the physical root is ``t < 0`` (the object pushes into the fingertip, ``f.n < 0``).
@@ -192,7 +192,7 @@ def sense_contact(force: Sequence[float], torque: Sequence[float], fingertip: Fi
     Intrinsic contact sensing of one wrench, scalar fast path (paper eq. 1-8).
 
     Soft-finger contact on the ellipsoid of paper eq. (7)-(8) by the closed t-form of
-    CONTACT_MECHANICS.md section 2.3 (Bicchi, Salisbury & Brock 1993, IJRR 12(3), eq. 4-5 there
+    docs/contact_mechanics.md §2.3 (Bicchi, Salisbury & Brock 1993, IJRR 12(3), eq. 4-5 there
     solved without the K-first sign singularity). Pure Python floats and the ``math`` module only.
     See the module docstring for the status order and the outputs of each status.
 
@@ -464,7 +464,7 @@ def sense_contacts(forces: Any, torques: Any, fingertip: Fingertip, *, min_force
     Intrinsic contact sensing of N wrenches, vectorised (paper eq. 1-8).
 
     The same closed t-form, the same operation order and the same status rules as
-    :func:`sense_contact` (Bicchi, Salisbury & Brock 1993, IJRR 12(3); CONTACT_MECHANICS.md
+    :func:`sense_contact` (Bicchi, Salisbury & Brock 1993, IJRR 12(3); docs/contact_mechanics.md
     section 2.3), evaluated with numpy over all samples at once (no Python loop over N).
 
     Parameters

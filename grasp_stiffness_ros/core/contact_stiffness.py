@@ -14,7 +14,7 @@
 """
 Contact stiffness coefficients: Hertz (normal), Mindlin (tangential), Lubkin (torsional).
 
-Every formula is the corrected form of ``shared/docs/CONTACT_MECHANICS.md`` (paper eq. 29-59
+Every formula is the corrected form of ``docs/contact_mechanics.md`` (paper eq. 29-59
 checked against Johnson 1985 *Contact Mechanics*, Mindlin 1949, Lubkin 1951, Deresiewicz 1954).
 SI units throughout: m, N, Pa, N/m, N m/rad.
 
@@ -72,7 +72,7 @@ _FLOAT_ERRORS = (ZeroDivisionError, OverflowError, ValueError)
 _THIRD = 1.0 / 3.0
 _INF = math.inf
 _NAN = math.nan
-#: Mz,max / (mu P a) = 3 pi / 16 (full-slip spin moment, CONTACT_MECHANICS §1.5).
+#: Mz,max / (mu P a) = 3 pi / 16 (full-slip spin moment, docs/contact_mechanics.md §1.5).
 _SPIN = 3.0 * math.pi / 16.0
 
 
@@ -309,7 +309,7 @@ def normal_stiffness(P, Rc, Estar, kind: str = 'tangent'):
     """
     Return the Hertz normal contact stiffness.
 
-    ``kind='tangent'`` (default, the stiffness ``dP/d delta``; CONTACT_MECHANICS §1.3, Johnson
+    ``kind='tangent'`` (default, the stiffness ``dP/d delta``; docs/contact_mechanics.md §1.3, Johnson
     1985 eq. 4.23 differentiated): ``kn = 2 a E* = (6 P Rc E*^2)^(1/3)``.
     ``kind='secant'`` (the paper's eq. 39, which is ``P / delta``, not the stiffness):
     ``kn = (4/3) a E* = (16 P Rc E*^2 / 9)^(1/3)``, i.e. the tangent is 1.5 x the secant.
@@ -363,7 +363,7 @@ def tangential_stiffness(a, S, Q=0.0, mu=_INF, P=_INF, partial_slip: bool = True
 
     No slip (Mindlin 1949; paper eq. 48): ``kt0 = 8 a / S``. With partial slip under a monotonic
     tangential load ``Q`` at constant ``P`` (Cattaneo-Mindlin; Johnson 1985, eq. 7.44
-    differentiated, CONTACT_MECHANICS §1.4): ``kt = dQ/d delta_t = kt0 (1 - |Q|/(mu P))^(1/3)``
+    differentiated, docs/contact_mechanics.md §1.4): ``kt = dQ/d delta_t = kt0 (1 - |Q|/(mu P))^(1/3)``
     (``= 8 b / S`` with the stick radius ``b``), and 0 at or beyond gross slip
     (``|Q| >= mu P``). ``a <= 0``, ``P <= 0`` or ``mu <= 0`` with partial slip give 0.
 
@@ -410,7 +410,7 @@ def _build_torsion_table(n: int = _TABLE_INTERVALS) -> tuple[np.ndarray, np.ndar
     """
     Tabulate the stick ratio ``x = b/a`` against ``u = (1 - Mz/Mz,max)^(1/3)``.
 
-    CONTACT_MECHANICS §1.6: ``Mz(x)/Mz,max = (64/(3 pi^2)) int_x^1 y^2 E(sqrt(1-y^2)) dy``, so
+    docs/contact_mechanics.md §1.6: ``Mz(x)/Mz,max = (64/(3 pi^2)) int_x^1 y^2 E(sqrt(1-y^2)) dy``, so
     ``1 - Mz/Mz,max = (64/(3 pi^2)) F(x)`` with ``F(x) = int_0^x y^2 E(k_y) dy``,
     ``k_y^2 = 1 - y^2`` (scipy's ``ellipe`` takes the parameter ``m = k^2 = 1 - y^2``).
     ``F`` is accumulated with 6-point Gauss-Legendre on ``n`` equal intervals of ``x`` (the
@@ -479,7 +479,7 @@ def stick_radius_ratio_torsion(moment_ratio):
     """
     Return the torsional stick-zone ratio ``x = b/a`` for a spin moment ratio ``Mz/Mz,max``.
 
-    Exact partial-slip torsion of a Hertz contact (CONTACT_MECHANICS §1.6, re-derived from the
+    Exact partial-slip torsion of a Hertz contact (docs/contact_mechanics.md §1.6, re-derived from the
     Reissner-Sagoci building block; agrees qualitatively with Lubkin 1951 and Deresiewicz 1954):
     ``x`` solves ``Mz/Mz,max = (64/(3 pi^2)) int_x^1 y^2 E(sqrt(1-y^2)) dy``, with
     ``Mz,max = (3 pi/16) mu P a``. Inverted from a table built once at import (accuracy ~1e-9).
@@ -510,7 +510,7 @@ def max_spin_moment(mu, P, a):
     """
     Return the full-slip spin moment ``Mz,max = (3 pi / 16) mu P a``.
 
-    CONTACT_MECHANICS §1.5: ``int_0^a mu p(r) r 2 pi r dr`` for the Hertz pressure
+    docs/contact_mechanics.md §1.5: ``int_0^a mu p(r) r 2 pi r dr`` for the Hertz pressure
     ``p = p0 sqrt(1 - r^2/a^2)``, ``p0 = 3 P / (2 pi a^2)`` (Johnson 1985, §7.3; Lubkin 1951).
     0 if any of ``mu``, ``P``, ``a`` is <= 0.
 
@@ -538,9 +538,9 @@ def torsional_stiffness(a, Gstar, Mz=0.0, mu=_INF, P=_INF, partial_slip: bool = 
     """
     Return the torsional (spin) contact stiffness ``ktau``.
 
-    No slip (Lubkin 1951; paper eq. 59 corrected, CONTACT_MECHANICS §1.5):
+    No slip (Lubkin 1951; paper eq. 59 corrected, docs/contact_mechanics.md §1.5):
     ``ktau0 = (16/3) G* a^3`` ``(= 4 (G*/E*) P Rc)``. With partial slip under a monotonic spin
-    moment (CONTACT_MECHANICS §1.6): ``ktau = dMz/d beta = ktau0 (b/a)^3`` with the stick ratio
+    moment (docs/contact_mechanics.md §1.6): ``ktau = dMz/d beta = ktau0 (b/a)^3`` with the stick ratio
     ``b/a`` of :func:`stick_radius_ratio_torsion` at ``|Mz| / Mz,max``,
     ``Mz,max = (3 pi/16) mu P a``; 0 at or beyond full slip. ``a <= 0``, ``P <= 0`` or
     ``mu <= 0`` with partial slip give 0.
@@ -633,9 +633,9 @@ def friction_use(Q, Mz, mu, P, a):
 @_float_for_scalars
 def hertz_validity(a, R1, R2):
     """
-    Return the Hertz validity ratio ``a / min(R1, |R2|)`` (CONTACT_MECHANICS §1.8).
+    Return the Hertz validity ratio ``a / min(R1, |R2|)`` (docs/contact_mechanics.md §1.8).
 
-    Hertz theory needs ``a << R1, |R2|``; DESIGN.md §3 flags a ratio above
+    Hertz theory needs ``a << R1, |R2|``; docs/design.md §3 flags a ratio above
     ``hertz_validity_ratio`` (default 0.2). A flat body (``inf``) drops out of the minimum.
 
     Parameters

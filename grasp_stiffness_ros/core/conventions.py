@@ -48,7 +48,7 @@ class Level(IntEnum):
     STALE = 3
 
 
-#: Alert kinds (DESIGN.md section 5) and the level each one raises.
+#: Alert kinds (docs/design.md §5) and the level each one raises.
 ALERT_LEVELS: Final[dict[str, Level]] = {
     'unstable': Level.WARN,
     'not_positive_definite': Level.ERROR,
@@ -62,7 +62,7 @@ ALERT_LEVELS: Final[dict[str, Level]] = {
 }
 ALERT_KINDS: Final[tuple[str, ...]] = tuple(ALERT_LEVELS)
 
-#: Reasons a message or a finger's reading is rejected (DESIGN.md section 5; `unmatched` and
+#: Reasons a message or a finger's reading is rejected (docs/design.md §5; `unmatched` and
 #: `incomplete` extend it: a message that found no partner within sync_slop).
 REJECT_REASONS: Final[tuple[str, ...]] = (
     'bad_input', 'wrong_frame', 'out_of_order', 'no_contact', 'inconsistent', 'sign_inverted',

@@ -413,7 +413,7 @@ class Fingertip:
         Geometric mean of the two principal radii, ``1 / sqrt(K_G)``.
 
         This is the fingertip radius ``R1`` used for Hertz contact with an ellipsoidal fingertip
-        (DESIGN.md section 3); about the centre it equals ``a b c (x^2/a^4 + y^2/b^4 + z^2/c^4)``
+        (docs/design.md §3); about the centre it equals ``a b c (x^2/a^4 + y^2/b^4 + z^2/c^4)``
         on the quadric of paper eq. (7)-(8) (Bicchi, Salisbury & Brock 1993, IJRR 12(3)). A point
         off the surface is first projected radially onto it.
 

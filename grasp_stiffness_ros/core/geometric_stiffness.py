@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """
-Geometric (preload / curvature) stiffness of a sphere-on-sphere contact (CONTACT_MECHANICS §5).
+Geometric (preload / curvature) stiffness of a sphere-on-sphere contact (docs/contact_mechanics.md §5).
 
 Model: rigid finger (fingertip centre of curvature ``c_f`` fixed), object centre of curvature
 ``c_o = p + rho z`` body-fixed. The normal contact then acts as a compressed strut of length
@@ -46,7 +46,7 @@ __all__ = ['geometric_stiffness']
 
 def geometric_stiffness(P, z, p, R1, rho) -> np.ndarray:
     """
-    Return the geometric stiffness ``K_geo = P H`` of one contact (CONTACT_MECHANICS §5).
+    Return the geometric stiffness ``K_geo = P H`` of one contact (docs/contact_mechanics.md §5).
 
     Implemented in a form that is finite for every radius, including the flat limit: with
     ``w = 1/l``, ``s = rho/l = 1 - R1 w``, ``N = I - z z^T`` (expanding the §5 formula with

@@ -26,12 +26,12 @@ Hence
 The hot paths evaluate each contact's 21 independent entries from these closed forms
 (:func:`soft_finger_terms`, :func:`paper_terms`), for floats (per sample) or arrays (batch);
 :func:`grasp_stiffness` is the literal 6x6 congruence they are tested against. The two contact
-models (DESIGN.md section 3):
+models (docs/design.md §3):
 
 * ``soft_finger`` (default): ``K_c = diag(kt, kt, kn, 0, 0, ktau)``, isotropic tangential
   stiffness.
 * ``paper``: eq. (20) literally, ``K_c = J diag(kn, kt, ktau) J^T`` with one tangent axis (x). It
-  makes every planar grasp singular (CONTACT_MECHANICS.md section 4.2).
+  makes every planar grasp singular (docs/contact_mechanics.md §4.2).
 """
 from __future__ import annotations
 

@@ -15,9 +15,9 @@
 Stability indices of a grasp stiffness matrix.
 
 * Raw index: the minimum eigenvalue of K in SI units (the paper's criterion, section V). It mixes
-  N/m and N*m/rad and depends on the reference point (CONTACT_MECHANICS.md section 4.6).
+  N/m and N*m/rad and depends on the reference point (docs/contact_mechanics.md §4.6).
 * Scaled index (default): ``lambda_min(S K S)`` with ``S = diag(I, I/L)`` and a characteristic length
-  L, in N/m (CONTACT_MECHANICS.md section 4.6, recommendation 1).
+  L, in N/m (docs/contact_mechanics.md §4.6, recommendation 1).
 * Reference-point-invariant pair: ``k_trans = lambda_min(K_tt)`` and
   ``k_rot = lambda_min(K_rr - K_rt K_tt^-1 K_tr) = 1 / lambda_max(C_rr)``.
 * Grasp area index of the paper's reference [28]: the area of the contact polygon.
@@ -69,7 +69,7 @@ def scaling_outer(L: ArrayLike) -> NDArray[np.float64]:
 
 def scaled_stiffness(K: ArrayLike, L: ArrayLike) -> NDArray[np.float64]:
     """
-    ``S K S`` with ``S = diag(I3, I3 / L)`` (CONTACT_MECHANICS.md section 4.6), all blocks in N/m.
+    ``S K S`` with ``S = diag(I3, I3 / L)`` (docs/contact_mechanics.md §4.6), all blocks in N/m.
 
     Parameters
     ----------
@@ -118,7 +118,7 @@ def positive_definite(eigenvalues: ArrayLike) -> NDArray[np.bool_]:
 
 def invariant_pair(K: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """
-    Reference-point-invariant stiffness pair (CONTACT_MECHANICS.md section 4.6, item 3).
+    Reference-point-invariant stiffness pair (docs/contact_mechanics.md §4.6, item 3).
 
     Parameters
     ----------

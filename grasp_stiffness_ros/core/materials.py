@@ -16,7 +16,7 @@ Elastic material constants of fingertips and objects.
 
 The library holds the paper's Table I exactly as tabulated (Dong et al.: rubber, polyethylene and
 aluminium with E, G and nu as printed; their G agree with ``E / (2 (1 + nu))`` to 0.4 %, see
-CONTACT_MECHANICS.md section 1.1) plus common gripper and object materials, each with its source.
+docs/contact_mechanics.md §1.1) plus common gripper and object materials, each with its source.
 Where the source tabulates a shear modulus it is used as given, otherwise
 ``G = E / (2 (1 + nu))`` (isotropic linear elasticity).
 

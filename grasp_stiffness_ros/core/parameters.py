@@ -248,7 +248,7 @@ GLOBAL_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
        'Mindlin/Lubkin partial-slip softening kt0 (1 - Q/(mu P))^(1/3), k_tau0 (b/a)^3',
        paper_default=False),
     _P('geometric_stiffness', 'bool', False,
-       'add the preload/curvature stiffness (CONTACT_MECHANICS section 5)'),
+       'add the preload/curvature stiffness (docs/contact_mechanics.md §5)'),
     _P('friction_coefficient', 'double', 0.8, 'Coulomb friction coefficient mu',
        minimum=0.0, exclusive_minimum=True),
     _P('index', 'string', 'scaled',

@@ -14,7 +14,7 @@
 """
 Stamp-only grouping of one wrench per finger into grasp samples.
 
-The rule (DESIGN.md section 5) depends on header stamps only, never on arrival order, so the live
+The rule (docs/design.md §5) depends on header stamps only, never on arrival order, so the live
 node and the offline analysis produce the same samples:
 
 * The reference stamp ``r`` of the next sample is the earliest stamp waiting in any finger's queue.
@@ -49,7 +49,7 @@ class Sample(NamedTuple):
     Attributes
     ----------
     stamp_ns : int
-        The latest input stamp in the sample (DESIGN.md section 5).
+        The latest input stamp in the sample (docs/design.md §5).
     reference_ns : int
         The earliest stamp, which defined the window.
     wrenches : tuple

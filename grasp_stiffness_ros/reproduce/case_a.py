@@ -15,13 +15,13 @@
 Paper section V, Case A (Fig. 11-12): minimum eigenvalue of the symmetric grasp against force.
 
 Three rubber fingertips (R1 = 10 mm) hold an aluminium object at ``d (sin t, 0, -cos t)``,
-``t = pi/2, 7 pi/6, 11 pi/6``, ``d = 40 mm`` (eq. 60-61 decoded, CONTACT_MECHANICS.md 4.1), with
+``t = pi/2, 7 pi/6, 11 pi/6``, ``d = 40 mm`` (eq. 60-61 decoded, docs/contact_mechanics.md §4.1), with
 convex (R2 = +40 mm), flat and concave (R2 = -40 mm) local curvature; the contact force goes from
 0 to 10 N. Both contact models are evaluated: the paper's eq. (20) literally (one tangent axis,
 K singular, lambda_min == 0) and the package default isotropic soft finger; the raw lambda_min
 (SI, the paper's index) and the scaled lambda_min(S K S) with L = 40 mm; the tangent normal
 stiffness and the paper's secant eq. (39). Every spectrum is compared with the closed forms of
-CONTACT_MECHANICS.md sections 4.2-4.3.
+docs/contact_mechanics.md §4.2-4.3.
 """
 from __future__ import annotations
 
@@ -44,16 +44,16 @@ FORCES = np.linspace(0.0, 10.0, 101)
 MODELS = ('soft_finger', 'paper')
 KINDS = ('tangent', 'secant')
 FIGURES = ('case_a_fig11.png', 'case_a_fig12.png')
-#: CONTACT_MECHANICS.md section 4.3: eigenvalues at 5 N, convex, soft finger, tangent kn (SI).
+#: docs/contact_mechanics.md §4.3: eigenvalues at 5 N, convex, soft finger, tangent kn (SI).
 CHECK_5N_CONVEX = ('22.16', '22.16', '44.20', '27623', '34612', '34612')
-#: CONTACT_MECHANICS.md section 4.6: scaled index at the COM and 20 mm off it, 5 N convex (N/m).
+#: docs/contact_mechanics.md §4.6: scaled index at the COM and 20 mm off it, 5 N convex (N/m).
 CHECK_SHIFT = ('13849', '10222')
 
 
 def closed_form_spectrum(kn, kt, ktau, model: str, *, d: float = CONTACT_DISTANCE,
                          L: float | None = None) -> np.ndarray:
     """
-    Closed-form spectrum of the symmetric three-finger grasp (CONTACT_MECHANICS.md 4.2, 4.3).
+    Closed-form spectrum of the symmetric three-finger grasp (docs/contact_mechanics.md §4.2, 4.3).
 
     soft finger: (3/2)(kn + kt) twice, 3 kt, 3 kt d^2, (3/2)(kt d^2 + ktau) twice;
     paper eq. (20): (3/2)(kn + kt) twice, 0, 3 kt d^2, (3/2) ktau twice. The symmetric K is
@@ -161,7 +161,7 @@ def _growing(data: dict, model: str, kind: str, index: str) -> bool:
 
 def reference_shift(P: float = 5.0, shift: float = 0.020) -> dict:
     """
-    Reference-point dependence of the index (CONTACT_MECHANICS.md 4.6, pitfall 4).
+    Reference-point dependence of the index (docs/contact_mechanics.md §4.6, pitfall 4).
 
     The soft-finger K of the convex symmetric grasp at ``P`` assembled about the object centre
     and about points ``shift`` off it (out of the grasp plane, y, and in it, x): the scaled
@@ -206,7 +206,7 @@ def unit_dependence(K) -> dict:
 
 def with_geometric_stiffness(P: float = 10.0) -> dict:
     """
-    lambda_min with the preload/curvature term of CONTACT_MECHANICS.md section 5 added.
+    lambda_min with the preload/curvature term of docs/contact_mechanics.md §5 added.
 
     ``K + sum_i P H_i`` (off by default in the package) for both models at ``P``; the literal
     eq. (20) becomes indefinite on the convex object (-3 P / (R1 + R2) out of plane, 4.2).
@@ -237,7 +237,7 @@ def euler_eq18_check() -> dict:
     Eq. (18) literally: ``psi = acos(n_z)``, ``phi = atan(n_y / n_x)``,
     ``gamma = acos(-t_z / sqrt(1 - n_z^2))`` with n = contact z and t = contact x (the tangent),
     then eq. (13) with its typo corrected, ``R = R_z(phi) R_y(psi) R_z(gamma)``. ``atan`` loses
-    the quadrant (CONTACT_MECHANICS.md section 3): the package builds R from vectors instead.
+    the quadrant (docs/contact_mechanics.md §3): the package builds R from vectors instead.
 
     Returns
     -------

@@ -20,7 +20,7 @@ grasp first, then 30 random ones (``numpy.random.default_rng(seed)``). Both indi
 by the symmetric grasp's value, as the paper does; per group the Spearman and Kendall rank
 correlations (scipy.stats) and whether the symmetric grasp is the maximum of each.
 
-Variants (CONTACT_MECHANICS.md section 6, items 2 and 12):
+Variants (docs/contact_mechanics.md §6, items 2 and 12):
 
 * default: equal contact forces (5 N), soft-finger model, scaled index lambda_min(S K S);
 * ``equilibrium``: contact forces that hold the object (zero external wrench) with friction 0.8,
@@ -53,7 +53,7 @@ CONTACT_FORCE = 5.0
 OBJECT_RADIUS = 0.040
 VARIANTS = ('equal_forces', 'equilibrium', 'no_overlap', 'equilibrium_no_overlap', 'paper_model')
 FIGURES = ('case_b_fig13.png', 'case_b_fig14.png', 'case_b_variants.png')
-#: Least normal force of a finger in contact in the equilibrium variants (DESIGN.md), N.
+#: Least normal force of a finger in contact in the equilibrium variants (docs/design.md), N.
 MIN_CONTACT_FORCE = 0.2
 #: Bisection steps of the least-friction-use solve (2^-50 of the friction cone).
 _BISECTION_STEPS = 50
@@ -139,7 +139,7 @@ def equilibrium_forces(theta, *, total: float = 3.0 * CONTACT_FORCE, mu: float =
     """
     Contact forces that hold the object with no external wrench, least friction use first.
 
-    CONTACT_MECHANICS.md section 6 item 12 (equal normal forces are usually no equilibrium).
+    docs/contact_mechanics.md §6 item 12 (equal normal forces are usually no equilibrium).
     Contacts on the great circle have normals through the centre, so out-of-plane forces and spin
     moments only use friction and are 0 in the least-friction solution; in the plane the unknowns
     are the normal forces P_i and the in-plane tangential forces Q_i (along contact x):
@@ -158,7 +158,7 @@ def equilibrium_forces(theta, *, total: float = 3.0 * CONTACT_FORCE, mu: float =
     mu : float
         Friction coefficient.
     min_force : float
-        Least normal force of a finger in contact, N (DESIGN.md ``min_contact_force``).
+        Least normal force of a finger in contact, N (docs/design.md ``min_contact_force``).
 
     Returns
     -------

@@ -16,9 +16,9 @@ The ``grasp-stiffness reproduce {fig9,case-a,case-b,all} --out DIR [--seed N]`` 
 
 Runs the paper's section IV (Fig. 9) and section V (Case A, Fig. 11-12; Case B, Fig. 13-14)
 experiments on the package's own core, writes the PNG plots into DIR and DIR/summary.json (keys
-``fig9``, ``case_a``, ``case_b``; DESIGN.md section 6), and prints a short table. An existing
+``fig9``, ``case_a``, ``case_b``; docs/design.md §6), and prints a short table. An existing
 DIR/summary.json is updated: the sections run now replace their old versions, the others stay.
-Exit status 0 on success, 2 for bad arguments (DESIGN.md section 6).
+Exit status 0 on success, 2 for bad arguments (docs/design.md §6).
 """
 from __future__ import annotations
 
@@ -40,7 +40,7 @@ _NUMBER_LIST = re.compile(r'\[\s*((?:(?:-?[0-9.eE+-]+|null|true|false),?\s*)+)\]
 
 
 def add_reproduce_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add the ``reproduce`` arguments (DESIGN.md section 6) to ``parser``."""
+    """Add the ``reproduce`` arguments (docs/design.md §6) to ``parser``."""
     parser.add_argument('experiment', choices=tuple(EXPERIMENTS) + ('all',),
                         help='fig9 (section IV), case-a (Fig. 11-12), case-b (Fig. 13-14) '
                              'or all')
@@ -93,7 +93,7 @@ def format_table(summary: dict) -> str:
         checks = fig9['check_values']
         ok = sum(1 for row in checks if row['ok'])
         spread = fig9['ktau_independent_of_object_modulus']['max_relative_spread_across_materials']
-        lines.append(f'fig9: CONTACT_MECHANICS 1.7 check values {ok}/{len(checks)} ok; '
+        lines.append(f'fig9: docs/contact_mechanics.md §1.7 check values {ok}/{len(checks)} ok; '
                      f'ktau spread across object materials {spread:.1e} (relative)')
     case_a = summary.get('case_a')
     if case_a:

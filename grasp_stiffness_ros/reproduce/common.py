@@ -14,7 +14,7 @@
 """
 Shared set-up of the paper's experiments: materials, the great-circle grasp, spectra, JSON, plots.
 
-Paper section V (eq. 60-61, Table I) decoded as in CONTACT_MECHANICS.md section 4.1: the contact
+Paper section V (eq. 60-61, Table I) decoded as in docs/contact_mechanics.md §4.1: the contact
 of angle ``t`` sits at ``d (sin t, 0, -cos t)`` on the x-z great circle of the object, its frame
 has z towards the object centre, x the in-plane tangent and y the global y (the normal of the
 grasp plane); ``R = R_y(t)^T`` is a proper rotation built from vectors, never from the Euler
@@ -40,9 +40,9 @@ from ..core.materials import get_material, Material
 FINGERTIP_RADIUS = 0.010
 #: Distance from the object centre to each contact (section V, Case A), m.
 CONTACT_DISTANCE = 0.040
-#: Characteristic length L of the scaled index S K S (DESIGN.md section 4 default), m.
+#: Characteristic length L of the scaled index S K S (docs/design.md §4 default), m.
 CHARACTERISTIC_LENGTH = 0.040
-#: Friction coefficient (DESIGN.md section 4 default).
+#: Friction coefficient (docs/design.md §4 default).
 FRICTION = 0.8
 #: Contact angles of the paper's symmetric grasp, eq. (61): 2 pi (i - 1) / 3 + pi / 2.
 SYMMETRIC_ANGLES = (math.pi / 2.0, 7.0 * math.pi / 6.0, 11.0 * math.pi / 6.0)
@@ -114,7 +114,7 @@ def contact_coefficients(P, R2, pair: ContactPair, *, kind: str = 'tangent',
     mu : float
         Friction coefficient (only with ``partial_slip``).
     partial_slip : bool
-        Apply Mindlin's ``kt0 (1 - Q/(mu P))^(1/3)`` (CONTACT_MECHANICS section 1.4).
+        Apply Mindlin's ``kt0 (1 - Q/(mu P))^(1/3)`` (docs/contact_mechanics.md §1.4).
 
     Returns
     -------
@@ -141,7 +141,7 @@ def great_circle_contacts(theta, d: float = CONTACT_DISTANCE) -> tuple[np.ndarra
     """
     Contact frames and points of contacts on the x-z great circle (paper eq. 60-61, section V).
 
-    CONTACT_MECHANICS.md section 4.1: ``R_oc = R_y(t)^T``, columns ``x = (cos t, 0, sin t)``,
+    docs/contact_mechanics.md §4.1: ``R_oc = R_y(t)^T``, columns ``x = (cos t, 0, sin t)``,
     ``y = (0, 1, 0)``, ``z = (-sin t, 0, cos t)`` (towards the centre), point
     ``p = d (sin t, 0, -cos t) = -d z``.
 
@@ -202,7 +202,7 @@ def assemble(theta, kn, kt, ktau, model: str, *, d: float = CONTACT_DISTANCE,
 
 def spectra(K, L: float = CHARACTERISTIC_LENGTH) -> tuple[np.ndarray, np.ndarray]:
     """
-    Ascending eigenvalues of K (raw, SI) and of ``S K S`` (scaled, N/m; CONTACT_MECHANICS 4.6).
+    Ascending eigenvalues of K (raw, SI) and of ``S K S`` (scaled, N/m; docs/contact_mechanics.md §4.6).
 
     Parameters
     ----------

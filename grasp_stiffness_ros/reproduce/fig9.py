@@ -17,9 +17,9 @@ Paper section IV, Fig. 9: contact stiffness coefficients against the normal forc
 A rubber fingertip (Table I, R1 = 10 mm) touches rubber, polyethylene and aluminium objects of
 signed radius ratio R2/R1 in {-4, -2, +2, +4, inf} (Table I allows R2 in [-inf, -20] U [20, inf]
 mm). For P in [0, 10] N the normal stiffness is shown both as the paper's eq. (39), which is the
-secant P/delta, and as the tangent dP/d delta = 2 a E* (1.5 x larger, CONTACT_MECHANICS.md 1.3);
+secant P/delta, and as the tangent dP/d delta = 2 a E* (1.5 x larger, docs/contact_mechanics.md §1.3);
 kt is Mindlin's full-stick value (eq. 48) and ktau Lubkin's (eq. 59). The summary carries the check
-values of CONTACT_MECHANICS.md section 1.7 and the finding that ktau = 4 (G*/E*) P Rc does not
+values of docs/contact_mechanics.md §1.7 and the finding that ktau = 4 (G*/E*) P Rc does not
 depend on the object's modulus.
 """
 from __future__ import annotations
@@ -41,7 +41,7 @@ FORCES = np.linspace(0.0, 10.0, 201)
 COEFFICIENTS = ('kn_secant', 'kn_tangent', 'kt0', 'ktau0')
 FIGURE = 'fig9.png'
 
-#: CONTACT_MECHANICS.md section 1.7, as printed: (object, R2 in mm, P in N, {quantity: value}).
+#: docs/contact_mechanics.md §1.7, as printed: (object, R2 in mm, P in N, {quantity: value}).
 CHECK_TABLE = (
     ('aluminium', 40.0, 1.0, {'Rc_mm': '8.000', 'a_mm': '1.216', 'a_over_R1': '0.122',
                               'delta_mm': '0.185', 'kn_secant': '5406', 'kn_tangent': '8109',
@@ -65,7 +65,7 @@ CHECK_TABLE = (
                                  'delta_mm': '0.185', 'kn_secant': '5397',
                                  'kn_tangent': '8096', 'kt0': '5377', 'ktau0': '0.00797'}),
 )
-#: CONTACT_MECHANICS.md sections 1.5 and 1.7: E* in MPa and ktau0 at 1 N, Rc = 8 mm.
+#: docs/contact_mechanics.md §1.5 and 1.7: E* in MPa and ktau0 at 1 N, Rc = 8 mm.
 CHECK_MODULI = {'aluminium': '3.333', 'polyethylene': '3.325', 'rubber': '1.667'}
 CHECK_KTAU_1N = {'rubber': '0.007968', 'polyethylene': '0.007971', 'aluminium': '0.007968'}
 
@@ -128,7 +128,7 @@ def _ratio_label(ratio: float) -> str:
 
 
 def check_values() -> list[dict]:
-    """Recompute the printed table of CONTACT_MECHANICS.md section 1.7 (Fig. 9 analogue)."""
+    """Recompute the printed table of docs/contact_mechanics.md §1.7 (Fig. 9 analogue)."""
     rows = []
     for obj, R2_mm, P, printed in CHECK_TABLE:
         c = coefficients(obj, R2_mm * 1e-3, np.array([P]))

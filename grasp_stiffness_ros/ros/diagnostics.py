@@ -92,7 +92,7 @@ def merge_alerts(active: Iterable[AlertKey], extra: Iterable[AlertKey],
     Union of two alert sets in the canonical order of :mod:`..core.alerts`.
 
     Used for the node's watchdog, whose ``stale`` alerts (every finger silent on the node's
-    clock) join the core's active set. Order: kind order of DESIGN.md, then finger order.
+    clock) join the core's active set. Order: kind order of docs/design.md, then finger order.
     """
     order = {name: i + 1 for i, name in enumerate(fingers)}
     keys = set(active) | set(extra)

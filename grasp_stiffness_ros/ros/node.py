@@ -19,7 +19,7 @@ sensor-data QoS (best effort, depth 5) with QoS overrides enabled, e.g.
 ``qos_overrides./f1/wrench.subscription.reliability: reliable`` and ``...depth: 1000``.
 The subscriptions are raw: a callback reads the serialized message with :mod:`struct`
 (:func:`conversions.wrench_from_cdr`, a tenth of rclpy's deserialisation) and calls
-:meth:`MonitorCore.on_wrench`; each sample that completes is published (DESIGN.md section 5).
+:meth:`MonitorCore.on_wrench`; each sample that completes is published (docs/design.md §5).
 A finger with ``contacts.<f>.pose_topic`` also has a ``geometry_msgs/PoseStamped``
 subscription (best effort, volatile, depth 10, overridable) feeding
 :meth:`MonitorCore.on_pose`: its sensor pose per sample (:mod:`~..core.poses`).

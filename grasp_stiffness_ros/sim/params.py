@@ -38,7 +38,7 @@ def _params_document(sc: Scenario) -> dict[str, Any]:
     contacts: dict[str, Any] = {}
     for f in sc.fingers:
         contacts[f.name] = {
-            'wrench_topic': wrench_topic(f.name),
+            'wrench_topic': wrench_topic(f.name).lstrip('/'),  # relative: a namespace moves it
             'frame_id': f.frame_id,
             'wrench_sign': float(f.wrench_sign),
             'sensor_position': [float(v) for v in f.sensor_position],
@@ -95,6 +95,6 @@ def params_yaml(scenario: Scenario | str) -> str:
     # change its wording only together with regenerating bags/ (scripts/make_bags.py).
     head = (f'# grasp_monitor parameters of the simulated scenario {sc.name!r}:\n'
             f'# {sc.summary}.\n'
-            f'# Written by `grasp-stiffness simulate {sc.name}` (DESIGN.md section 4 layout).\n')
+            f'# Written by `grasp-stiffness simulate {sc.name}` (docs/design.md §4 layout).\n')
     return head + yaml.safe_dump(_params_document(sc), default_flow_style=None, sort_keys=False,
                                  width=99)
