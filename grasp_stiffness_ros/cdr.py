@@ -67,7 +67,8 @@ from numpy.typing import ArrayLike, NDArray
 __all__ = ['WrenchBatch', 'decode_wrench_stamped', 'decode_wrench_stamped_messages',
            'wrench_stamped_from_cdr', 'WRENCH_STAMPED', 'float64_cdr', 'float64_multiarray_cdr',
            'stiffness_cdr', 'pose_array_cdr', 'pose_array_cdr_values', 'float64_cdr_many',
-           'float64_multiarray_cdr_many', 'stiffness_cdr_many', 'pose_array_cdr_many']
+           'float64_multiarray_cdr_many', 'stiffness_cdr_many', 'pose_array_cdr_many',
+           'diagnostic_array_fields_cdr']
 
 WRENCH_STAMPED = 'geometry_msgs/msg/WrenchStamped'
 
@@ -613,3 +614,56 @@ def pose_array_cdr_many(stamp_ns: ArrayLike, frame_id: str, poses: ArrayLike,
         _put(rows, head, '<f8', p.reshape(n, 7 * F))
     lengths = np.where(c > 0, head + 56 * c, empty)
     return rows, lengths
+
+
+_U32 = struct.Struct('<I')
+
+
+def _append_u32(out: bytearray, value: int) -> None:
+    """Append a uint32 aligned to 4 (offsets count from the end of the 4-byte encapsulation)."""
+    out += bytes((4 - len(out)) % 4)
+    out += _U32.pack(value)
+
+
+def _append_string(out: bytearray, text: str) -> None:
+    """Append a CDR string: uint32 length with the NUL, UTF-8 bytes, NUL."""
+    raw = text.encode('utf-8')
+    _append_u32(out, len(raw) + 1)
+    out += raw
+    out.append(0)
+
+
+def diagnostic_array_fields_cdr(
+        stamp_ns: int,
+        statuses: Sequence[tuple[str, str, int, str, Sequence[tuple[str, str]]]]) -> bytes:
+    """
+    Serialize a ``diagnostic_msgs/DiagnosticArray`` (plain CDR, little endian) from its fields.
+
+    Parameters
+    ----------
+    stamp_ns : int
+        ``header.stamp`` [ns]; ``header.frame_id`` is empty.
+    statuses : sequence of (name, hardware_id, level, message, values)
+        One ``DiagnosticStatus`` each; ``values`` are ``(key, value)`` strings.
+
+    Returns
+    -------
+    bytes
+        What rclpy publishes for the message (its deserializer reads it back).
+
+    """
+    out = bytearray(_CDR_LE)
+    sec, nsec = divmod(int(stamp_ns), 1_000_000_000)
+    out += _STAMP.pack(sec, nsec)
+    _append_string(out, '')
+    _append_u32(out, len(statuses))
+    for name, hardware_id, level, message, values in statuses:
+        out.append(int(level))
+        _append_string(out, name)
+        _append_string(out, message)
+        _append_string(out, hardware_id)
+        _append_u32(out, len(values))
+        for key, value in values:
+            _append_string(out, key)
+            _append_string(out, value)
+    return bytes(out)

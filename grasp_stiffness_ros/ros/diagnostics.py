@@ -26,13 +26,13 @@ node's clock (as diagnostic_updater's ``FrequencyStatus`` does).
 from __future__ import annotations
 
 import math
-import struct
 from typing import Iterable, Sequence
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
 from .conversions import contact_slots, diagnostic_status, format_value
+from ..cdr import diagnostic_array_fields_cdr
 from ..core.alerts import alert_level, alert_message, AlertKey
 from ..core.config import GraspConfig
 from ..core.conventions import ALERT_KINDS, Level, NS_PER_S, REJECT_REASONS
@@ -323,42 +323,12 @@ def diagnostic_array_cdr(stamp_ns: int, node_name: str, config: GraspConfig,
     builds. About a tenth of the CPU of building the message objects and serializing them
     (some 3 ms, a stall that made the node lose input at depth 5 and 1 kHz once per period).
     """
-    out = bytearray(_CDR_LE)
-    sec, nsec = divmod(int(stamp_ns), NS_PER_S)
-    out += _STAMP.pack(sec, nsec)
-    _cdr_string(out, '')
     statuses = _status_fields(node_name, config, monitor, state, alerts, rates, received,
                               topics, watchdog)
-    _cdr_u32(out, len(statuses))
-    for name, hardware_id, level, message, values in statuses:
-        out.append(int(level))
-        _cdr_string(out, name)
-        _cdr_string(out, message)
-        _cdr_string(out, hardware_id or 'none')
-        _cdr_u32(out, len(values))
-        for key, value in values:
-            _cdr_string(out, key)
-            _cdr_string(out, _text(value))
-    return bytes(out)
-
-
-_CDR_LE = b'\x00\x01\x00\x00'  # encapsulation: plain CDR, little endian
-_STAMP = struct.Struct('<iI')
-_U32 = struct.Struct('<I')
-
-
-def _cdr_u32(out: bytearray, value: int) -> None:
-    """Append a uint32 aligned to 4 (offsets count from the end of the 4-byte encapsulation)."""
-    out += bytes((4 - len(out)) % 4)
-    out += _U32.pack(value)
-
-
-def _cdr_string(out: bytearray, text: str) -> None:
-    """Append a CDR string: uint32 length with the NUL, UTF-8 bytes, NUL."""
-    raw = text.encode('utf-8')
-    _cdr_u32(out, len(raw) + 1)
-    out += raw
-    out.append(0)
+    return diagnostic_array_fields_cdr(stamp_ns, [
+        (name, hardware_id or 'none', int(level), message,
+         [(key, _text(value)) for key, value in values])
+        for name, hardware_id, level, message, values in statuses])
 
 
 def _text(value: object) -> str:
