@@ -145,7 +145,7 @@ class GraspState:
 
     @cached_property
     def weakest(self) -> NDArray[np.float64]:
-        """Unit eigenvector of the smallest eigenvalue, largest-magnitude component positive."""
+        """Return the unit eigenvector of the smallest eigenvalue (largest component > 0)."""
         # On demand: the node reads it for markers and diagnostics only, far below 1 kHz.
         return canonical_sign(np.linalg.eigh(self.decomposed)[1][:, 0])
 

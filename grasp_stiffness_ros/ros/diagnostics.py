@@ -101,6 +101,8 @@ def rejected_pairs(counts, prefix: str = 'rejected.') -> list[tuple[str, int]]:
     counts : Mapping[str, int]
         A ``Counter`` of :class:`~..core.monitor.MonitorCore` (``rejected`` or one of
         ``finger_rejected``).
+    prefix : str
+        Prefix of every key.
     """
     reasons = list(REJECT_REASONS) + sorted(r for r in counts if r not in REJECT_REASONS)
     return [(prefix + reason, int(counts.get(reason, 0))) for reason in reasons]
@@ -188,6 +190,10 @@ def finger_status(node_name: str, config: GraspConfig, monitor: MonitorCore, j: 
 
     Parameters
     ----------
+    node_name, config, monitor, state, alerts
+        See :func:`grasp_status`.
+    j : int
+        Index of the finger in ``config.contacts``.
     rate_hz : float
         Messages per second over the last diagnostics period (node clock).
     received : int

@@ -109,4 +109,3 @@ def expected_events(truth: GroundTruth, stamps: dict[str, NDArray[np.int64]],
                             f'stale_timeout {sc.stale_timeout} s past {last}',
                     'reason': ''})
     return events
-
