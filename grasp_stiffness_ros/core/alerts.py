@@ -60,6 +60,7 @@ class AlertTracker:
         Finger names, for the canonical ordering of messages.
     clear_samples : int
         Consecutive release samples needed to clear an active alert.
+
     """
 
     def __init__(self, fingers: Iterable[str], clear_samples: int) -> None:
@@ -83,6 +84,7 @@ class AlertTracker:
             Conditions true at this sample.
         released : iterable of (kind, finger)
             Release conditions true at this sample (keys neither raised nor released hold).
+
         """
         raised = set(raised)
         changed = False
@@ -122,6 +124,7 @@ class AlertTracker:
         ndarray of bool, shape (N, K)
             Active after each sample. The tracker ends in the state N calls of :meth:`step`
             leave (``test/test_alerts.py``).
+
         """
         state = self._active
         missing = set(state).difference(keys)
@@ -209,6 +212,7 @@ def _track_many(raised: np.ndarray, released: np.ndarray, clear_samples: int,
     active : ndarray of bool, shape (N, K)
     run : ndarray of int, shape (K,)
         The final state in the ``initial_run`` convention.
+
     """
     raised = np.asarray(raised, dtype=bool)
     released = np.asarray(released, dtype=bool)

@@ -140,6 +140,7 @@ def torsion_table(nu_eff: float) -> tuple[float, ...]:
     -------
     tuple of float, length TORSION_NODES + 1
         ``g`` at the nodes (dimensionless).
+
     """
     u = np.linspace(_U0, 1.0, TORSION_NODES + 1)
     g = _torsion_factor(_cerruti_entries(), u * u, float(nu_eff))
@@ -228,6 +229,7 @@ def elliptic_coefficients_float(P: float, Q: float, Mz: float, R1_major: float,
     tuple of float
         ``(a m, b m, kn N/m, kt_major N/m, kt_minor N/m, ktau N m/rad, friction_use,
         hertz_ratio)``; ``kt_major`` for a force along the semi-major axis.
+
     """
     k2 = 1.0 / R2
     A = 0.5 * (1.0 / R1_major + k2)
@@ -286,6 +288,7 @@ def elliptic_coefficients(P, Q, Mz, R1_major, R1_minor, R2, pair: ElasticPair, m
     -------
     tuple of numpy.ndarray, shape (n,)
         ``(a, b, kn, kt_major, kt_minor, ktau, friction_use, hertz_ratio)``.
+
     """
     P, Q, Mz, R1_major, R1_minor = (np.asarray(v, dtype=float)
                                     for v in (P, Q, Mz, R1_major, R1_minor))

@@ -341,6 +341,7 @@ class Fingertip:
             ``1 / k_max``, the smaller principal radius [m].
         direction : numpy.ndarray, shape (..., 3)
             Unit tangent along the principal direction of ``R_major`` (sign arbitrary).
+
         """
         d = self._on_surface(x)
         w = 1.0 / self.radii_array ** 2
@@ -380,6 +381,7 @@ class Fingertip:
         -------
         tuple
             ``(R_major m, R_minor m, (dx, dy, dz))``.
+
         """
         ox, oy, oz = self._scalars[:3]
         ia, ib, ic = self._scalars[9:12]

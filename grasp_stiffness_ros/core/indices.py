@@ -62,6 +62,7 @@ def scaling_outer(L: ArrayLike) -> NDArray[np.float64]:
     -------
     ndarray, shape (..., 6, 6)
         1 on the translational block, 1/L on the coupling blocks, 1/L^2 on the rotational one.
+
     """
     s = scaling_vector(L)
     return s[..., :, None] * s[..., None, :]
@@ -77,6 +78,7 @@ def scaled_stiffness(K: ArrayLike, L: ArrayLike) -> NDArray[np.float64]:
         Grasp stiffness in SI units.
     L : array-like, shape (...)
         Characteristic length, m (> 0).
+
     """
     return np.asarray(K, dtype=float) * scaling_outer(L)
 
@@ -100,6 +102,7 @@ def rms_contact_distance(sum_sq, count):
     -------
     float or ndarray, shape (N,)
         L in m.
+
     """
     if isinstance(count, int):
         return math.sqrt(sum_sq / count) if count else 1.0
@@ -131,6 +134,7 @@ def invariant_pair(K: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float6
     k_rot : ndarray, shape (...)
         ``lambda_min`` of the Schur complement ``K_rr - K_rt K_tt^+ K_tr``, N*m/rad (the
         rotational stiffness when the object may translate freely; 1/lambda_max(C_rr)).
+
     """
     K = np.asarray(K, dtype=float)
     Ktt = K[..., :3, :3]
@@ -153,6 +157,7 @@ def grasp_area(points: ArrayLike) -> float:
     ----------
     points : array-like, shape (n, 3)
         Contact points, m.
+
     """
     p = np.asarray(points, dtype=float).reshape(-1, 3)
     if p.shape[0] < 3:

@@ -75,6 +75,7 @@ class GraspPipeline(BatchPath):
     ----------
     config : GraspConfig
         The validated configuration (:func:`config.load_config` or the node's parameters).
+
     """
 
     def __init__(self, config: GraspConfig) -> None:

@@ -305,6 +305,7 @@ class GatheredWrenches:
     index : ndarray int (N, F)
         Row of each sample's wrench in its finger's array, -1 when the finger is absent
         (the gathered row is NaN, as update_many expects).
+
     """
 
     def __init__(self, per_finger: Sequence[NDArray[np.float64]], index: NDArray[np.int64]):

@@ -59,6 +59,7 @@ class RateMeter:
         Number of fingers.
     start_ns : int or None
         Node-clock time the counting starts (the first period runs from it).
+
     """
 
     def __init__(self, finger_count: int, start_ns: int | None = None) -> None:
@@ -75,6 +76,7 @@ class RateMeter:
         ----------
         now_ns : int
             Node-clock time (sim time aware), nanoseconds.
+
         """
         counts = list(self.counts)
         if self._previous_ns is not None and now_ns > self._previous_ns:
@@ -114,6 +116,7 @@ def rejected_pairs(counts, prefix: str = 'rejected.') -> list[tuple[str, int]]:
     counts : Mapping[str, int]
         A ``Counter`` of :class:`~..core.monitor.MonitorCore` (``rejected`` or one of
         ``finger_rejected``).
+
     """
     reasons = list(REJECT_REASONS) + sorted(r for r in counts if r not in REJECT_REASONS)
     return [(prefix + reason, int(counts.get(reason, 0))) for reason in reasons]
@@ -139,6 +142,7 @@ def grasp_status(node_name: str, config: GraspConfig, monitor: MonitorCore,
         The active alerts (the core's, plus the watchdog's stale alerts).
     watchdog : bool
         True while every finger is silent on the node's clock.
+
     """
     return diagnostic_status(*_grasp_fields(node_name, config, monitor, state, alerts, watchdog))
 
@@ -215,6 +219,7 @@ def finger_status(node_name: str, config: GraspConfig, monitor: MonitorCore, j: 
         Messages received on the finger's topic since the start.
     topic : str
         The resolved input topic ('' = the configured ``wrench_topic``).
+
     """
     return diagnostic_status(*_finger_fields(node_name, config, monitor, j, state, alerts,
                                              rate_hz, received, topic))
@@ -289,6 +294,7 @@ def diagnostic_array(stamp: Time, node_name: str, config: GraspConfig, monitor: 
         Messages received per finger since the start.
     topics : sequence of str
         Resolved input topic per finger (optional).
+
     """
     msg = DiagnosticArray()
     msg.header.stamp = stamp
