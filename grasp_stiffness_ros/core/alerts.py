@@ -160,9 +160,10 @@ def alert_level(active: Iterable[AlertKey]) -> Level:
 
 def alert_message(active: Iterable[AlertKey]) -> str:
     """
-    The alert message: every active kind verbatim with its fingers, e.g.
+    Return the alert message: every active kind verbatim with its fingers.
 
-    ``'stale: f2; hertz_validity: f1, f3'``; grasp-level kinds stand alone (``'unstable'``).
+    E.g. ``'stale: f2; hertz_validity: f1, f3'``; grasp-level kinds stand alone
+    (``'unstable'``).
     """
     parts: list[str] = []
     fingers_of: dict[str, list[str]] = {}

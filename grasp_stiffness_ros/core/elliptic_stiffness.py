@@ -282,7 +282,9 @@ def elliptic_coefficients(P, Q, Mz, R1_major, R1_minor, R2, pair: ElasticPair, m
     pair : ElasticPair
         Material constants.
     partial_slip : bool, optional
+        As :func:`elliptic_coefficients_float` (default True).
     normal : {'tangent', 'secant'}, optional
+        As :func:`elliptic_coefficients_float` (default ``'tangent'``).
 
     Returns
     -------

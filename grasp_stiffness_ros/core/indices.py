@@ -38,9 +38,7 @@ PD_RTOL = 1e-9
 
 
 def scaling_vector(L: ArrayLike) -> NDArray[np.float64]:
-    """
-    Diagonal of ``S = diag(I3, I3 / L)`` (shape (..., 6)) for characteristic length(s) L in m.
-    """
+    """Return the diagonal of ``S = diag(I3, I3 / L)`` (shape (..., 6)) for length(s) L in m."""
     L = np.asarray(L, dtype=float)
     one = np.ones(L.shape + (3,))
     return np.concatenate([one, one / L[..., None]], axis=-1)
@@ -111,9 +109,7 @@ def rms_contact_distance(sum_sq, count):
 
 
 def positive_definite(eigenvalues: ArrayLike) -> NDArray[np.bool_]:
-    """
-    True where ascending eigenvalues (..., 6) have lambda_min > PD_RTOL * lambda_max > 0.
-    """
+    """Return True where ascending eigenvalues (..., 6) have min > PD_RTOL * max > 0."""
     w = np.asarray(eigenvalues, dtype=float)
     top = w[..., -1]
     return (top > 0.0) & (w[..., 0] > PD_RTOL * top)
@@ -126,6 +122,7 @@ def invariant_pair(K: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float6
     Parameters
     ----------
     K : array-like, shape (..., 6, 6)
+        Grasp stiffness matrix (twist -> wrench, SI units), about the grasp origin.
 
     Returns
     -------

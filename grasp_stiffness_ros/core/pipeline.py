@@ -332,8 +332,10 @@ class GraspPipeline(BatchPath):
                     any_contact: bool, rejected: Sequence[bool] | None
                     ) -> tuple[list[AlertKey], list[AlertKey]]:
         """
-        Raise and release conditions of every alert key (table of :mod:`alerts`) at one sample;
-        also advances the consecutive in-contact counts.
+        Return the raise and release conditions of every alert key at one sample.
+
+        The alert keys are those of the table of :mod:`alerts`; also advances the consecutive
+        in-contact counts.
         """
         # A contact counts as established (and its loss as `contact_lost`) after
         # alert_clear_samples consecutive in-contact samples: noise around min_contact_force

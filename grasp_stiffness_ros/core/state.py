@@ -173,7 +173,7 @@ class GraspState:
 
     @cached_property
     def weakest(self) -> NDArray[np.float64]:
-        """Unit eigenvector of the smallest eigenvalue, largest-magnitude component positive."""
+        """Return the unit eigenvector of the smallest eigenvalue, largest component positive."""
         # On demand: the node reads it for markers and diagnostics only, far below 1 kHz.
         v = np.linalg.eigh(self.decomposed)[1][:, 0]
         if self.mode_transform is not None:  # index frequency: the lowest mode's shape

@@ -116,6 +116,8 @@ def rejected_pairs(counts, prefix: str = 'rejected.') -> list[tuple[str, int]]:
     counts : Mapping[str, int]
         A ``Counter`` of :class:`~..core.monitor.MonitorCore` (``rejected`` or one of
         ``finger_rejected``).
+    prefix : str, optional
+        Prepended to every reason (default ``'rejected.'``).
 
     """
     reasons = list(REJECT_REASONS) + sorted(r for r in counts if r not in REJECT_REASONS)
@@ -213,6 +215,18 @@ def finger_status(node_name: str, config: GraspConfig, monitor: MonitorCore, j: 
 
     Parameters
     ----------
+    node_name : str
+        The node's name (not the fully qualified one).
+    config : GraspConfig
+        Current configuration (the finger's ``frame_id`` and ``wrench_topic``).
+    monitor : MonitorCore
+        Source of the finger's gate (accepted count, tare bias) and rejection counters.
+    j : int
+        Index of the finger in ``config.contacts``.
+    state : GraspState or None
+        The last evaluated sample, None before the first one.
+    alerts : sequence of (kind, finger)
+        The active alerts; only the finger's own are used.
     rate_hz : float
         Messages per second over the last diagnostics period (node clock).
     received : int
