@@ -20,8 +20,8 @@ and the spin moment ``tau`` of a soft-finger contact (Bicchi, Salisbury & Brock 
 12(3)): ``f = f_c`` and ``m = tau n + c x f`` with ``c`` on the fingertip ellipsoid (paper
 eq. 4-5).
 
-Method: the continuous t-form of ``docs/contact_mechanics.md`` section 2.3. With the ellipsoid mapped
-to the unit sphere (``c' = A (c - o)``, ``f' = A f / det A``, ``m' = A^-1 (m - o x f)``),
+Method: the continuous t-form of ``docs/contact_mechanics.md`` section 2.3. With the ellipsoid
+mapped to the unit sphere (``c' = A (c - o)``, ``f' = A f / det A``, ``m' = A^-1 (m - o x f)``),
 ``t = f'.c'`` solves ``t^4 + (M - F) t^2 - s^2 = 0`` (``F = |f'|^2``, ``M = |m'|^2``,
 ``s = f'.m'``); the physical root is ``t < 0`` (the object pushes into the fingertip, ``f.n < 0``).
 Then ``K = s / t`` and ``c' = (K m' + f' x m' + t f') / (K^2 + F)``. The form is evaluated without

@@ -309,8 +309,8 @@ def normal_stiffness(P, Rc, Estar, kind: str = 'tangent'):
     """
     Return the Hertz normal contact stiffness.
 
-    ``kind='tangent'`` (default, the stiffness ``dP/d delta``; docs/contact_mechanics.md §1.3, Johnson
-    1985 eq. 4.23 differentiated): ``kn = 2 a E* = (6 P Rc E*^2)^(1/3)``.
+    ``kind='tangent'`` (default, the stiffness ``dP/d delta``; docs/contact_mechanics.md §1.3,
+    Johnson 1985 eq. 4.23 differentiated): ``kn = 2 a E* = (6 P Rc E*^2)^(1/3)``.
     ``kind='secant'`` (the paper's eq. 39, which is ``P / delta``, not the stiffness):
     ``kn = (4/3) a E* = (16 P Rc E*^2 / 9)^(1/3)``, i.e. the tangent is 1.5 x the secant.
     ``P <= 0`` gives 0.
@@ -363,9 +363,9 @@ def tangential_stiffness(a, S, Q=0.0, mu=_INF, P=_INF, partial_slip: bool = True
 
     No slip (Mindlin 1949; paper eq. 48): ``kt0 = 8 a / S``. With partial slip under a monotonic
     tangential load ``Q`` at constant ``P`` (Cattaneo-Mindlin; Johnson 1985, eq. 7.44
-    differentiated, docs/contact_mechanics.md §1.4): ``kt = dQ/d delta_t = kt0 (1 - |Q|/(mu P))^(1/3)``
-    (``= 8 b / S`` with the stick radius ``b``), and 0 at or beyond gross slip
-    (``|Q| >= mu P``). ``a <= 0``, ``P <= 0`` or ``mu <= 0`` with partial slip give 0.
+    differentiated, docs/contact_mechanics.md §1.4):
+    ``kt = dQ/d delta_t = kt0 (1 - |Q|/(mu P))^(1/3)`` (``= 8 b / S`` with the stick radius
+    ``b``), and 0 at or beyond gross slip (``|Q| >= mu P``). ``a <= 0``, ``P <= 0`` or ``mu <= 0`` with partial slip give 0.
 
     Parameters
     ----------
@@ -410,7 +410,8 @@ def _build_torsion_table(n: int = _TABLE_INTERVALS) -> tuple[np.ndarray, np.ndar
     """
     Tabulate the stick ratio ``x = b/a`` against ``u = (1 - Mz/Mz,max)^(1/3)``.
 
-    docs/contact_mechanics.md §1.6: ``Mz(x)/Mz,max = (64/(3 pi^2)) int_x^1 y^2 E(sqrt(1-y^2)) dy``, so
+    docs/contact_mechanics.md §1.6:
+    ``Mz(x)/Mz,max = (64/(3 pi^2)) int_x^1 y^2 E(sqrt(1-y^2)) dy``, so
     ``1 - Mz/Mz,max = (64/(3 pi^2)) F(x)`` with ``F(x) = int_0^x y^2 E(k_y) dy``,
     ``k_y^2 = 1 - y^2`` (scipy's ``ellipe`` takes the parameter ``m = k^2 = 1 - y^2``).
     ``F`` is accumulated with 6-point Gauss-Legendre on ``n`` equal intervals of ``x`` (the
@@ -479,8 +480,9 @@ def stick_radius_ratio_torsion(moment_ratio):
     """
     Return the torsional stick-zone ratio ``x = b/a`` for a spin moment ratio ``Mz/Mz,max``.
 
-    Exact partial-slip torsion of a Hertz contact (docs/contact_mechanics.md §1.6, re-derived from the
-    Reissner-Sagoci building block; agrees qualitatively with Lubkin 1951 and Deresiewicz 1954):
+    Exact partial-slip torsion of a Hertz contact (docs/contact_mechanics.md §1.6, re-derived from
+    the Reissner-Sagoci building block; agrees qualitatively with Lubkin 1951 and Deresiewicz
+    1954):
     ``x`` solves ``Mz/Mz,max = (64/(3 pi^2)) int_x^1 y^2 E(sqrt(1-y^2)) dy``, with
     ``Mz,max = (3 pi/16) mu P a``. Inverted from a table built once at import (accuracy ~1e-9).
 
@@ -540,8 +542,8 @@ def torsional_stiffness(a, Gstar, Mz=0.0, mu=_INF, P=_INF, partial_slip: bool = 
 
     No slip (Lubkin 1951; paper eq. 59 corrected, docs/contact_mechanics.md §1.5):
     ``ktau0 = (16/3) G* a^3`` ``(= 4 (G*/E*) P Rc)``. With partial slip under a monotonic spin
-    moment (docs/contact_mechanics.md §1.6): ``ktau = dMz/d beta = ktau0 (b/a)^3`` with the stick ratio
-    ``b/a`` of :func:`stick_radius_ratio_torsion` at ``|Mz| / Mz,max``,
+    moment (docs/contact_mechanics.md §1.6): ``ktau = dMz/d beta = ktau0 (b/a)^3`` with the stick
+    ratio ``b/a`` of :func:`stick_radius_ratio_torsion` at ``|Mz| / Mz,max``,
     ``Mz,max = (3 pi/16) mu P a``; 0 at or beyond full slip. ``a <= 0``, ``P <= 0`` or
     ``mu <= 0`` with partial slip give 0.
 

@@ -12,7 +12,9 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """
-Geometric (preload / curvature) stiffness of a sphere-on-sphere contact (docs/contact_mechanics.md §5).
+Geometric (preload / curvature) stiffness of a sphere-on-sphere contact.
+
+See docs/contact_mechanics.md §5.
 
 Model: rigid finger (fingertip centre of curvature ``c_f`` fixed), object centre of curvature
 ``c_o = p + rho z`` body-fixed. The normal contact then acts as a compressed strut of length

@@ -16,8 +16,8 @@ Stability indices of a grasp stiffness matrix.
 
 * Raw index: the minimum eigenvalue of K in SI units (the paper's criterion, section V). It mixes
   N/m and N*m/rad and depends on the reference point (docs/contact_mechanics.md §4.6).
-* Scaled index (default): ``lambda_min(S K S)`` with ``S = diag(I, I/L)`` and a characteristic length
-  L, in N/m (docs/contact_mechanics.md §4.6, recommendation 1).
+* Scaled index (default): ``lambda_min(S K S)`` with ``S = diag(I, I/L)`` and a characteristic
+  length L, in N/m (docs/contact_mechanics.md §4.6, recommendation 1).
 * Reference-point-invariant pair: ``k_trans = lambda_min(K_tt)`` and
   ``k_rot = lambda_min(K_rr - K_rt K_tt^-1 K_tr) = 1 / lambda_max(C_rr)``.
 * Grasp area index of the paper's reference [28]: the area of the contact polygon.

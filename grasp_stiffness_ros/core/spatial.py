@@ -26,7 +26,8 @@ maps a wrench given in B (moment about B's origin) to A (moment about A's origin
 ``w_A = Ad w_B``. Twists go the other way, ``T_B = Ad^T T_A``, so that the power ``w^T T`` is
 frame independent, and a stiffness ``K_B`` (twist -> wrench) becomes ``K_A = Ad K_B Ad^T``
 (paper eq. A-14, A-31). The identities ``Ad^T DELTA Ad = DELTA`` and ``Ad = DELTA Ad^-T DELTA``
-hold; the paper's eq. (A-5) ``Ad = DELTA Ad^-1 DELTA`` does not (docs/contact_mechanics.md §0, §4.1).
+hold; the paper's eq. (A-5) ``Ad = DELTA Ad^-1 DELTA`` does not (docs/contact_mechanics.md §0,
+§4.1).
 
 Note that the same block matrix is the *twist* adjoint of Modern Robotics in ``(omega, v)``
 order; never mix libraries without re-deriving (docs/contact_mechanics.md §6, pitfall 17).

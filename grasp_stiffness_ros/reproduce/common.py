@@ -202,7 +202,9 @@ def assemble(theta, kn, kt, ktau, model: str, *, d: float = CONTACT_DISTANCE,
 
 def spectra(K, L: float = CHARACTERISTIC_LENGTH) -> tuple[np.ndarray, np.ndarray]:
     """
-    Ascending eigenvalues of K (raw, SI) and of ``S K S`` (scaled, N/m; docs/contact_mechanics.md §4.6).
+    Return the ascending eigenvalues of K (raw, SI) and of ``S K S`` (scaled, N/m).
+
+    The scaling is that of docs/contact_mechanics.md §4.6.
 
     Parameters
     ----------
