@@ -80,8 +80,8 @@ Event JSON: `{"kind": alert kind, "finger": name or "" (grasp-wide), "start_ns":
 "end_ns": int or null (lasts to the end), "note": str, "reason": rejection reason for
 bad_input ("bad_input", "wrong_frame", "out_of_order"), else ""}`. Windows come from the true
 state at each 1 kHz tick with docs/design.md's formulas and the bag's `grasp_monitor.yaml`:
-friction use, the radial measure of `(|f_t|/(mu P), |tau|/((3 pi/16) mu P a))` to the Hertzian limit
-surface (the simulator's own 2-D quadrature of it), above `slip_warning_ratio` (slip_risk), P
+friction use, the radial measure of `(|f_t|/(mu P), |tau|/((3 pi/16) mu P a))` to the Hertzian
+limit surface (the simulator's own 2-D quadrature of it), above `slip_warning_ratio` (slip_risk), P
 below `min_contact_force` after contact (contact_lost), `a / min(R1, |R2|)` above
 `hertz_validity_ratio` with `a = (3 P Rc / 4 E*)^(1/3)` (hertz_validity, only with
 `hertz_validity_alert: true`: by default it is a caveat, not an alert), the true scaled index

@@ -601,8 +601,8 @@ def test_noise_sensitivity_of_the_contact_point(offset):
     ``(2 sigma_m^2 + sigma_f^2 (2 |c|^2 - |T c|^2)) / P^2``; with the sensor at the sphere centre
     (``c = R n``) that is ``sqrt(2 (sigma_m^2 + R^2 sigma_f^2)) / P = 0.040 mm``, the figure of
     docs/contact_mechanics.md §2.7. A 30 mm sensor offset adds the lever arm of the force noise.
-    The measured RMS must be within [0.8, 1.2] of the estimate: far above the round-off floor, and a
-    wrong sign, a lost term or a biased solution would leave the band.
+    The measured RMS must be within [0.8, 1.2] of the estimate: far above the round-off floor, and
+    a wrong sign, a lost term or a biased solution would leave the band.
     """
     rng = np.random.default_rng(7)
     radius, P, sigma_f, sigma_m = 0.010, 5.0, 0.010, 1e-4

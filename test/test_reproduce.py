@@ -16,8 +16,8 @@ The paper's experiments (``grasp-stiffness reproduce``): the documented results 
 
 Case A (Fig. 12): concave > flat > convex and growth with the force (soft finger); the spectra
 equal the closed forms of docs/contact_mechanics.md §4.2-4.3; the literal eq. (20) is singular.
-Case B (Fig. 14): with equal forces the area [28] and lambda_min agree in rank (Spearman >= 0.9) and the
-symmetric grasp is the maximum of both in every group, for several seeds; with eq. (20) the
+Case B (Fig. 14): with equal forces the area [28] and lambda_min agree in rank (Spearman >= 0.9)
+and the symmetric grasp is the maximum of both in every group, for several seeds; with eq. (20) the
 correlation is undefined (None). Fig. 9: the check values of docs/contact_mechanics.md §1.7.
 """
 from __future__ import annotations

@@ -365,7 +365,8 @@ def tangential_stiffness(a, S, Q=0.0, mu=_INF, P=_INF, partial_slip: bool = True
     tangential load ``Q`` at constant ``P`` (Cattaneo-Mindlin; Johnson 1985, eq. 7.44
     differentiated, docs/contact_mechanics.md §1.4):
     ``kt = dQ/d delta_t = kt0 (1 - |Q|/(mu P))^(1/3)`` (``= 8 b / S`` with the stick radius
-    ``b``), and 0 at or beyond gross slip (``|Q| >= mu P``). ``a <= 0``, ``P <= 0`` or ``mu <= 0`` with partial slip give 0.
+    ``b``), and 0 at or beyond gross slip (``|Q| >= mu P``). ``a <= 0``, ``P <= 0`` or
+    ``mu <= 0`` with partial slip give 0.
 
     Parameters
     ----------

@@ -18,9 +18,9 @@ A rubber fingertip (Table I, R1 = 10 mm) touches rubber, polyethylene and alumin
 signed radius ratio R2/R1 in {-4, -2, +2, +4, inf} (Table I allows R2 in [-inf, -20] U [20, inf]
 mm). For P in [0, 10] N the normal stiffness is shown both as the paper's eq. (39), which is the
 secant P/delta, and as the tangent dP/d delta = 2 a E* (1.5 x larger, docs/contact_mechanics.md
-§1.3); kt is Mindlin's full-stick value (eq. 48) and ktau Lubkin's (eq. 59). The summary carries the check
-values of docs/contact_mechanics.md §1.7 and the finding that ktau = 4 (G*/E*) P Rc does not
-depend on the object's modulus.
+§1.3); kt is Mindlin's full-stick value (eq. 48) and ktau Lubkin's (eq. 59). The summary carries
+the check values of docs/contact_mechanics.md §1.7 and the finding that ktau = 4 (G*/E*) P Rc does
+not depend on the object's modulus.
 """
 from __future__ import annotations
 
