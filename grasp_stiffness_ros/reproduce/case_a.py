@@ -18,10 +18,10 @@ Three rubber fingertips (R1 = 10 mm) hold an aluminium object at ``d (sin t, 0, 
 ``t = pi/2, 7 pi/6, 11 pi/6``, ``d = 40 mm`` (eq. 60-61 decoded, docs/contact_mechanics.md §4.1),
 with convex (R2 = +40 mm), flat and concave (R2 = -40 mm) local curvature; the contact force goes
 from 0 to 10 N. Both contact models are evaluated: the paper's eq. (20) literally (one tangent
-axis, K singular, lambda_min == 0) and the package default isotropic soft finger; the raw lambda_min
-(SI, the paper's index) and the scaled lambda_min(S K S) with L = 40 mm; the tangent normal
-stiffness and the paper's secant eq. (39). Every spectrum is compared with the closed forms of
-docs/contact_mechanics.md §4.2-4.3.
+axis, K singular, lambda_min == 0) and the package default isotropic soft finger; the raw
+lambda_min (SI, the paper's index) and the scaled lambda_min(S K S) with L = 40 mm; the tangent
+normal stiffness and the paper's secant eq. (39). Every spectrum is compared with the closed
+forms of docs/contact_mechanics.md §4.2-4.3.
 """
 from __future__ import annotations
 
