@@ -22,6 +22,10 @@ import shutil
 import subprocess
 import sys
 
+from grasp_stiffness_ros.bag.analyze import analyze
+from grasp_stiffness_ros.core.param_file import load_config
+from grasp_stiffness_ros.sim import simulate
+from grasp_support import squeeze_wrench
 import numpy as np
 import pytest
 from rosbags.highlevel import AnyReader
@@ -29,11 +33,6 @@ from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, Qo
 from rosbags.interfaces import QosTime
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
-
-from grasp_stiffness_ros.bag.analyze import analyze
-from grasp_stiffness_ros.core.param_file import load_config
-from grasp_stiffness_ros.sim import simulate
-from grasp_support import squeeze_wrench
 
 ROOT = Path(__file__).resolve().parents[1]
 BAGS = sorted(p for p in (ROOT / 'bags').iterdir() if (p / 'metadata.yaml').exists())

@@ -21,10 +21,6 @@ the circular formulas of :mod:`contact_stiffness` for a sphere. Per-sample == ba
 """
 import math
 
-import numpy as np
-import pytest
-from scipy.special import ellipe
-
 from grasp_stiffness_ros.core import contact_stiffness as cs
 from grasp_stiffness_ros.core import elliptic_hertz as eh
 from grasp_stiffness_ros.core import elliptic_stiffness as es
@@ -33,6 +29,9 @@ from grasp_stiffness_ros.core.config import config_from_parameters
 from grasp_stiffness_ros.core.conventions import Level
 from grasp_stiffness_ros.core.grasp_stiffness import grasp_stiffness
 from grasp_stiffness_ros.core.pipeline import GraspPipeline
+import numpy as np
+import pytest
+from scipy.special import ellipe
 
 D = 0.040
 THETAS = (math.pi / 2, 7 * math.pi / 6, 11 * math.pi / 6)

@@ -19,13 +19,12 @@ counters of MonitorCore.ingest called per message (the node).
 """
 from pathlib import Path
 
-import numpy as np
-import pytest
-
 from grasp_stiffness_ros.bag.reader import read_wrenches
 from grasp_stiffness_ros.core.config import config_from_parameters
 from grasp_stiffness_ros.core.monitor import MonitorCore
 from grasp_stiffness_ros.core.param_file import load_config, load_parameters
+import numpy as np
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 BAGS = sorted(p for p in (ROOT / 'bags').iterdir() if (p / 'metadata.yaml').exists())

@@ -17,14 +17,13 @@ batch == per-sample, and robustness of the hot path.
 """
 import math
 
+from grasp_stiffness_ros.core.config import config_from_parameters
+from grasp_stiffness_ros.core.monitor import MonitorCore
+from grasp_stiffness_ros.core.pipeline import GraspPipeline
 from hypothesis import given, settings, strategies as st
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
-
-from grasp_stiffness_ros.core.config import config_from_parameters
-from grasp_stiffness_ros.core.monitor import MonitorCore
-from grasp_stiffness_ros.core.pipeline import GraspPipeline
 
 D = 0.040  # contact distance from the object centre, m
 R1 = 0.010  # fingertip radius, m

@@ -23,9 +23,6 @@ window, an alert's clearing count, a dropout).
 """
 from pathlib import Path
 
-import numpy as np
-import pytest
-
 from grasp_stiffness_ros.bag.analyze import alert_events, AlertEvents, iter_pipeline, run_pipeline
 from grasp_stiffness_ros.bag.reader import iter_wrench_windows, read_wrenches
 from grasp_stiffness_ros.core.batch import concatenate_results
@@ -33,6 +30,8 @@ from grasp_stiffness_ros.core.config import config_from_parameters
 from grasp_stiffness_ros.core.monitor import MonitorCore
 from grasp_stiffness_ros.core.param_file import load_config, load_parameters
 from grasp_stiffness_ros.core.state import GatheredWrenches
+import numpy as np
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 BAGS = sorted(p for p in (ROOT / 'bags').iterdir() if (p / 'metadata.yaml').exists())
