@@ -12,8 +12,9 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """
-grasp-stiffness analyze on the bundled bags and on hand-made bags: outputs, ground truth,
-expected alerts, closed-form index, and the documented errors for bad bags.
+Test grasp-stiffness analyze on the bundled bags and on hand-made bags.
+
+Outputs, ground truth, expected alerts, closed-form index, and the documented errors for bad bags.
 """
 import csv
 import json
@@ -46,7 +47,7 @@ def cli(*args):
 
 
 def ground_truth(bag):
-    """Expected events and true contact points {(finger, stamp_ns): xyz} from a bag."""
+    """Read the expected events and true contact points {(finger, stamp_ns): xyz} from a bag."""
     events, contacts = [], {}
     with AnyReader([bag], default_typestore=TS) as reader:
         conns = [c for c in reader.connections if c.topic.startswith('/ground_truth/')]

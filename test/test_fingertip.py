@@ -244,7 +244,8 @@ def test_vectorised_shapes(rng):
 
 
 def _normal_curvature_fd(tip, x, t, h=2e-5):
-    """Return the normal-section curvature along unit tangent ``t`` by finite differences.
+    """
+    Return the normal-section curvature along unit tangent ``t`` by finite differences.
 
     Step ``h`` along ``t`` and back onto the surface along the normal (bisection of S), then
     ``kappa = 2 s / h^2`` from the normal drop ``s`` (both sides averaged: O(h^2)).

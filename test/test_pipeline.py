@@ -12,8 +12,10 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """
-The assembled pipeline: the paper's symmetric grasp against closed forms, frame invariance,
-batch == per-sample, and robustness of the hot path.
+Test the assembled pipeline.
+
+The paper's symmetric grasp against closed forms, frame invariance, batch == per-sample, and
+robustness of the hot path.
 """
 import math
 
@@ -32,7 +34,7 @@ THETAS = (math.pi / 2, 7 * math.pi / 6, 11 * math.pi / 6)
 
 def paper_grasp_parameters(model='soft_finger', object_radius=0.04, frame_rotation=None,
                            **extra):
-    """The paper's section V grasp: sensors at the fingertip centres, 50 mm from the centre."""
+    """Return the paper's section V grasp, sensors at the fingertip centres 50 mm off centre."""
     rot = Rotation.identity() if frame_rotation is None else frame_rotation
     values = {'fingers': ['f1', 'f2', 'f3'], 'model': model, 'object.material': 'aluminium',
               'characteristic_length': 0.04}
@@ -130,7 +132,7 @@ def test_eigenvalues_invariant_under_rotating_the_grasp_frame():
 
 
 def random_sample_wrenches(rng, n):
-    """n samples of 3 fingers: loads, tangential parts, torsion, some absent / no contact."""
+    """Draw n samples of 3 fingers: loads, tangential parts, torsion, some absent / no contact."""
     W = np.full((n, 3, 6), np.nan)
     stale = np.zeros((n, 3), bool)
     for i in range(n):
@@ -206,7 +208,7 @@ def test_hot_path_never_raises_and_always_gives_a_status(values):
 
 
 def _states_as_arrays(states):
-    """The per-sample fields the batch result holds, stacked."""
+    """Stack the per-sample fields the batch result holds."""
     return {
         'index': np.array([s.index for s in states]),
         'stiffness': np.stack([s.stiffness for s in states]),
@@ -325,7 +327,7 @@ def test_eigenvalues_and_weakest_direction_of_both_paths():
 
 
 def test_gathered_wrenches_and_eager_raw_min_equal_the_plain_batch():
-    """GatheredWrenches (per-finger arrays + index) and raw_min_eigenvalue=True change nothing."""
+    """Passing GatheredWrenches (per-finger arrays + index), raw_min_eigenvalue=True: no change."""
     from grasp_stiffness_ros.core.state import GatheredWrenches
     rng = np.random.default_rng(31)
     n = 500
