@@ -12,8 +12,9 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """
-grasp-stiffness analyze on the bundled bags and on hand-made bags: outputs, ground truth,
-expected alerts, closed-form index, and the documented errors for bad bags.
+Test grasp-stiffness analyze on the bundled bags and on hand-made bags.
+
+Outputs, ground truth, expected alerts, closed-form index, and the documented errors for bad bags.
 """
 import csv
 import json
@@ -22,6 +23,10 @@ import shutil
 import subprocess
 import sys
 
+from grasp_stiffness_ros.bag.analyze import analyze
+from grasp_stiffness_ros.core.param_file import load_config
+from grasp_stiffness_ros.sim import simulate
+from grasp_support import squeeze_wrench
 import numpy as np
 import pytest
 from rosbags.highlevel import AnyReader
@@ -29,11 +34,6 @@ from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, Qo
 from rosbags.interfaces import QosTime
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
-
-from grasp_stiffness_ros.bag.analyze import analyze
-from grasp_stiffness_ros.core.param_file import load_config
-from grasp_stiffness_ros.sim import simulate
-from grasp_support import squeeze_wrench
 
 ROOT = Path(__file__).resolve().parents[1]
 BAGS = sorted(p for p in (ROOT / 'bags').iterdir() if (p / 'metadata.yaml').exists())
@@ -47,7 +47,7 @@ def cli(*args):
 
 
 def ground_truth(bag):
-    """Expected events and true contact points {(finger, stamp_ns): xyz} from a bag."""
+    """Read the expected events and true contact points {(finger, stamp_ns): xyz} from a bag."""
     events, contacts = [], {}
     with AnyReader([bag], default_typestore=TS) as reader:
         conns = [c for c in reader.connections if c.topic.startswith('/ground_truth/')]

@@ -16,8 +16,8 @@ Stability indices of a grasp stiffness matrix.
 
 * Raw index: the minimum eigenvalue of K in SI units (the paper's criterion, section V). It mixes
   N/m and N*m/rad and depends on the reference point (docs/contact_mechanics.md §4.6).
-* Scaled index (default): ``lambda_min(S K S)`` with ``S = diag(I, I/L)`` and a characteristic length
-  L, in N/m (docs/contact_mechanics.md §4.6, recommendation 1).
+* Scaled index (default): ``lambda_min(S K S)`` with ``S = diag(I, I/L)`` and a characteristic
+  length L, in N/m (docs/contact_mechanics.md §4.6, recommendation 1).
 * Reference-point-invariant pair: ``k_trans = lambda_min(K_tt)`` and
   ``k_rot = lambda_min(K_rr - K_rt K_tt^-1 K_tr) = 1 / lambda_max(C_rr)``.
 * Grasp area index of the paper's reference [28]: the area of the contact polygon.
@@ -38,9 +38,7 @@ PD_RTOL = 1e-9
 
 
 def scaling_vector(L: ArrayLike) -> NDArray[np.float64]:
-    """
-    Diagonal of ``S = diag(I3, I3 / L)`` (shape (..., 6)) for characteristic length(s) L in m.
-    """
+    """Return the diagonal of ``S = diag(I3, I3 / L)`` (shape (..., 6)) for length(s) L in m."""
     L = np.asarray(L, dtype=float)
     one = np.ones(L.shape + (3,))
     return np.concatenate([one, one / L[..., None]], axis=-1)
@@ -62,6 +60,7 @@ def scaling_outer(L: ArrayLike) -> NDArray[np.float64]:
     -------
     ndarray, shape (..., 6, 6)
         1 on the translational block, 1/L on the coupling blocks, 1/L^2 on the rotational one.
+
     """
     s = scaling_vector(L)
     return s[..., :, None] * s[..., None, :]
@@ -77,6 +76,7 @@ def scaled_stiffness(K: ArrayLike, L: ArrayLike) -> NDArray[np.float64]:
         Grasp stiffness in SI units.
     L : array-like, shape (...)
         Characteristic length, m (> 0).
+
     """
     return np.asarray(K, dtype=float) * scaling_outer(L)
 
@@ -100,6 +100,7 @@ def rms_contact_distance(sum_sq, count):
     -------
     float or ndarray, shape (N,)
         L in m.
+
     """
     if isinstance(count, int):
         return math.sqrt(sum_sq / count) if count else 1.0
@@ -108,9 +109,7 @@ def rms_contact_distance(sum_sq, count):
 
 
 def positive_definite(eigenvalues: ArrayLike) -> NDArray[np.bool_]:
-    """
-    True where ascending eigenvalues (..., 6) have lambda_min > PD_RTOL * lambda_max > 0.
-    """
+    """Return True where ascending eigenvalues (..., 6) have min > PD_RTOL * max > 0."""
     w = np.asarray(eigenvalues, dtype=float)
     top = w[..., -1]
     return (top > 0.0) & (w[..., 0] > PD_RTOL * top)
@@ -123,6 +122,7 @@ def invariant_pair(K: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float6
     Parameters
     ----------
     K : array-like, shape (..., 6, 6)
+        Grasp stiffness matrix (twist -> wrench, SI units), about the grasp origin.
 
     Returns
     -------
@@ -131,6 +131,7 @@ def invariant_pair(K: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float6
     k_rot : ndarray, shape (...)
         ``lambda_min`` of the Schur complement ``K_rr - K_rt K_tt^+ K_tr``, N*m/rad (the
         rotational stiffness when the object may translate freely; 1/lambda_max(C_rr)).
+
     """
     K = np.asarray(K, dtype=float)
     Ktt = K[..., :3, :3]
@@ -153,6 +154,7 @@ def grasp_area(points: ArrayLike) -> float:
     ----------
     points : array-like, shape (n, 3)
         Contact points, m.
+
     """
     p = np.asarray(points, dtype=float).reshape(-1, 3)
     if p.shape[0] < 3:

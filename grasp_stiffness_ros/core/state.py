@@ -173,7 +173,7 @@ class GraspState:
 
     @cached_property
     def weakest(self) -> NDArray[np.float64]:
-        """Return the unit eigenvector of the smallest eigenvalue (largest component > 0)."""
+        """Return the unit eigenvector of the smallest eigenvalue, largest component positive."""
         # On demand: the node reads it for markers and diagnostics only, far below 1 kHz.
         v = np.linalg.eigh(self.decomposed)[1][:, 0]
         if self.mode_transform is not None:  # index frequency: the lowest mode's shape
@@ -305,6 +305,7 @@ class GatheredWrenches:
     index : ndarray int (N, F)
         Row of each sample's wrench in its finger's array, -1 when the finger is absent
         (the gathered row is NaN, as update_many expects).
+
     """
 
     def __init__(self, per_finger: Sequence[NDArray[np.float64]], index: NDArray[np.int64]):

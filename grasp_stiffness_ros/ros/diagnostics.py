@@ -59,6 +59,7 @@ class RateMeter:
         Number of fingers.
     start_ns : int or None
         Node-clock time the counting starts (the first period runs from it).
+
     """
 
     def __init__(self, finger_count: int, start_ns: int | None = None) -> None:
@@ -75,6 +76,7 @@ class RateMeter:
         ----------
         now_ns : int
             Node-clock time (sim time aware), nanoseconds.
+
         """
         counts = list(self.counts)
         if self._previous_ns is not None and now_ns > self._previous_ns:
@@ -114,8 +116,9 @@ def rejected_pairs(counts, prefix: str = 'rejected.') -> list[tuple[str, int]]:
     counts : Mapping[str, int]
         A ``Counter`` of :class:`~..core.monitor.MonitorCore` (``rejected`` or one of
         ``finger_rejected``).
-    prefix : str
-        Prefix of every key.
+    prefix : str, optional
+        Prepended to every reason (default ``'rejected.'``).
+
     """
     reasons = list(REJECT_REASONS) + sorted(r for r in counts if r not in REJECT_REASONS)
     return [(prefix + reason, int(counts.get(reason, 0))) for reason in reasons]
@@ -141,6 +144,7 @@ def grasp_status(node_name: str, config: GraspConfig, monitor: MonitorCore,
         The active alerts (the core's, plus the watchdog's stale alerts).
     watchdog : bool
         True while every finger is silent on the node's clock.
+
     """
     return diagnostic_status(*_grasp_fields(node_name, config, monitor, state, alerts, watchdog))
 
@@ -211,16 +215,25 @@ def finger_status(node_name: str, config: GraspConfig, monitor: MonitorCore, j: 
 
     Parameters
     ----------
-    node_name, config, monitor, state, alerts
-        See :func:`grasp_status`.
+    node_name : str
+        The node's name (not the fully qualified one).
+    config : GraspConfig
+        Current configuration (the finger's ``frame_id`` and ``wrench_topic``).
+    monitor : MonitorCore
+        Source of the finger's gate (accepted count, tare bias) and rejection counters.
     j : int
         Index of the finger in ``config.contacts``.
+    state : GraspState or None
+        The last evaluated sample, None before the first one.
+    alerts : sequence of (kind, finger)
+        The active alerts; only the finger's own are used.
     rate_hz : float
         Messages per second over the last diagnostics period (node clock).
     received : int
         Messages received on the finger's topic since the start.
     topic : str
         The resolved input topic ('' = the configured ``wrench_topic``).
+
     """
     return diagnostic_status(*_finger_fields(node_name, config, monitor, j, state, alerts,
                                              rate_hz, received, topic))
@@ -295,6 +308,7 @@ def diagnostic_array(stamp: Time, node_name: str, config: GraspConfig, monitor: 
         Messages received per finger since the start.
     topics : sequence of str
         Resolved input topic per finger (optional).
+
     """
     msg = DiagnosticArray()
     msg.header.stamp = stamp
