@@ -224,8 +224,8 @@ def analyze_one(bag: str | Path, params: str | Path | None, out_dir: str | Path,
         stale = out / 'summary.json'
         if stale.exists():
             stale.unlink()
-        _analysis, status = _analyze_function()(bag, params, out, quiet=True, keep_result=False,
-                                              **kwargs)
+        analyze = _analyze_function()
+        _analysis, status = analyze(bag, params, out, quiet=True, keep_result=False, **kwargs)
         if status not in (0, 1):
             return _failed(bag, name, f'analyze exited with status {status}')
         summary = json.loads(stale.read_text(encoding='utf-8'))
