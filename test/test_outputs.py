@@ -67,6 +67,10 @@ def legacy_samples_csv(path, analysis):
     for f in fingers:
         header += [f'{f}.{c}' for c in ('status', 'friction_use', 'hertz_ratio')]
     header += ['alerts']
+    for f in fingers:
+        header += [f'{f}.{c}' for c in ('normal_stiffness', 'contact_semi_major',
+                                         'contact_semi_minor', 'hertz_caveat')]
+    header += ['index_std', 'natural_frequency_min', 'epsilon']
     cols = [list(map(str, r.stamp_ns.tolist())), list(map(repr, r.index.tolist())),
             list(map(repr, r.raw_min_eigenvalue.tolist())), list(map(str, r.level.tolist()))]
     cols += [list(map(repr, r.eigenvalues[:, i].tolist())) for i in range(6)]
@@ -86,6 +90,15 @@ def legacy_samples_csv(path, analysis):
         cols.append(list(map(repr, r.friction_use[:, j].tolist())))
         cols.append(list(map(repr, r.hertz_ratio[:, j].tolist())))
     cols.append(['"' + alert_message(a) + '"' for a in r.alerts])
+    for j in range(len(fingers)):
+        cols += [list(map(repr, r.normal_stiffness[:, j].tolist())),
+                 list(map(repr, r.contact_semi_major[:, j].tolist())),
+                 list(map(repr, r.contact_semi_minor[:, j].tolist())),
+                 list(map(str, r.hertz_caveat[:, j].astype(int).tolist()))]
+    n = len(r.stamp_ns)
+    for name in ('index_std', 'natural_frequency_min', 'epsilon'):
+        values = getattr(r, name)
+        cols.append(['nan'] * n if values is None else list(map(repr, values.tolist())))
     with open(path, 'w', encoding='utf-8', newline='') as fh:
         fh.write(','.join(header) + '\n')
         fh.writelines(','.join(row) + '\n' for row in (zip(*cols) if len(r.stamp_ns) else ()))
@@ -167,7 +180,8 @@ def test_samples_csv_values_round_trip_as_the_old_writer(analysed):
         assert ',nan,' in text and 'NaN' not in text
         first = text.split('\n')[1].split(',')
         assert first[0] == old[1][0] and first[10] in ('0', '1')
-        assert text.split('\n')[1].endswith('"' + old[1][-1] + '"')
+        alerts = old[1][old[0].index('alerts')]
+        assert ',"' + alerts + '",' in text.split('\n')[1]  # the alerts column quoted
 
 
 def test_results_mcap_reads_back_as_the_old_file(analysed):
@@ -285,15 +299,20 @@ def test_interruption_leaves_partial_files_and_says_how_far(analysed, tmp_path):
 
 def test_ctrl_c_while_writing_keeps_partial_files(tmp_path, monkeypatch):
     bag = ROOT / 'bags' / 'two_finger_pinch'
+    written = []
+    original = outputs.ResultsMcap.write
 
     def interrupted(self, result):
-        raise KeyboardInterrupt
+        if written:  # the second window: Ctrl-C while writing it
+            raise KeyboardInterrupt
+        original(self, result)
+        written.append(int(result.stamp_ns[-1]))
     monkeypatch.setattr(outputs.ResultsMcap, 'write', interrupted)
     with pytest.raises(KeyboardInterrupt):
-        analyze(bag, bag / 'grasp_monitor.yaml', tmp_path)
+        analyze(bag, bag / 'grasp_monitor.yaml', tmp_path, window_messages=600)
     summary = json.loads((tmp_path / 'summary.json').read_text())
     assert summary['complete'] is False and 'KeyboardInterrupt' in summary['error']
-    assert summary['samples'] > 0 and summary['analysed_until_ns'] is None
+    assert summary['samples'] > 0 and summary['analysed_until_ns'] == written[0]
     assert (tmp_path / 'samples.csv.partial').exists()
     assert not (tmp_path / 'samples.csv').exists()
 
@@ -402,7 +421,9 @@ def test_sample_columns_declare_the_contract_order(analysed):
     names = [c.name for c in columns]
     assert names[:10] == ['stamp_ns', 'index', 'raw_min_eigenvalue', 'level'] + [
         f'eig_{i}' for i in range(6)]
-    assert names[-1] == 'alerts'
+    # The contract's and the earlier extensions' columns end with 'alerts'; #12's follow.
+    assert names[-3:] == ['index_std', 'natural_frequency_min', 'epsilon']
+    assert names[names.index('alerts') + 1] == f'{analysis.config.fingers[0]}.normal_stiffness'
     assert {c.kind for c in columns} <= {'int', 'flag', 'small', 'float', 'text'}
     r = analysis.result
     for c in columns:

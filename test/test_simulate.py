@@ -236,7 +236,7 @@ def test_params_file(name):
     for f in sc.fingers:
         block = params['contacts'][f.name]
         assert set(block) == fields
-        assert block['wrench_topic'] == sim.wrench_topic(f.name)
+        assert block['wrench_topic'] == sim.wrench_topic(f.name).lstrip('/')  # relative
         # The poses come from trigonometry: equal up to the last bits a CPU may change.
         assert _same_values(tuple(block['sensor_position']), f.sensor_position)
         assert _same_values(tuple(block['sensor_orientation']), f.sensor_orientation)
