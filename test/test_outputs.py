@@ -68,8 +68,8 @@ def legacy_samples_csv(path, analysis):
         header += [f'{f}.{c}' for c in ('status', 'friction_use', 'hertz_ratio')]
     header += ['alerts']
     for f in fingers:
-        header += [f'{f}.{c}' for c in ('normal_stiffness', 'contact_semi_major',
-                                         'contact_semi_minor', 'hertz_caveat')]
+        header += [f'{f}.{c}' for c in (
+            'normal_stiffness', 'contact_semi_major', 'contact_semi_minor', 'hertz_caveat')]
     header += ['index_std', 'natural_frequency_min', 'epsilon']
     cols = [list(map(str, r.stamp_ns.tolist())), list(map(repr, r.index.tolist())),
             list(map(repr, r.raw_min_eigenvalue.tolist())), list(map(str, r.level.tolist()))]
