@@ -113,8 +113,6 @@ def test_design_example_copy_is_unchanged():
 
 
 def test_design_example_copy_is_verbatim():
-    if not DESIGN_DOC.exists():
-        pytest.skip('docs/design.md not in this checkout')
     text = DESIGN_DOC.read_text(encoding='utf-8')
     section = text[text.index('## 4. Parameters'):]
     start = section.index('```yaml\n') + len('```yaml\n')
