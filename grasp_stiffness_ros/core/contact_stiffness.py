@@ -753,7 +753,19 @@ def contact_coefficients_float(P: float, Q: float, Mz: float, R1: float, R2: flo
         if a > 0.0:
             kt = 8.0 * a / S  # eq. 48
             ktau = (16.0 / 3.0) * Gstar * a * a * a  # eq. 59
-            if partial_slip:
+            if partial_slip and mu > 0.0 and P > 0.0 and spin_cap > 0.0:
+                # The common case (NaN compares false): each load ratio once, shared by the
+                # partial-slip laws and the friction use (the general branches below give the
+                # same numbers).
+                ratio = abs(Q) / (mu * P)
+                spin = abs(Mz) / spin_cap
+                kt = 0.0 if ratio >= 1.0 else kt * (1.0 - ratio) ** _THIRD
+                x = _stick_ratio_float(spin)
+                ktau = ktau * x * x * x
+                if ratio == ratio and spin == spin:
+                    return (a, kn, kt, ktau, _limit_use(ratio, spin),
+                            a / min(abs(R1), abs(R2)))
+            elif partial_slip:
                 if mu != mu or P != P:
                     kt = _NAN
                 elif mu <= 0.0 or P <= 0.0:
