@@ -274,3 +274,43 @@ def test_samples_csv_appends_the_measures(tmp_path):
         rows = list(csv.reader(fh))
     assert rows[0][-3:] == ['index_std', 'natural_frequency_min', 'epsilon']
     assert all(v == 'nan' for row in rows[1:] for v in row[-3:])
+
+
+def _finite_difference_std(cfg, W, index_of):
+    """Return the first-order std from central differences of ``index_of`` (fresh pipelines)."""
+    sigma = [FORCE_STD] * 3 + [TORQUE_STD] * 3
+    var = 0.0
+    for j in range(W.shape[0]):
+        for k, h in enumerate(sigma):
+            plus, minus = W.copy(), W.copy()
+            plus[j, k] += h
+            minus[j, k] -= h
+            g = (index_of(cfg, plus) - index_of(cfg, minus)) / (2.0 * h)
+            var += (g * h) ** 2
+    return math.sqrt(var)
+
+
+@pytest.mark.parametrize('radii', [(0.01, 0.01, 0.01), (0.012, 0.012, 0.01),
+                                   (0.01, 0.04, 0.025)], ids=['sphere', 'spheroid', 'ellipsoid'])
+def test_index_std_is_the_gradient_of_the_index_the_pipeline_computes(radii):
+    """
+    Check that index_std's probes follow the sample's own contact model (elliptical tips).
+
+    The reference differentiates GraspPipeline.update itself, one fresh pipeline per probe:
+    for an ellipsoidal tip it sees the exact elliptical Hertz contact, so a probe chain that
+    fell back to a circular contact would be off by the model difference, not by O(h^2).
+    """
+    base = load_config(CONFIGS[1])
+    radii_changes = {f'contacts.{f}.fingertip_radii': list(radii) for f in base.fingers}
+    cfg = _noisy(base, **radii_changes)
+    W = _nominal(cfg, np.random.default_rng(5))
+
+    def index_of(c, wrenches):
+        return GraspPipeline(c).update(0, [tuple(w) for w in wrenches]).index
+
+    state = GraspPipeline(cfg).update(0, [tuple(w) for w in W])
+    assert all(f.in_contact for f in state.fingers)
+    reference = _finite_difference_std(cfg, W, index_of)
+    assert state.index_std == pytest.approx(reference, rel=2e-3)
+    batch = GraspPipeline(cfg).update_many([0], W[None])
+    assert batch.index_std[0] == pytest.approx(reference, rel=2e-3)

@@ -50,12 +50,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import math
+from operator import add
 from typing import Sequence, TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import contact_stiffness as cs
+from . import elliptic_stiffness as es
 from .config import GraspConfig
 from .contact_frame import contact_frame, contact_frames, TANGENT_EPS
 from .contact_sensing import sense_contact, sense_contacts
@@ -171,28 +173,43 @@ def _finger_quadratic_float(pipeline: GraspPipeline, j: int, w: Sequence[float],
                                  est.tangential_force, est.torsion)
     (_, R1, R2, Estar, S, Gstar, r00, r01, r02, r10, r11, r12, r20, r21, r22,
      o0, o1, o2) = pipeline._finger_constants[j]
-    R1 = R1 or fm.fingertip_radius(point)
     fx, fy, fz = ft
     Q = math.sqrt(fx * fx + fy * fy + fz * fz)
-    _, kn, kt, ktau, _, _ = cs.contact_coefficients_float(
-        P, Q, tau, R1, R2, Estar, S, Gstar, cfg.friction_coefficient, cfg.partial_slip,
-        cfg.normal_stiffness)
+    elastic = pipeline._elastic[j]
+    mu, slip, normal_kind = cfg.friction_coefficient, cfg.partial_slip, cfg.normal_stiffness
+    if elastic is None:
+        _, kn, kt, ktau, _, _ = cs.contact_coefficients_float(
+            P, Q, tau, R1, R2, Estar, S, Gstar, mu, slip, normal_kind)
+    else:  # the elliptical contact at the point's principal radii, as update() (§1.9)
+        R1M, R1m, d1 = fm.fingertip.principal_frame_float(point)
+        _, _, kn, kt_major, kt, ktau, _, _ = es.elliptic_coefficients_float(
+            P, Q, tau, R1M, R1m, R2, elastic, mu, slip, normal_kind)
     (x0, _, z0), (x1, _, z1), (x2, _, z2) = contact_frame(normal, ft, previous_x=previous_x,
                                                           eps=TANGENT_EPS)
+    xg = (r00 * x0 + r01 * x1 + r02 * x2, r10 * x0 + r11 * x1 + r12 * x2,
+          r20 * x0 + r21 * x1 + r22 * x2)
     zg = (r00 * z0 + r01 * z1 + r02 * z2, r10 * z0 + r11 * z1 + r12 * z2,
           r20 * z0 + r21 * z1 + r22 * z2)
+    if elastic is not None:  # kt_minor plus a spring dk along d1; kt along x (as update())
+        dk = kt_major - kt
+        c = x0 * d1[0] + x1 * d1[1] + x2 * d1[2]
+        kt_minor, kt = kt, kt + dk * c * c
+        dg = (r00 * d1[0] + r01 * d1[1] + r02 * d1[2], r10 * d1[0] + r11 * d1[1] + r12 * d1[2],
+              r20 * d1[0] + r21 * d1[1] + r22 * d1[2])
     c0, c1, c2 = point
     pg = (o0 + (r00 * c0 + r01 * c1 + r02 * c2), o1 + (r10 * c0 + r11 * c1 + r12 * c2),
           o2 + (r20 * c0 + r21 * c1 + r22 * c2))
     if cfg.model == 'paper':
-        xg = (r00 * x0 + r01 * x1 + r02 * x2, r10 * x0 + r11 * x1 + r12 * x2,
-              r20 * x0 + r21 * x1 + r22 * x2)
         t = paper_terms(kn, kt, ktau, pg, xg, zg)
-    else:
+    elif elastic is None:
         t = soft_finger_terms(kn, kt, ktau, pg, zg)
+    else:
+        t = tuple(map(add, soft_finger_terms(kn, kt_minor, ktau, pg, zg),
+                      paper_terms(0.0, dk, 0.0, pg, dg, zg)))
     q = sum([a * b for a, b in zip(t, u)])
     if cfg.geometric_stiffness:
-        G = geometric_stiffness(P, np.array(zg), np.array(pg), R1, fm.object_radius)
+        G = geometric_stiffness(P, np.array(zg), np.array(pg), R1 or fm.fingertip_radius(point),
+                                fm.object_radius)
         q += float(np.dot(_UPPER_WEIGHT * G[_UI, _UJ], u))
     return q
 
@@ -287,29 +304,41 @@ def _finger_quadratic_batch(pipeline: GraspPipeline, j: int, w: NDArray[np.float
     ft = np.where(ok[:, None], ft, np.nan)
     tau = np.where(ok, est.torsion, np.nan)
     Q = np.sqrt(np.sum(ft * ft, axis=1))
-    if fm.sphere_radius > 0.0:
+    mu, slip, normal_kind = cfg.friction_coefficient, cfg.partial_slip, cfg.normal_stiffness
+    if fm.elastic is None:
         R1 = fm.sphere_radius
-    else:
+        _, kn, kt, ktau, _, _ = cs.contact_coefficients(
+            P, Q, tau, R1, fm.object_radius, fm.contact_modulus, fm.tangential_compliance,
+            fm.torsional_modulus, mu, partial_slip=slip, normal=normal_kind)
+    else:  # the elliptical contact at the points' principal radii, as the batch path (§1.9)
         R1 = np.asarray(fm.fingertip.mean_radius_of_curvature(point), dtype=float)
-    co = cs.contact_coefficients(
-        P, Q, tau, R1, fm.object_radius, fm.contact_modulus, fm.tangential_compliance,
-        fm.torsional_modulus, cfg.friction_coefficient, partial_slip=cfg.partial_slip,
-        normal=cfg.normal_stiffness)
+        R1M, R1m, d1 = fm.fingertip.principal_frame(point)
+        _, _, kn, kt_major, kt, ktau, _, _ = es.elliptic_coefficients(
+            P, Q, tau, R1M, R1m, fm.object_radius, fm.elastic, mu, partial_slip=slip,
+            normal=normal_kind)
     # Probe rows are unrelated samples: no forward fill of x across them matters here, as
     # the noise step keeps |f_t| far above TANGENT_EPS.
     frames = contact_frames(normal, ft, eps=TANGENT_EPS)
     R = np.array(fm.rotation)
+    xg = frames[:, :, 0] @ R.T
     zg = frames[:, :, 2] @ R.T
     pg = point @ R.T + np.array(fm.position)
-    kn, kt, ktau = (np.where(ok, v, 0.0) for v in (
-        co.normal_stiffness, co.tangential_stiffness, co.torsional_stiffness))
+    if fm.elastic is not None:  # kt_minor plus a spring dk along d1; kt along x
+        dk = kt_major - kt
+        cos = np.sum(frames[:, :, 0] * d1, axis=1)
+        kt_minor, kt = kt, kt + dk * cos * cos
+        dk, kt_minor = np.where(ok, dk, 0.0), np.where(ok, kt_minor, 0.0)
+        dg = tuple(np.where(ok, v, 0.0) for v in (d1 @ R.T).T)
+    kn, kt, ktau = (np.where(ok, v, 0.0) for v in (kn, kt, ktau))
     p = tuple(np.where(ok, v, 0.0) for v in pg.T)
     z = tuple(np.where(ok, v, 0.0) for v in zg.T)
     if cfg.model == 'paper':
-        xg = frames[:, :, 0] @ R.T
         t = paper_terms(kn, kt, ktau, p, tuple(np.where(ok, v, 0.0) for v in xg.T), z)
-    else:
+    elif fm.elastic is None:
         t = soft_finger_terms(kn, kt, ktau, p, z)
+    else:
+        t = tuple(map(add, soft_finger_terms(kn, kt_minor, ktau, p, z),
+                      paper_terms(0.0, dk, 0.0, p, dg, z)))
     q = np.zeros(w.shape[0])
     for k, term in enumerate(t):
         q += term * weights[:, k]
