@@ -609,6 +609,105 @@ def test_valid_edges_are_accepted(name, value):
     config_from_parameters(minimal(**{name: value}))
 
 
+# --- bounds (issue #14): every number has a stated range -----------------------------------
+
+#: (parameter, value beyond its bound, the bound's words in the message).
+BEYOND_BOUNDS = [
+    ('diagnostic_period', 1e-9, 'in [0.1, 60.0]'),
+    ('diagnostic_period', 3600.0, 'in [0.1, 60.0]'),
+    ('tare_samples', 10 ** 20, 'in [1, 100000]'),
+    ('tare_samples', 2 ** 63 - 1, 'in [1, 100000]'),
+    ('alert_clear_samples', 10 ** 6, 'in [1, 100000]'),
+    ('stale_timeout', 2.0 ** 63, 'in [0.001, 3600.0]'),
+    ('stale_timeout', 1e300, 'in [0.001, 3600.0]'),
+    ('pose_timeout', 1e-6, 'in [0.001, 3600.0]'),
+    ('sync_wait_timeout', 1e9, 'in [0.0, 60.0]'),
+    ('sync_slop', 2.0, 'in (0.0, 1.0]'),
+    ('ferrari_canny_rate', 1e6, 'in (0.0, 100.0]'),
+    ('wrench_filter_cutoff', 1e12, 'in [0.0, 10000.0]'),
+    ('characteristic_length', 1e200, 'in [0.0, 10.0]'),
+    ('friction_coefficient', 1e30, 'in (0.0, 10.0]'),
+    ('max_force', 1e30, 'in (0.0, 1e+06]'),
+    ('max_torque', 1e30, 'in (0.0, 100000.0]'),
+    ('object.youngs_modulus', 1e300, 'in [0.0, 1e+13]'),
+    ('object.mass', 1e9, 'in [0.0, 10000.0]'),
+    ('object.inertia', [1e9, 1.0, 1.0, 0.0, 0.0, 0.0], 'element 0 must be in [-10000.0, 10000.0]'),
+    ('contacts.f1.sensor_position', [1e200, 0.0, 0.0], 'element 0 must be in [-10.0, 10.0]'),
+    ('contacts.f1.sensor_position', [0.0, 0.0, -10.5], 'element 2 must be in [-10.0, 10.0]'),
+    ('contacts.f1.fingertip_center', [0.0, 2.0, 0.0], 'element 1 must be in [-1.0, 1.0]'),
+    ('contacts.f1.fingertip_radii', [0.01, 0.01, 1.5], 'element 2 must be in (0.0, 1.0]'),
+    ('contacts.f1.object_radius', 1e200, 'in [-1000.0, 1000.0]'),
+    ('contacts.f1.fingertip_youngs_modulus', 1e300, 'in [0.0, 1e+13]'),
+    ('contacts.f1.fingertip_facing', [1e200, 0.0, 0.0], 'in [-1000.0, 1000.0]'),
+    ('contacts.f1.force_noise_std', 1e9, 'in [0.0, 1000.0]'),
+    ('stability_threshold', 1e300, 'in [0.0, 1e+12]'),
+]
+
+
+@pytest.mark.parametrize(('name', 'value', 'bound'), BEYOND_BOUNDS,
+                         ids=[f'{n}={v!r}' for n, v, _ in BEYOND_BOUNDS])
+def test_values_beyond_the_bounds_are_rejected_naming_parameter_and_bound(name, value, bound):
+    err = raises_naming(name, minimal(**{name: value}))
+    assert bound in str(err), str(err)
+
+
+@pytest.mark.parametrize(('name', 'value'), [
+    ('diagnostic_period', 0.1), ('diagnostic_period', 60.0), ('tare_samples', 100_000),
+    ('alert_clear_samples', 100_000), ('stale_timeout', 3600.0), ('pose_timeout', 0.001),
+    ('sync_wait_timeout', 60.0), ('contacts.f1.sensor_position', [10.0, -10.0, 0.0]),
+    ('contacts.f1.fingertip_radii', [1.0, 1.0, 1.0]), ('contacts.f1.object_radius', -1000.0),
+    ('contacts.f1.object_radius', 1000.0), ('object.youngs_modulus', 1e13),
+])
+def test_the_bounds_themselves_are_accepted(name, value):
+    config_from_parameters(minimal(**{name: value}))
+
+
+#: Numbers whose range is not a spec bound: the quaternion is bounded by its unit norm.
+UNBOUNDED_ABOVE = {'sensor_orientation'}
+
+
+def test_every_number_has_a_lower_and_an_upper_bound():
+    """Audit: every double, integer and double array states both bounds (or a choice list)."""
+    for spec in GLOBAL_PARAMETERS + FINGER_PARAMETERS:
+        if spec.param_type not in ('double', 'integer', 'double_array'):
+            continue
+        if spec.choices is not None or spec.name in UNBOUNDED_ABOVE:
+            continue
+        assert spec.minimum is not None and spec.maximum is not None, spec.name
+        assert spec.constraint_text(), spec.name
+
+
+def test_the_bounds_are_stated_in_the_parameter_table():
+    table = parameter_table_markdown()
+    row = next(line for line in table.splitlines() if line.startswith('| `diagnostic_period`'))
+    assert '[in [0.1, 60.0]]' in row
+    row = next(line for line in table.splitlines()
+               if line.startswith('| `contacts.<finger>.sensor_position`'))
+    assert 'each in [-10.0, 10.0]' in row
+    row = next(line for line in table.splitlines()
+               if line.startswith('| `contacts.<finger>.object_radius`'))
+    assert 'in [-1000.0, 1000.0] or .inf / -.inf' in row
+
+
+def test_params_command_refuses_the_issue_14_files(tmp_path):
+    """``grasp-stiffness params`` goes through the same validation: exit 2, parameter named."""
+    import subprocess
+    import sys
+    text = THREE_FINGER.read_text(encoding='utf-8')
+    cases = [('diagnostic_period: 1.0', 'diagnostic_period: 1e-9', 'diagnostic_period'),
+             ('tare_samples: 100', 'tare_samples: 100000000000000000000', 'tare_samples')]
+    position = text.split('sensor_position: ', 1)[1].split('\n', 1)[0]
+    cases.append((f'sensor_position: {position}', 'sensor_position: [1.0e200, 0.0, 0.0]',
+                  'contacts.f1.sensor_position'))
+    for old, new, name in cases:
+        assert old in text, old
+        path = write(tmp_path, text.replace(old, new, 1))
+        proc = subprocess.run([sys.executable, '-m', 'grasp_stiffness_ros', 'params', str(path)],
+                              capture_output=True, text=True, cwd=ROOT)
+        assert proc.returncode == 2, proc.stdout + proc.stderr
+        assert f'error: {name}: ' in proc.stderr and 'must be in' in proc.stderr, proc.stderr
+
+
 def test_concave_limit_uses_the_largest_radius_of_curvature():
     # semi-axes (10, 10, 5) mm: largest principal radius of curvature 10^2 / 5 = 20 mm
     radii = [0.01, 0.01, 0.005]

@@ -292,6 +292,22 @@ RUNTIME_INVALID = [
     ('partial_slip', 1),
     ('fingers', ['f1', 'f2']),
     ('contacts.f1.frame_id', 'other'),
+    # issue #14: bounds, and hostile types through the run-time path
+    ('stale_timeout', 2 ** 63 - 1),  # an INTEGER for a double: was accepted, broke the timers
+    ('pose_timeout', 1e300),
+    ('diagnostic_period', 1e-9),
+    ('diagnostic_period', math.inf),
+    ('tare_samples', 2 ** 62),
+    ('tare_samples', -5),
+    ('tare_samples', True),
+    ('alert_clear_samples', 2.0),
+    ('max_force', 'abc'),
+    ('stability_threshold', math.nan),
+    ('contacts.f1.sensor_position', [1e200, 0.0, 0.0]),
+    ('contacts.f1.sensor_position', []),
+    ('contacts.f1.fingertip_radii', [0.01, 0.01, 0.01, 0.01]),
+    ('contacts.f1.fingertip_center', [True, False, True]),
+    ('object.inertia', [1e9, 1.0, 1.0, 0.0, 0.0, 0.0]),
 ]
 
 
@@ -325,6 +341,27 @@ class TestRuntime:
         assert not result.successful
         assert 'contacts.f1.fingertip_radii' in result.reason
         assert 'element 1' in result.reason
+
+    def test_huge_timeout_through_the_service_is_refused_and_the_node_keeps_working(
+            self, harness):
+        """An int64 ``stale_timeout`` was accepted and broke the timers (issue #14)."""
+        h = harness
+        client = AsyncParameterClient(h.io, 'grasp_monitor')
+        assert h.spin_until(lambda: client.services_are_ready())
+        # (rclpy's check of the descriptor's range, made from the same spec bound, answers
+        # first: 'out of range Min: 0.001, Max: 3600.0')
+        for name, value, bound in (('stale_timeout', 2 ** 63 - 1, '3600'),
+                                   ('diagnostic_period', 1e-9, '0.1')):
+            future = client.set_parameters([Parameter(name, value=value)])
+            assert h.spin_until(future.done)
+            result = future.result().results[0]
+            assert not result.successful
+            assert name in result.reason and bound in result.reason, result.reason
+        before = h.node.get_parameter('stale_timeout').value
+        result = h.node.set_parameters([Parameter('stale_timeout', value=0.2)])[0]
+        assert result.successful, result.reason
+        assert h.node.monitor.sync.stale_timeout_ns == 200_000_000
+        assert h.node.set_parameters([Parameter('stale_timeout', value=before)])[0].successful
 
     def test_runtime_updates_applied(self, harness):
         h = harness

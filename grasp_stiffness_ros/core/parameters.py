@@ -37,7 +37,18 @@ pointing out of the tool face towards the fingertip. ``fingertip_half_angle`` bo
 between a sensed contact normal and the facing direction (sensing reports ``sign_inverted`` or
 ``inconsistent`` outside it).
 
-The module is over 500 lines because the spec table alone is about 280 of them; the per-value
+Bounds (issue #14). Every number has a stated range, so that no value that passes the
+validation can stall or overflow the node later: a period or timeout is bounded below (a timer
+firing at GHz starves the input callbacks) and above (nanosecond timer periods must fit in
+int64); a count is bounded by what the node can wait for (:data:`MAX_SAMPLES`, 100 s at 1 kHz);
+a position lies within :data:`REACH_M` of the grasp origin, a fingertip's offset and semi-axes
+within :data:`FINGERTIP_SIZE_M`; moduli, forces, masses and ratios are finite and within a
+physical range. The bounds are part of the spec, so the ROS descriptors, the generated
+parameter tables (:mod:`~grasp_stiffness_ros.core.param_docs`) and the messages of
+:func:`coerce_value` all state them; ``grasp-stiffness params``, ``load_config``, the node's
+declaration and its run-time changes all go through :func:`coerce_value`.
+
+The module is over 500 lines because the spec table alone is about 300 of them; the per-value
 check stays beside the spec it reads.
 """
 from __future__ import annotations
@@ -59,7 +70,8 @@ __all__ = [
     'PARAM_TYPES', 'MODELS', 'ParamSpec', 'GLOBAL_PARAMETERS', 'OBJECT_PARAMETERS',
     'FINGER_PARAMETERS', 'GLOBAL_BY_NAME', 'FINGER_BY_NAME', 'defaults_for_model',
     'finger_parameters', 'finger_defaults', 'parameter_spec', 'coerce_value', 'format_value',
-    'bound_text',
+    'bound_text', 'REACH_M', 'FINGERTIP_SIZE_M', 'MIN_TIMEOUT_S', 'MAX_PERIOD_S', 'MAX_SAMPLES',
+    'MAX_MODULUS_PA', 'MIN_DIAGNOSTIC_PERIOD_S',
 ]
 
 #: Parameter types, named as ROS 2 names them (rcl_interfaces/ParameterType).
@@ -70,6 +82,23 @@ PARAM_TYPES: Final[tuple[str, ...]] = (
 MODELS: Final[tuple[str, ...]] = ('soft_finger', 'paper')
 
 _FINGER_TEMPLATE: Final = '{finger}'
+
+#: Reach of a position in ``grasp_frame`` (``sensor_position``), per axis [m].
+REACH_M: Final[float] = 10.0
+#: Largest fingertip offset from its sensor and largest semi-axis, per axis [m].
+FINGERTIP_SIZE_M: Final[float] = 1.0
+#: Shortest timeout [s]: one sample period at 1 kHz.
+MIN_TIMEOUT_S: Final[float] = 0.001
+#: Longest period or timeout [s] (an hour; its nanoseconds fit an int64 timer period).
+MAX_PERIOD_S: Final[float] = 3600.0
+#: Shortest ``diagnostic_period`` [s]: /diagnostics is a status topic (diagnostic_updater
+#: publishes it at 1 Hz); 10 Hz at most keeps its cost off the 1 kHz input path (at 1e-9 s the
+#: node sent ~800 per second and computed 11 % of its samples, issue #14).
+MIN_DIAGNOSTIC_PERIOD_S: Final[float] = 0.1
+#: Largest sample count (``tare_samples``, ``alert_clear_samples``): 100 s at 1 kHz.
+MAX_SAMPLES: Final[int] = 100_000
+#: Largest elastic modulus [Pa]: ten times diamond's (E = 1.2e12 Pa).
+MAX_MODULUS_PA: Final[float] = 1e13
 
 
 @dataclass(frozen=True)
@@ -106,7 +135,8 @@ class ParamSpec:
     exclusive_minimum, exclusive_maximum : bool
         Make the bound strict.
     allow_infinite : bool
-        Accept +-inf (``object_radius: .inf`` is a flat surface). NaN is never accepted.
+        Accept +-inf beyond the bounds, which then apply to the finite values
+        (``object_radius: .inf`` is a flat surface). NaN is never accepted.
     required : bool
         No default: the parameter must be given (``sensor_position``).
 
@@ -192,6 +222,8 @@ class ParamSpec:
             parts.append(f'length {self.length}')
         bound = bound_text(self)
         if bound:
+            if self.allow_infinite:
+                bound += ' or .inf / -.inf'
             parts.append(('each ' if self.param_type == 'double_array' else '') + bound)
         return '; '.join(parts)
 
@@ -203,8 +235,8 @@ def format_value(value: object) -> str:
     if isinstance(value, float):
         if math.isinf(value):
             return '.inf' if value > 0 else '-.inf'
-        if math.isnan(value) or value != int(value):
-            return format(value, '.6g')
+        if math.isnan(value) or value != int(value) or abs(value) >= 1e6:
+            return format(value, '.6g')  # 1e+13, not 10000000000000.0
         return repr(value)
     if isinstance(value, str):
         return value if value else "''"
@@ -250,72 +282,78 @@ GLOBAL_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
     _P('geometric_stiffness', 'bool', False,
        'add the preload/curvature stiffness (docs/contact_mechanics.md §5)'),
     _P('friction_coefficient', 'double', 0.8, 'Coulomb friction coefficient mu',
-       minimum=0.0, exclusive_minimum=True),
+       minimum=0.0, maximum=10.0, exclusive_minimum=True),
     _P('index', 'string', 'scaled',
        'stability index: scaled = lambda_min(S K S), S = diag(I, I/L) [N/m]; raw = lambda_min(K) '
        'in SI; frequency = lowest natural frequency of the held object [Hz] (needs object.mass '
        'and object.inertia)', choices=('scaled', 'raw', 'frequency'), paper_default='raw'),
     _P('characteristic_length', 'double', 0.04,
        'L of the scaled index; 0.0 = RMS distance of the contacts from the grasp origin',
-       unit='m', minimum=0.0),
+       unit='m', minimum=0.0, maximum=REACH_M),
     # -- grasp measures beyond the paper (core/measures.py)
     _P('alert_confidence', 'double', 0.0,
        'z of the unstable alert: raised when index + z index_std < stability_threshold (needs '
-       'the contacts.<finger> noise std); 0.0 = off, the index alone', minimum=0.0),
+       'the contacts.<finger> noise std); 0.0 = off, the index alone', minimum=0.0,
+       maximum=10.0),
     _P('ferrari_canny', 'bool', False,
        'compute the Ferrari-Canny epsilon (L1, 8-edge cones, torque / characteristic length) '
        'of the sensed contacts: every sample offline, at ferrari_canny_rate in the node'),
     _P('ferrari_canny_rate', 'double', 10.0,
        'rate of the epsilon computation in the node, on the latest sample', unit='Hz',
-       minimum=0.0, exclusive_minimum=True),
+       minimum=0.0, maximum=100.0, exclusive_minimum=True),
     _P('min_contact_force', 'double', 0.2,
-       'a finger whose normal force P is below this is not in contact', unit='N', minimum=0.0),
+       'a finger whose normal force P is below this is not in contact', unit='N', minimum=0.0,
+       maximum=1e4),
     _P('stability_threshold', 'double', 1000.0,
        'an index below this raises alert unstable (N/m for index scaled, SI for raw)',
-       minimum=0.0),
+       minimum=0.0, maximum=1e12),
     _P('slip_warning_ratio', 'double', 0.8,
-       'friction use |f_t|/(mu P) or spin use above this raises alert slip_risk', minimum=0.0),
+       'friction use |f_t|/(mu P) or spin use above this raises alert slip_risk', minimum=0.0,
+       maximum=10.0),
     _P('sync_slop', 'double', 0.0005,
        'one sample = one wrench per finger with stamps within this window', unit='s',
-       minimum=0.0, exclusive_minimum=True),
+       minimum=0.0, maximum=1.0, exclusive_minimum=True),
     _P('stale_timeout', 'double', 0.1,
        'a finger whose last stamp is this far behind the newest raises alert stale '
-       '(must exceed sync_slop)', unit='s', minimum=0.0, exclusive_minimum=True),
+       '(must exceed sync_slop)', unit='s', minimum=MIN_TIMEOUT_S, maximum=MAX_PERIOD_S),
     _P('pose_timeout', 'double', 0.1,
        'a finger with a pose_topic whose latest pose at or before a sample is older than this '
-       '(or that has none) raises alert pose_stale', unit='s', minimum=0.0,
-       exclusive_minimum=True),
+       '(or that has none) raises alert pose_stale', unit='s', minimum=MIN_TIMEOUT_S,
+       maximum=MAX_PERIOD_S),
     _P('sync_wait_timeout', 'double', 0.5,
        'longest the node waits (arrival time) for a finger whose messages lag behind the '
        "others' before going on without it; the stamps alone decide each sample, this only "
        'bounds the wait (a busy executor or a DDS resend delays one topic); 0.0 = stamps '
        'only (for streams published faster than real time)', unit='s',
-       minimum=0.0),
+       minimum=0.0, maximum=60.0),
     _P('hertz_validity_ratio', 'double', 0.2,
        'a / min(R1, |R2|) (largest contact semi-axis over the smallest principal radius) '
-       'above this marks the Hertz caveat hertz_validity', minimum=0.0),
+       'above this marks the Hertz caveat hertz_validity', minimum=0.0, maximum=10.0),
     _P('hertz_validity_alert', 'bool', False,
        'make the hertz_validity caveat an alert (WARN, in ~/alert and the level); by '
        'default it is only shown (<f>.hertz_caveat, /diagnostics hertz_validity)'),
-    _P('tare_samples', 'integer', 100, 'samples averaged per finger by ~/tare', minimum=1),
+    _P('tare_samples', 'integer', 100, 'samples averaged per finger by ~/tare', minimum=1,
+       maximum=MAX_SAMPLES),
     _P('tare_at_start', 'bool', False,
        'tare on the first tare_samples messages of each finger (fingers open at start)'),
     _P('wrench_filter_cutoff', 'double', 0.0,
-       'first-order low-pass per finger on the stamps; 0.0 = off', unit='Hz', minimum=0.0),
+       'first-order low-pass per finger on the stamps; 0.0 = off', unit='Hz', minimum=0.0,
+       maximum=1e4),
     _P('alert_clear_samples', 'integer', 20,
-       'consecutive samples a condition must be false before its alert clears', minimum=1),
+       'consecutive samples a condition must be false before its alert clears', minimum=1,
+       maximum=MAX_SAMPLES),
     _P('alert_hysteresis', 'double', 0.1,
        'relative hysteresis h: unstable clears only above stability_threshold (1 + h), '
        'slip_risk only below slip_warning_ratio (1 - h)', minimum=0.0, maximum=1.0,
        exclusive_maximum=True),
     _P('max_force', 'double', 2000.0, 'a wrench with a larger |f| is bad_input', unit='N',
-       minimum=0.0, exclusive_minimum=True),
+       minimum=0.0, maximum=1e6, exclusive_minimum=True),
     _P('max_torque', 'double', 200.0, 'a wrench with a larger |m| is bad_input', unit='N m',
-       minimum=0.0, exclusive_minimum=True),
+       minimum=0.0, maximum=1e5, exclusive_minimum=True),
     _P('marker_rate', 'double', 30.0, 'maximum rate of ~/markers', unit='Hz',
        minimum=0.0, maximum=30.0, exclusive_minimum=True),
     _P('diagnostic_period', 'double', 1.0, 'period of /diagnostics (also sent on change)',
-       unit='s', minimum=0.0, exclusive_minimum=True),
+       unit='s', minimum=MIN_DIAGNOSTIC_PERIOD_S, maximum=60.0),
     _P('executor', 'string', 'events',
        "the node's executor: events = rclpy.experimental.EventsExecutor (about half the "
        'per-message cost; single_threaded where this rclpy lacks it), single_threaded = '
@@ -323,19 +361,22 @@ GLOBAL_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
     _P('object.material', 'string', 'aluminium',
        "object material: a library name (case-insensitive, 'aluminum' accepted) or custom"),
     _P('object.youngs_modulus', 'double', 0.0,
-       'object E, read only with object.material: custom (then > 0)', unit='Pa', minimum=0.0),
+       'object E, read only with object.material: custom (then > 0)', unit='Pa', minimum=0.0,
+       maximum=MAX_MODULUS_PA),
     _P('object.poisson_ratio', 'double', 0.0,
        'object nu, read only with object.material: custom', minimum=-1.0, maximum=0.5,
        exclusive_minimum=True),
     _P('object.shear_modulus', 'double', 0.0,
        'object G, read only with object.material: custom; 0.0 = E/(2(1+nu))', unit='Pa',
-       minimum=0.0),
+       minimum=0.0, maximum=MAX_MODULUS_PA),
     # -- the held object's inertia (natural frequency, core/measures.py)
     _P('object.mass', 'double', 0.0,
-       'object mass for the natural frequency; 0.0 = not given', unit='kg', minimum=0.0),
+       'object mass for the natural frequency; 0.0 = not given', unit='kg', minimum=0.0,
+       maximum=1e4),
     _P('object.inertia', 'double_array', (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
        'object inertia [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] about the grasp_frame origin, in its axes '
-       '(positive definite); all 0.0 = not given', unit='kg m^2', length=6),
+       '(positive definite); all 0.0 = not given', unit='kg m^2', length=6, minimum=-1e4,
+       maximum=1e4),
 )
 
 #: The ``object.*`` subset of :data:`GLOBAL_PARAMETERS`.
@@ -356,33 +397,35 @@ FINGER_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
        '+1.0: the sensor reports the wrench the object applies on the fingertip; -1.0: its '
        'reaction', choices=(1.0, -1.0)),
     _P('sensor_position', 'double_array', None, 'sensor origin in grasp_frame', unit='m',
-       length=3, required=True),
+       length=3, required=True, minimum=-REACH_M, maximum=REACH_M),
     _P('sensor_orientation', 'double_array', (0.0, 0.0, 0.0, 1.0),
        'sensor frame in grasp_frame, quaternion x y z w (unit within 1e-3, then normalised)',
        length=4),
     _P('fingertip_center', 'double_array', (0.0, 0.0, 0.0),
-       'ellipsoid centre in the sensor frame', unit='m', length=3),
+       'ellipsoid centre in the sensor frame', unit='m', length=3, minimum=-FINGERTIP_SIZE_M,
+       maximum=FINGERTIP_SIZE_M),
     _P('fingertip_radii', 'double_array', (0.01, 0.01, 0.01),
        'ellipsoid semi-axes along the sensor axes', unit='m', length=3, minimum=0.0,
-       exclusive_minimum=True),
+       maximum=FINGERTIP_SIZE_M, exclusive_minimum=True),
     _P('fingertip_material', 'string', 'rubber',
        'fingertip material: a library name or custom (then fingertip_youngs_modulus, ... apply)'),
     _P('object_radius', 'double', 0.04,
        'signed local radius of the object at this contact: > 0 convex, .inf flat, < 0 concave '
        '(|R2| must exceed the fingertip radius of curvature); not 0', unit='m',
-       allow_infinite=True),
+       allow_infinite=True, minimum=-1000.0, maximum=1000.0),
     _P('fingertip_youngs_modulus', 'double', 0.0,
        'fingertip E, read only with fingertip_material: custom (then > 0)', unit='Pa',
-       minimum=0.0),
+       minimum=0.0, maximum=MAX_MODULUS_PA),
     _P('fingertip_poisson_ratio', 'double', 0.0,
        'fingertip nu, read only with fingertip_material: custom', minimum=-1.0, maximum=0.5,
        exclusive_minimum=True),
     _P('fingertip_shear_modulus', 'double', 0.0,
        'fingertip G, read only with fingertip_material: custom; 0.0 = E/(2(1+nu))', unit='Pa',
-       minimum=0.0),
+       minimum=0.0, maximum=MAX_MODULUS_PA),
     _P('fingertip_facing', 'double_array', (0.0, 0.0, 0.0),
        'direction (sensor frame) the usable fingertip surface faces; [0, 0, 0] = towards the '
-       'grasp origin, from the pose (sensor +z if degenerate)', length=3),
+       'grasp origin, from the pose (sensor +z if degenerate); any length, normalised', length=3,
+       minimum=-1000.0, maximum=1000.0),
     _P('fingertip_half_angle', 'double', math.pi / 2,
        'sensed contact normals must lie within this angle of the facing direction, else '
        'sign_inverted / inconsistent', unit='rad', minimum=0.0, maximum=math.pi,
@@ -390,10 +433,10 @@ FINGER_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
     # -- sensor noise (index_std, core/measures.py)
     _P('force_noise_std', 'double', 0.0,
        'force noise standard deviation per axis, for index_std; 0.0 = unknown', unit='N',
-       minimum=0.0),
+       minimum=0.0, maximum=1e3),
     _P('torque_noise_std', 'double', 0.0,
        'torque noise standard deviation per axis, for index_std; 0.0 = unknown', unit='N m',
-       minimum=0.0),
+       minimum=0.0, maximum=1e2),
 )
 
 #: Global specs by full name (read-only).
@@ -528,7 +571,9 @@ def _coerce_double(spec: ParamSpec, value: object, name: str, what: str = '') ->
         raise GraspConfigError(name, f'{what}must be finite (got {value!r})') from None
     if math.isnan(x):
         raise GraspConfigError(name, f'{what}must not be NaN')
-    if math.isinf(x) and not spec.allow_infinite:
+    if math.isinf(x):
+        if spec.allow_infinite:
+            return x
         raise GraspConfigError(name, f'{what}must be finite (got {format_value(x)})')
     _check_bounds(spec, x, name, what)
     return x

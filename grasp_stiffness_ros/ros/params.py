@@ -104,10 +104,12 @@ def descriptor_for(spec: ParamSpec, name: str) -> ParameterDescriptor:
     -------
     ParameterDescriptor
         Type, description (with the unit), constraints in words, read-only flag, and a range
-        for a bounded ``double`` / ``integer``. ``dynamic_typing`` is set so that rclpy does not
-        reject a value of the wrong type with its own message (which does not name the
-        parameter): the on-set callback rejects it with the core's message instead, so the
-        stored values keep the spec's types.
+        for a bounded ``double`` / ``integer`` (not for a double that also accepts +-inf;
+        rclpy checks the range before the on-set callback, with its own message naming the
+        parameter and the bounds). ``dynamic_typing`` is set so that rclpy does not reject a
+        value of the wrong type with its own message (which does not name the parameter): the
+        on-set callback rejects it with the core's message instead, so the stored values keep
+        the spec's types.
 
     """
     description = spec.description + (f' [{spec.unit}]' if spec.unit else '')
@@ -117,7 +119,8 @@ def descriptor_for(spec: ParamSpec, name: str) -> ParameterDescriptor:
         dynamic_typing=True)
     if spec.minimum is None and spec.maximum is None:
         return descriptor
-    if spec.param_type == 'double' and spec.choices is None:
+    if spec.param_type == 'double' and spec.choices is None and not spec.allow_infinite:
+        # (a ROS range would refuse the +-inf that allow_infinite accepts beyond the bounds)
         lo = -math.inf if spec.minimum is None else float(spec.minimum)
         hi = math.inf if spec.maximum is None else float(spec.maximum)
         descriptor.floating_point_range = [FloatingPointRange(from_value=lo, to_value=hi,
