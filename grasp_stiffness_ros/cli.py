@@ -65,14 +65,18 @@ def monitor_main(argv: Sequence[str] | None = None) -> int:
     Entry point of the ``grasp_monitor`` console script (and ``grasp-stiffness monitor``).
 
     ``--help`` and ``--version`` are answered here, before rclpy is imported; everything else
-    goes to :func:`grasp_stiffness_ros.ros.node.main`.
+    goes to :func:`grasp_stiffness_ros.ros.node.main`, which handles SIGINT/SIGTERM itself
+    (exit 0). A Ctrl-C before that, while rclpy is still being imported, is a clean exit too.
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     early = answer_info_flags(argv)
     if early is not None:
         return early
-    from .ros.node import main as node_main
-    return node_main(['grasp_monitor'] + argv) or 0
+    try:
+        from .ros.node import main as node_main
+        return node_main(['grasp_monitor'] + argv) or 0
+    except KeyboardInterrupt:
+        return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:

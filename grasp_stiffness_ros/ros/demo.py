@@ -26,7 +26,9 @@
 4. Stops the node with SIGINT and prints a summary: samples, index min / median / max, alerts.
 
 Exit status 0 on success, 1 when the node or the replay failed, 2 for bad arguments or
-parameters, 130 when interrupted.
+parameters, 130 when interrupted (SIGINT or SIGTERM: the handlers of
+:class:`~.usage.StopRequest` only set a flag, the demo then stops the replay and the node as at
+the end of a run, and prints the summary of what it saw; nothing is raised inside a callback).
 """
 from __future__ import annotations
 
@@ -41,6 +43,7 @@ import sys
 import threading
 import time
 
+from .usage import StopRequest
 from ..core.conventions import Level, NS_PER_S
 from ..core.errors import GraspConfigError
 from ..core.param_file import load_config
@@ -208,11 +211,14 @@ def run_demo(args: argparse.Namespace) -> int:
     rclpy.init(args=[], context=context, signal_handler_options=SignalHandlerOptions.NO)
     status = 0
     try:
-        status = _watch(args, bag, topics, proc, output, context, replay)
-    except KeyboardInterrupt:
-        print('\ninterrupted', flush=True)
-        status = 130
+        with StopRequest() as interrupted:
+            status = _watch(args, bag, topics, proc, output, context, replay, interrupted)
+            code = _stop(proc)
+    except KeyboardInterrupt:  # a second Ctrl-C while stopping
+        status = INTERRUPTED
     finally:
+        if status == INTERRUPTED:
+            print('interrupted', flush=True)
         code = _stop(proc)
         output.join(timeout=2.0)
         rclpy.try_shutdown(context=context)
@@ -222,8 +228,12 @@ def run_demo(args: argparse.Namespace) -> int:
     return status
 
 
+#: Exit status of an interrupted demo (SIGINT or SIGTERM).
+INTERRUPTED = 130
+
+
 def _watch(args, bag: Path, topics: list[str], proc: subprocess.Popen, output: _NodeOutput,
-           context, replay) -> int:
+           context, replay, interrupted: StopRequest) -> int:
     from diagnostic_msgs.msg import DiagnosticStatus
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
@@ -274,6 +284,8 @@ def _watch(args, bag: Path, topics: list[str], proc: subprocess.Popen, output: _
         deadline = time.monotonic() + args.startup_timeout
         while True:
             executor.spin_once(timeout_sec=0.1)
+            if interrupted.requested():
+                return INTERRUPTED
             if proc.poll() is not None:
                 output.join(timeout=2.0)
                 print('error: the node exited during start-up:\n  '
@@ -303,7 +315,7 @@ def _watch(args, bag: Path, topics: list[str], proc: subprocess.Popen, output: _
         player.start()
         next_line = time.monotonic()
         try:
-            while player.is_alive():
+            while player.is_alive() and not interrupted.requested():
                 executor.spin_once(timeout_sec=0.02)
                 if time.monotonic() >= next_line:
                     next_line += LIVE_PERIOD
@@ -311,7 +323,8 @@ def _watch(args, bag: Path, topics: list[str], proc: subprocess.Popen, output: _
             # let the node finish: until no new sample for QUIET_S (at most DRAIN_S)
             end = time.monotonic() + DRAIN_S
             seen, quiet_since = len(view.indices), time.monotonic()
-            while time.monotonic() < end and time.monotonic() - quiet_since < QUIET_S:
+            while (time.monotonic() < end and time.monotonic() - quiet_since < QUIET_S
+                   and not interrupted.requested()):
                 executor.spin_once(timeout_sec=0.05)
                 if len(view.indices) != seen:
                     seen, quiet_since = len(view.indices), time.monotonic()
@@ -320,6 +333,8 @@ def _watch(args, bag: Path, topics: list[str], proc: subprocess.Popen, output: _
             player.join(timeout=5.0)
         _live_line(view)
         _summary(view, result.get('published'))
+        if interrupted.requested():
+            return INTERRUPTED
         if 'error' in result:
             print(f'error: replay failed: {result["error"]}', file=sys.stderr)
             return 1

@@ -65,11 +65,12 @@ from typing import Sequence
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseArray, PoseStamped, WrenchStamped
 import rclpy
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import (
     DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
+from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Float64, Float64MultiArray
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
@@ -79,7 +80,7 @@ from .conversions import (
 from .diagnostics import diagnostic_array_cdr, merge_alerts, RateMeter
 from .markers import markers_message
 from .params import NodeParameters, prepare_ros_args
-from .usage import answer_info_flags
+from .usage import answer_info_flags, StopRequest
 from ..core.alerts import alert_level, alert_message, AlertKey
 from ..core.config import GraspConfig
 from ..core.conventions import Level, NS_PER_S
@@ -476,15 +477,18 @@ class GraspMonitorNode(Node):
         self.get_logger().info('parameters updated')
 
 
-def spin(node: Node, executor: str = 'events') -> None:
+def spin(node: Node, executor: str = 'events', stop: StopRequest | None = None) -> None:
     """
-    Spin ``node`` until shutdown (SIGINT/SIGTERM raise as with :func:`rclpy.spin`).
+    Spin ``node`` until shutdown or until ``stop`` is requested.
 
     ``events``: :class:`rclpy.experimental.EventsExecutor` (C++ event queue, about half the
-    per-message cost of the default executor), spun with a finite timeout: waiting without
-    one never returns in the manylinux rclpy wheels (the deadline overflows), which would
-    ignore Ctrl-C. Where this rclpy has no EventsExecutor, or for ``single_threaded``:
-    :func:`rclpy.spin` (SingleThreadedExecutor).
+    per-message cost of the default executor); ``single_threaded`` (or where this rclpy has no
+    EventsExecutor): :class:`rclpy.executors.SingleThreadedExecutor`. Both are spun with a
+    finite timeout (waiting without one never returns in the manylinux rclpy wheels, the
+    deadline overflows), so that a stop request (SIGINT/SIGTERM, :class:`~.usage.StopRequest`)
+    is seen within :data:`STOP_POLL_S` even without input; the signal handler itself only sets
+    the flag, so nothing is raised inside a callback. Without ``stop`` a KeyboardInterrupt or
+    an external shutdown ends the spin, as with :func:`rclpy.spin`.
 
     Before spinning, the objects of the set-up (some 60 000: modules, message types, the
     configuration) are moved out of the garbage collector's reach (:func:`gc.freeze`): a full
@@ -493,35 +497,46 @@ def spin(node: Node, executor: str = 'events') -> None:
     """
     gc.collect()
     gc.freeze()
-    events = None
+    spinner = None
     if executor == 'events':
         try:
             from rclpy.experimental import EventsExecutor
         except ImportError:
             node.get_logger().info('no rclpy.experimental.EventsExecutor: single_threaded')
         else:
-            events = EventsExecutor(context=node.context)
-    if events is None:
-        rclpy.spin(node)
-        return
-    events.add_node(node)
+            spinner = EventsExecutor(context=node.context)
+    if spinner is None:
+        spinner = SingleThreadedExecutor(context=node.context)
+    spinner.add_node(node)
     try:
-        while rclpy.ok(context=node.context):
-            events.spin_once(timeout_sec=1.0)
+        while rclpy.ok(context=node.context) and not (stop is not None and stop.requested()):
+            spinner.spin_once(timeout_sec=STOP_POLL_S)
     finally:
-        events.shutdown()
+        spinner.shutdown()
+
+
+#: Longest time a stop request waits for the spin loop to see it [s].
+STOP_POLL_S = 0.1
 
 
 def main(args: Sequence[str] | None = None) -> int:
     """
     Run the node (console script ``grasp_monitor``, ``grasp-stiffness monitor``).
 
-    Returns 0 after a clean shutdown (SIGINT or SIGTERM), 2 for invalid parameters or
-    arguments (one line on stderr naming the parameter and the problem).
+    Returns 0 after a clean shutdown (SIGINT or SIGTERM, also under load and during start-up:
+    the handlers of :class:`~.usage.StopRequest` replace rclpy's, so no exception is raised
+    inside a callback), 2 for invalid parameters or arguments (one line on stderr naming the
+    parameter and the problem).
     """
     early = answer_info_flags((sys.argv if args is None else list(args))[1:])
     if early is not None:  # --help / --version (console scripts answer them before rclpy)
         return early
+    with StopRequest() as stop:
+        return _run(args, stop)
+
+
+def _run(args: Sequence[str] | None, stop: StopRequest) -> int:
+    """Start rclpy without its signal handlers, run the node until ``stop``, shut down."""
     prepared = prepare_ros_args(args)
     if prepared.errors:
         prepared.cleanup()
@@ -529,7 +544,7 @@ def main(args: Sequence[str] | None = None) -> int:
               file=sys.stderr)
         return 2
     try:
-        rclpy.init(args=prepared.args)
+        rclpy.init(args=prepared.args, signal_handler_options=SignalHandlerOptions.NO)
     except Exception as err:  # rcl: unreadable params file, bad --ros-args
         text = ' '.join(str(err).split())
         print(f'[FATAL] [{NODE_NAME}]: invalid arguments: {text}', file=sys.stderr)
@@ -539,13 +554,15 @@ def main(args: Sequence[str] | None = None) -> int:
     node = None
     status = 0
     try:
-        node = GraspMonitorNode()
-        spin(node, node.config.executor)
+        if not stop.requested():
+            node = GraspMonitorNode()
+        if not stop.requested():
+            spin(node, node.config.executor, stop)
     except GraspConfigError as err:
         rclpy.logging.get_logger(NODE_NAME).fatal(f'invalid parameter {err}')
         status = 2
     except (KeyboardInterrupt, ExternalShutdownException):
-        pass  # SIGINT / SIGTERM (also during start-up): a clean exit
+        pass  # a second SIGINT while stopping, or rclpy shut down from outside: a clean exit
     finally:
         if node is not None:
             node.destroy_node()

@@ -12,17 +12,29 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """
-``grasp_monitor --help`` and ``--version``: answered before ROS is imported or initialised.
+The entry points' own business: ``--help`` / ``--version`` and SIGINT / SIGTERM.
 
+``grasp_monitor --help`` and ``--version`` are answered before ROS is imported or initialised.
 Only the arguments outside ``--ros-args ... [--]`` sections are the program's own, so
 ``--ros-args -p name:=--help`` still reaches rcl untouched.
+
+:class:`StopRequest` turns SIGINT and SIGTERM into a request to stop (a flag the spin loop
+reads) instead of an exception: Python runs a signal handler in the main thread between two
+bytecodes, i.e. inside whatever callback is running, so a handler that raises
+(``KeyboardInterrupt``, rclpy's default handling) raises inside a subscription callback, which
+the executor logs as ``[FATAL] Exception in 'subscriptions' callback`` with a stack trace
+(issue #14). The entry points start rclpy with ``SignalHandlerOptions.NO`` and install a
+:class:`StopRequest` instead. No ROS import here.
 """
 from __future__ import annotations
 
+import signal
 import sys
-from typing import Sequence
+import threading
+from types import FrameType
+from typing import Callable, Sequence
 
-__all__ = ['MONITOR_USAGE', 'user_arguments', 'answer_info_flags']
+__all__ = ['MONITOR_USAGE', 'user_arguments', 'answer_info_flags', 'StopRequest']
 
 MONITOR_USAGE = """\
 usage: grasp_monitor [-h] [--version] [--ros-args --params-file FILE [-p NAME:=VALUE ...]]
@@ -75,3 +87,65 @@ def answer_info_flags(argv: Sequence[str], prog: str = 'grasp_monitor') -> int |
         sys.stdout.flush()
         return 0
     return None
+
+
+class StopRequest:
+    """
+    SIGINT / SIGTERM as a request to stop: handlers that set a flag and never raise.
+
+    Use as a context manager around the program's run (it restores the previous handlers on
+    exit); the run polls :meth:`requested` (or waits on :attr:`event`). The first signal sets
+    the flag and puts the previous handlers back, so that a second Ctrl-C interrupts a stop
+    that hangs (Python's ``KeyboardInterrupt``; SIGTERM's default: terminate). Outside the main
+    thread (where Python cannot install handlers) nothing is installed.
+
+    Parameters
+    ----------
+    on_stop : callable or None
+        Called (in the main thread, from the handler) after the flag is set, e.g. to wake a
+        waiting loop; it must not raise.
+
+    """
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self, on_stop: Callable[[], None] | None = None) -> None:
+        self.event = threading.Event()
+        self.signum: int | None = None
+        self._on_stop = on_stop
+        self._previous: dict[int, object] = {}
+
+    def requested(self) -> bool:
+        """Tell whether a stop has been asked for (by a signal or by :meth:`request`)."""
+        return self.event.is_set()
+
+    def request(self, signum: int | None = None) -> None:
+        """Request the stop (what the handlers do)."""
+        if self.signum is None:
+            self.signum = signum
+        self.event.set()
+        if self._on_stop is not None:
+            self._on_stop()
+
+    def _handle(self, signum: int, frame: FrameType | None) -> None:
+        self.restore()  # a second signal takes the previous way
+        self.request(signum)
+
+    def install(self) -> StopRequest:
+        """Install the handlers (main thread only); return self."""
+        if threading.current_thread() is threading.main_thread() and not self._previous:
+            for sig in self.SIGNALS:
+                self._previous[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def restore(self) -> None:
+        """Put the previous handlers back (idempotent)."""
+        previous, self._previous = self._previous, {}
+        for sig, handler in previous.items():
+            signal.signal(sig, handler if handler is not None else signal.SIG_DFL)
+
+    def __enter__(self) -> StopRequest:
+        return self.install()
+
+    def __exit__(self, *exc: object) -> None:
+        self.restore()
