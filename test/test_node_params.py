@@ -76,6 +76,10 @@ STARTUP_INVALID = [
     ('object.material', 'unobtainium'),
     ('stale_timeout', '0.0001'),
     ('contacts.f3.wrench_sign', '0.5'),
+    # issue #14: the bounds, refused at start-up as grasp-stiffness params refuses them
+    ('diagnostic_period', '1.0e-9'),
+    ('tare_samples', '1000000'),
+    ('contacts.f1.sensor_position', '[1.0e200, 0.0, 0.0]'),
 ]
 
 
