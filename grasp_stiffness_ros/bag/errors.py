@@ -15,14 +15,19 @@
 Exceptions of the bag tools.
 
 Every error names the bag file, the topic when one is concerned, and where in the bag it broke,
-for example ``bags/x/x.mcap: /f1/wrench: message 5012 of /f1/wrench: CDR string too long``.
+for example ``bags/x/x.mcap: /f1/wrench: message 5012 of /f1/wrench: CDR string too long``;
+``file`` and ``offset`` carry the file and the byte offset for programs.
+
+``grasp-stiffness analyze`` maps them to its exit status: a :class:`BagTruncatedError` (the bag
+broke, what came before it is analysed; :class:`BagEmptyError` included) is exit 1, any other
+:class:`BagError` (no such bag, not a bag, a missing topic: a usage problem) exit 2.
 """
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Any
 
-__all__ = ['BagError', 'BagTopicError', 'BagTruncatedError']
+__all__ = ['BagEmptyError', 'BagError', 'BagTopicError', 'BagTruncatedError']
 
 
 class BagError(Exception):
@@ -40,15 +45,18 @@ class BagError(Exception):
     where : str, optional
         Where in the bag it happened, e.g. ``'chunk at byte offset 123456'`` or
         ``'message 5012 of /f1/wrench'``.
+    offset : int, optional
+        The byte offset in ``path`` where it happened (the record or chunk), when known.
 
     """
 
     def __init__(self, path: str | Path, problem: str, *, topic: str | None = None,
-                 where: str | None = None) -> None:
+                 where: str | None = None, offset: int | None = None) -> None:
         self.path = Path(path)
         self.problem = problem
         self.topic = topic
         self.where = where
+        self.offset = offset
         parts = [str(self.path)]
         if topic:
             parts.append(topic)
@@ -56,6 +64,11 @@ class BagError(Exception):
             parts.append(where)
         parts.append(problem)
         super().__init__(': '.join(parts))
+
+    @property
+    def file(self) -> Path:
+        """The file (or bag directory) concerned: ``path``."""
+        return self.path
 
 
 class BagTruncatedError(BagError):
@@ -68,9 +81,20 @@ class BagTruncatedError(BagError):
     """
 
     def __init__(self, path: str | Path, problem: str, *, partial: Any = None,
-                 topic: str | None = None, where: str | None = None) -> None:
-        super().__init__(path, problem, topic=topic, where=where)
+                 topic: str | None = None, where: str | None = None,
+                 offset: int | None = None) -> None:
+        super().__init__(path, problem, topic=topic, where=where, offset=offset)
         self.partial = partial
+
+
+class BagEmptyError(BagTruncatedError):
+    """
+    The bag holds nothing to read on the requested topics, although it lists them.
+
+    Its ``metadata.yaml`` names topics no storage file holds, or lists no storage file, or the
+    topics have no messages: a damaged or empty recording (exit 1 in ``analyze``, never a
+    silent success with 0 samples). ``partial`` is what was read: nothing.
+    """
 
 
 class BagTopicError(BagError):

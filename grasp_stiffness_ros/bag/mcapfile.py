@@ -39,6 +39,7 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from numpy.typing import NDArray
 
+from .decompress import DecompressError, decompress_chunk
 from .errors import BagError
 
 __all__ = ['MAGIC', 'McapChannel', 'McapChunk', 'ChunkMessages', 'ChunkError', 'McapFile']
@@ -62,6 +63,8 @@ _REC = struct.Struct('<BQ')
 _MSG_HEAD = struct.Struct('<HIQQ')   # channel, sequence, log_time, publish_time (22 bytes)
 _CHUNK_HEAD = struct.Struct('<QQQI')  # start, end, uncompressed size, crc (28 bytes)
 _MSG_FIXED = 9 + 22                  # record header + message header, before the payload
+#: The largest log time this reader handles [ns] (int64 arrays; ROS time fits in it).
+MAX_LOG_TIME = 2**63 - 1
 
 _RECORD_DTYPE = np.dtype({
     'names': ['op', 'length', 'channel', 'log_time'],
@@ -112,6 +115,10 @@ class McapChunk:
     data_length: int
     #: channel id -> (file offset, record length) of its MessageIndex record after the chunk.
     indexes: dict[int, tuple[int, int]] = field(default_factory=dict)
+    #: True once the scan has passed every MessageIndex record of the chunk (another record
+    #: follows them) with no channel indexed twice: only then does ``indexes`` list every
+    #: channel the chunk holds (a cut or damage among them leaves it False).
+    index_complete: bool = False
 
 
 @dataclass
@@ -146,27 +153,11 @@ def _read_string(data: bytes, pos: int) -> tuple[str, int]:
 
 
 def _decompress(chunk: McapChunk, data: bytes) -> bytes:
-    """Decompress one chunk's records and check size and CRC; raise ChunkError."""
-    kind = chunk.compression
+    """Decompress one chunk's records (bounded, :mod:`.decompress`), check the CRC."""
     try:
-        if kind == '':
-            raw = data
-        elif kind == 'zstd':
-            import zstandard
-            raw = zstandard.ZstdDecompressor().decompress(
-                data, max_output_size=chunk.uncompressed_size)
-        elif kind == 'lz4':
-            import lz4.frame
-            raw = lz4.frame.decompress(data)
-        else:
-            raise ChunkError(chunk.offset, f'unsupported chunk compression {kind!r}')
-    except ChunkError:
-        raise
-    except Exception as err:  # zstandard.ZstdError, RuntimeError from lz4, ...
-        raise ChunkError(chunk.offset, f'{kind} decompression failed ({err})') from err
-    if len(raw) != chunk.uncompressed_size:
-        raise ChunkError(chunk.offset, f'decompressed to {len(raw)} bytes, header says '
-                                       f'{chunk.uncompressed_size}')
+        raw = decompress_chunk(chunk.compression, data, chunk.uncompressed_size)
+    except DecompressError as err:
+        raise ChunkError(chunk.offset, err.problem) from err
     if chunk.crc and zlib.crc32(raw) != chunk.crc:
         raise ChunkError(chunk.offset, 'CRC mismatch (corrupt chunk)')
     return raw
@@ -234,6 +225,7 @@ class McapFile:
         size = self.size
         pos = len(MAGIC)
         last_chunk: McapChunk | None = None
+        duplicate = False
         ended = False
         while pos < size:
             if pos + 9 > size:
@@ -245,29 +237,36 @@ class McapFile:
                 self.broken = (pos, f'opcode 0x{op:02x} record of {length} bytes runs past '
                                     f'the end of the file ({size} bytes): truncated file')
                 return
+            if last_chunk is not None and op != OP_MESSAGE_INDEX:
+                last_chunk.index_complete = not duplicate
+                last_chunk = None
             try:
                 if op == OP_CHUNK:
                     last_chunk = self._parse_chunk(pos, body, length)
+                    duplicate = False
                     self.chunks.append(last_chunk)
                 elif op == OP_MESSAGE_INDEX:
-                    if last_chunk is not None and length >= 6:
+                    if last_chunk is not None:
+                        if length < 6:
+                            raise ValueError(f'message index record of {length} bytes')
                         (channel,) = _U16.unpack_from(mm, body)
+                        duplicate = duplicate or channel in last_chunk.indexes
                         last_chunk.indexes[channel] = (pos, length)
                 elif op == OP_MESSAGE:
                     if length < 22:
                         raise ValueError(f'message record of {length} bytes')
+                    (log_time,) = _U64.unpack_from(mm, body + 6)
+                    if log_time > MAX_LOG_TIME:
+                        raise ValueError(f'message log time {log_time} ns is beyond the int64 '
+                                         'range')
                     self.loose.append(pos)
-                    last_chunk = None
                 elif op in (OP_SCHEMA, OP_CHANNEL):
                     self._register(op, mm[body:body + length])
-                    last_chunk = None
                 elif op == OP_HEADER:
                     self.profile, _ = _read_string(mm[body:body + length], 0)
                 elif op in (OP_DATA_END, OP_FOOTER):
                     ended = True
                     break
-                else:
-                    last_chunk = None
             except (ValueError, struct.error, UnicodeDecodeError) as err:
                 self.broken = (pos, f'bad record (opcode 0x{op:02x}): {err}')
                 return
@@ -332,8 +331,16 @@ class McapFile:
 
     # -- chunks -----------------------------------------------------------------------------
     def chunk_channels(self, chunk: McapChunk) -> set[int] | None:
-        """Channel ids a chunk holds according to its message indexes (None: unknown)."""
-        return set(chunk.indexes) if chunk.indexes else None
+        """
+        Return the channel ids a chunk holds according to its message indexes (None: unknown).
+
+        Known only when the chunk's index records are complete and name known channels: a
+        partial or damaged index says nothing about the channels it does not list.
+        """
+        if not chunk.index_complete or not chunk.indexes:
+            return None
+        held = set(chunk.indexes)
+        return held if held <= set(self.channels) else None
 
     def read_chunk(self, chunk: McapChunk) -> ChunkMessages:
         """
@@ -375,6 +382,13 @@ class McapFile:
         located = self._from_index(chunk, raw) if chunk.indexes else None
         if located is None:
             located = self._walk(chunk.offset, raw)
+        if located.log_time.size:
+            # The header's range places the chunk among the others (merge order, windows).
+            first, last = int(located.log_time.min()), int(located.log_time.max())
+            if first < chunk.start_time or last > chunk.end_time:
+                raise ChunkError(chunk.offset, f'its messages are logged {first}..{last} ns, '
+                                               f'outside the {chunk.start_time}..'
+                                               f'{chunk.end_time} ns its header declares')
         return located
 
     def _from_index(self, chunk: McapChunk, raw: bytes) -> ChunkMessages | None:
@@ -389,7 +403,10 @@ class McapFile:
             parts_t.append(entries[:, 0])
             parts_o.append(entries[:, 1])
             parts_c.append(np.full(entries.shape[0], channel, dtype=np.int64))
-        times = np.concatenate(parts_t).astype(np.int64)
+        times = np.concatenate(parts_t)
+        if times.size and int(times.max()) > MAX_LOG_TIME:
+            return None   # the walk locates the message
+        times = times.astype(np.int64)
         offs = np.concatenate(parts_o).astype(np.int64)
         chans = np.concatenate(parts_c)
         order = np.argsort(offs, kind='stable')
@@ -471,6 +488,9 @@ class McapFile:
                     raise ChunkError(where, f'message record at chunk byte {pos} is too short',
                                      found())
                 channel, _, log_time, _ = unpack_msg(raw, pos + 9)
+                if log_time > MAX_LOG_TIME:
+                    raise ChunkError(where, f'message at chunk byte {pos} has log time '
+                                            f'{log_time} ns, beyond the int64 range', found())
                 chans.append(channel)
                 times.append(log_time)
                 offs.append(pos)

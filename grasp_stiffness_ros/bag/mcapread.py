@@ -60,7 +60,7 @@ def iter_mcap(mcaps: Sequence[McapFile], wanted: set[str], lo: int, hi: int
     for index, mcap in enumerate(mcaps):
         sources.append(_loose_source(mcap, index, wanted, lo, hi))
         for chunk in mcap.chunks:
-            if chunk.end_time < lo or chunk.start_time > hi:
+            if _outside(chunk, lo, hi):
                 continue
             sources.append(_chunk_source(mcap, index, chunk, wanted, lo, hi, failures))
         if mcap.broken is not None:
@@ -75,16 +75,34 @@ def iter_mcap(mcaps: Sequence[McapFile], wanted: set[str], lo: int, hi: int
     for mcap in mcaps:
         if mcap.broken is not None:
             pos, problem = mcap.broken
-            raise BagTruncatedError(mcap.path, problem, where=f'record at byte offset {pos}')
+            raise BagTruncatedError(mcap.path, problem, where=f'record at byte offset {pos}',
+                                    offset=pos)
 
 
-def break_of(mcap: McapFile, error: ChunkError | None) -> tuple[str | None, str]:
-    """Return ``(where, problem)`` of a scanned file's break, ``(None, '')`` if it has none."""
+def _outside(chunk: Any, lo: int, hi: int) -> bool:
+    """
+    Tell whether a chunk's header places it outside the log-time range ``[lo, hi]``.
+
+    Without a range nothing is skipped: the header's times are not covered by the CRC, and a
+    damaged one must not drop a chunk silently (reading it checks them, :meth:`McapFile.locate`).
+    """
+    if lo <= 0 and hi >= MAX_NS:
+        return False
+    return chunk.end_time < lo or chunk.start_time > hi
+
+
+def break_of(mcap: McapFile, error: ChunkError | None) -> tuple[str | None, str, int | None]:
+    """
+    Return ``(where, problem, byte offset)`` of a scanned file's break.
+
+    ``(None, '', None)`` if it has none.
+    """
     if error is not None:
-        return f'chunk at byte offset {error.offset}', error.problem
+        return f'chunk at byte offset {error.offset}', error.problem, error.offset
     if mcap.broken is not None:
-        return f'record at byte offset {mcap.broken[0]}', mcap.broken[1]
-    return None, ''
+        pos, problem = mcap.broken
+        return f'record at byte offset {pos}', problem, pos
+    return None, '', None
 
 
 def _channel_topics(mcap: McapFile, wanted: Iterable[str]) -> dict[int, str]:
@@ -120,7 +138,7 @@ def _chunk_source(mcap: McapFile, index: int, chunk: Any, wanted: set[str], lo: 
     try:
         part = mcap.read_chunk(chunk)
     except ChunkError as err:
-        failures.append(BagTruncatedError(mcap.path, err.problem,
+        failures.append(BagTruncatedError(mcap.path, err.problem, offset=err.offset,
                                           where=f'chunk at byte offset {err.offset}'))
         return
     yield from _sorted_items(mcap, index, chunk.offset, part, wanted, lo, hi)
@@ -170,7 +188,7 @@ def iter_fast_windows(mcaps: Sequence[McapFile], typestore: Any, out: WrenchColl
     for mcap in mcaps:
         wanted = {cid for cid, ch in mcap.channels.items() if ch.topic in out.topic_index}
         for chunk in mcap.chunks:
-            if chunk.end_time < lo or chunk.start_time > hi:
+            if _outside(chunk, lo, hi):
                 continue
             held = mcap.chunk_channels(chunk)
             if held is not None and wanted and not (held & wanted):
@@ -202,7 +220,7 @@ def iter_fast_windows(mcaps: Sequence[McapFile], typestore: Any, out: WrenchColl
     for mcap in mcaps:
         if mcap.broken is not None:
             pos, problem = mcap.broken
-            raise BagTruncatedError(mcap.path, problem, partial=out.finish(),
+            raise BagTruncatedError(mcap.path, problem, partial=out.finish(), offset=pos,
                                     where=f'record at byte offset {pos}')
 
 
@@ -247,7 +265,7 @@ def _read_chunk(typestore: Any, out: WrenchCollector, mcap: McapFile, chunk: Any
                 out.rollback(mark)
         elif err.partial is not None:
             problem += '; the chunk has no CRC, so none of its messages are kept'
-        raise BagTruncatedError(mcap.path, problem, partial=out.finish(),
+        raise BagTruncatedError(mcap.path, problem, partial=out.finish(), offset=err.offset,
                                 where=f'chunk at byte offset {err.offset}') from err
     failure = _decode_part(typestore, out, mcap, part, lo, hi)
     if failure is not None:
@@ -257,7 +275,7 @@ def _read_chunk(typestore: Any, out: WrenchCollector, mcap: McapFile, chunk: Any
             out.rollback(mark)
             problem += '; the chunk has no CRC, so none of its messages are kept'
         raise BagTruncatedError(
-            mcap.path, problem, topic=topic, partial=out.finish(),
+            mcap.path, problem, topic=topic, partial=out.finish(), offset=chunk.offset,
             where=f'message {index} of {topic} (chunk at byte offset {chunk.offset})'
         ) from err
 

@@ -35,8 +35,9 @@ from typing import Any, Callable, Iterable, Iterator, Sequence
 
 import yaml
 
-from .errors import BagError, BagTopicError, BagTruncatedError
-from .mcapfile import McapFile
+from .decompress import bound_rosbags_decompressors
+from .errors import BagEmptyError, BagError, BagTopicError, BagTruncatedError
+from .mcapfile import ChunkError, McapFile
 from .mcapread import break_of, iter_fast_windows, iter_mcap, MAX_NS, read_fast, wrench_fields
 from .records import TopicWrenches, WrenchCollector, WrenchRecords
 from ..cdr import WRENCH_STAMPED
@@ -47,6 +48,9 @@ __all__ = ['BagSource', 'DEFAULT_WINDOW_MESSAGES', 'Progress', 'TopicWrenches', 
 #: Messages per window of :func:`iter_wrench_windows` (about 2 s of a 3-finger 1 kHz grasp...
 #: times 3: 20 000 messages, a few MB of arrays per window).
 DEFAULT_WINDOW_MESSAGES = 20_000
+
+#: The largest ``metadata.yaml`` read [bytes] (a real one is a few kB per storage file).
+MAX_METADATA_BYTES = 16 * 1024 * 1024
 
 #: ``progress(done, total)``: called while reading, in bytes of chunk data for the MCAP fast path
 #: and in messages for the rosbags path.
@@ -67,6 +71,52 @@ def normalize_msgtype(msgtype: str) -> str:
     if len(parts) == 2:
         return f'{parts[0]}/msg/{parts[1]}'
     return msgtype
+
+
+def _read_metadata(meta_path: Path) -> tuple[str, list[str], str]:
+    """
+    Return ``(storage, storage file names, compression mode)`` of a rosbag2 ``metadata.yaml``.
+
+    Raises
+    ------
+    BagError
+        Naming the file and, where the text is at fault, the byte offset or line.
+
+    """
+    try:
+        size = meta_path.stat().st_size
+        if size > MAX_METADATA_BYTES:
+            raise BagError(meta_path, f'{size} bytes, more than the {MAX_METADATA_BYTES} a '
+                                      'rosbag2 metadata file may have')
+        data = meta_path.read_bytes()
+    except OSError as err:
+        raise BagError(meta_path, f'cannot read: {err.strerror or err}') from err
+    try:
+        text = data.decode('utf-8')
+    except UnicodeDecodeError as err:
+        raise BagError(meta_path, f'not UTF-8 text ({err.reason})', offset=err.start,
+                       where=f'byte offset {err.start}') from err
+    try:
+        doc = yaml.safe_load(text)
+    except (yaml.YAMLError, RecursionError) as err:
+        raise BagError(meta_path, f'not valid YAML ({err})'.replace('\n', ' ')) from err
+    info = doc.get('rosbag2_bagfile_information') if isinstance(doc, dict) else None
+    if not isinstance(info, dict):
+        raise BagError(meta_path, 'unreadable rosbag2 metadata (no '
+                                  'rosbag2_bagfile_information mapping)')
+    storage = info.get('storage_identifier')
+    paths = info.get('relative_file_paths')
+    mode = info.get('compression_mode') or ''
+    if not isinstance(storage, str):
+        raise BagError(meta_path, 'unreadable rosbag2 metadata (storage_identifier is '
+                                  f'{storage!r}, not a name)')
+    if not isinstance(paths, list) or not all(isinstance(x, str) and PurePath(x).name
+                                              for x in paths):
+        raise BagError(meta_path, 'unreadable rosbag2 metadata (relative_file_paths is '
+                                  f'{paths!r}, not a list of file names)')
+    if not isinstance(mode, str):
+        raise BagError(meta_path, f'unreadable rosbag2 metadata (compression_mode is {mode!r})')
+    return storage, [PurePath(x).name for x in paths], mode.lower()
 
 
 def _jazzy_typestore() -> Any:
@@ -127,15 +177,13 @@ class BagSource:
                 if len(found) != 1:
                     raise BagError(path, 'no metadata.yaml and not exactly one storage file')
                 return self._resolve_file(found[0])
-            try:
-                info = yaml.safe_load(meta_path.read_text())['rosbag2_bagfile_information']
-                storage = str(info['storage_identifier'])
-                files = [path / PurePath(x).name for x in info['relative_file_paths']]
-                mode = str(info.get('compression_mode') or '').lower()
-            except (OSError, yaml.YAMLError, KeyError, TypeError) as err:
-                raise BagError(meta_path, f'unreadable rosbag2 metadata ({err})') from err
+            storage, names, mode = _read_metadata(meta_path)
             if storage not in ('mcap', 'sqlite3'):
                 raise BagError(meta_path, f'storage {storage!r} is not supported')
+            if not names:
+                raise BagEmptyError(meta_path, 'relative_file_paths lists no storage file: '
+                                               'the bag holds no data')
+            files = [path / name for name in names]
             return storage, files, '' if mode == 'none' else mode, path
         return self._resolve_file(path)
 
@@ -149,6 +197,7 @@ class BagSource:
 
     def _open(self) -> None:
         from rosbags.highlevel import AnyReader
+        bound_rosbags_decompressors()   # rosbags may decompress chunks while opening
         default = _jazzy_typestore()
         try:
             reader = AnyReader([self._open_path], default_typestore=default)
@@ -182,9 +231,9 @@ class BagSource:
             if start is not None:
                 self._start = start if self._start is None else min(self._start, start)
                 self._end = end if self._end is None else max(self._end or 0, end or 0)
-            where, problem = break_of(mcap, error)
+            where, problem, offset = break_of(mcap, error)
             if where is not None:
-                self.damaged = BagTruncatedError(mcap.path, problem, where=where)
+                self.damaged = BagTruncatedError(mcap.path, problem, where=where, offset=offset)
                 break
         if self.damaged is None:
             self.damaged = BagTruncatedError(self.path, f'rosbags cannot open it ({err})')
@@ -239,9 +288,17 @@ class BagSource:
         ------
         BagTopicError
             Naming the first missing or mistyped topic and listing the bag's topics.
+        BagTruncatedError
+            If the bag is :attr:`damaged` and a topic is not among the channels found before
+            its break (the damage is reported where it is, not as a missing topic).
 
         """
         for topic in topics:
+            if topic not in self._topics and self.damaged is not None:
+                err = self.damaged
+                raise BagTruncatedError(err.path, f'{err.problem}; no channel of {topic} comes '
+                                                  'before the break', topic=topic,
+                                        where=err.where, offset=err.offset)
             if topic not in self._topics:
                 raise BagTopicError(self.path, 'no such topic in the bag', topic=topic,
                                     available=self._topics)
@@ -323,8 +380,28 @@ class BagSource:
         except (GeneratorExit, KeyboardInterrupt):
             raise
         except Exception as err:  # noqa: BLE001 - storage errors of any kind
-            raise BagTruncatedError(self.path, f'read failed ({err})',
-                                    where=f'after message {count}') from err
+            path, where, offset = self._locate_break()
+            raise BagTruncatedError(path, f'read failed ({err})', offset=offset,
+                                    where=where or f'after message {count}') from err
+
+    def _locate_break(self) -> tuple[Path, str | None, int | None]:
+        """Find where an MCAP bag rosbags failed on breaks: ``(file, where, offset)``."""
+        if self.storage != 'mcap':
+            return self.path, None, None
+        try:
+            for mcap in self.mcap_files():
+                for chunk in mcap.chunks:
+                    try:
+                        mcap.read_chunk(chunk)
+                    except ChunkError as err:
+                        where, _, offset = break_of(mcap, err)
+                        return mcap.path, where, offset
+                where, _, offset = break_of(mcap, None)
+                if where is not None:
+                    return mcap.path, where, offset
+        except BagError:
+            pass
+        return self.path, None, None
 
 
 # -- read_wrenches ----------------------------------------------------------------------------
@@ -372,18 +449,68 @@ def read_wrenches(path: str | Path, topics: Sequence[str], *, start_ns: int | No
 
     """
     names = _check_arguments(topics, start_ns, end_ns, start_s, end_s, engine)
-    with BagSource(path) as bag:
-        lo, hi, use_fast = _plan(bag, names, start_ns, end_ns, start_s, end_s, engine)
+    kind = 'rosbags' if engine == 'rosbags' else 'fast'
+    try:
+        bag = BagSource(path)
+    except BagTruncatedError as err:   # e.g. metadata.yaml lists no storage file
+        raise _with_partial(err, Path(path), names, kind)
+    with bag:
+        try:
+            lo, hi, use_fast = _plan(bag, names, start_ns, end_ns, start_s, end_s, engine)
+        except BagTruncatedError as err:   # damage before any channel of a topic
+            raise _with_partial(err, bag.path, names, kind)
         if not use_fast and bag.damaged is not None:
             err = bag.damaged
-            raise BagTruncatedError(err.path, err.problem, where=err.where,
+            raise BagTruncatedError(err.path, err.problem, where=err.where, offset=err.offset,
                                     partial=WrenchCollector(bag.path, names, 'rosbags').finish())
         collector = WrenchCollector(bag.path, names, 'fast' if use_fast else 'rosbags')
         if use_fast:
             read_fast(bag.mcap_files(), bag.typestore, collector, lo, hi, progress)
         else:
             _read_rosbags(bag, collector, lo, hi, progress)
-        return collector.finish()
+        records = collector.finish()
+        _check_read(bag, _counts(records), use_fast, records)
+        return records
+
+
+def _with_partial(err: BagTruncatedError, path: Path, names: Sequence[str], engine: str
+                  ) -> BagTruncatedError:
+    """Give a break found before reading its ``partial``: no messages."""
+    if err.partial is None:
+        err.partial = WrenchCollector(path, names, engine).finish()
+    return err
+
+
+def _counts(records: WrenchRecords) -> dict[str, int]:
+    return {t: len(records[t]) for t in records.topic_names}
+
+
+def _check_read(bag: BagSource, counts: dict[str, int], fast: bool,
+                partial: WrenchRecords) -> None:
+    """
+    Refuse a read that found nothing where the bag promised something.
+
+    Raises
+    ------
+    BagEmptyError
+        If a requested topic has no channel in any storage file although the bag lists it
+        (its ``metadata.yaml`` does; known after a fast read, which registers every channel),
+        or if no requested topic has a message.
+
+    """
+    names = list(counts)
+    if fast and bag.path.is_dir():
+        held = {ch.topic for mcap in bag.mcap_files() for ch in mcap.channels.values()}
+        missing = [t for t in names if t not in held]
+        if missing:
+            raise BagEmptyError(bag.path / 'metadata.yaml',
+                                f'lists {", ".join(missing)}, but no storage file '
+                                f'({", ".join(f.name for f in bag.files)}) has a channel of '
+                                f'{"it" if len(missing) == 1 else "them"}',
+                                topic=missing[0], partial=partial)
+    if not any(counts.values()):
+        raise BagEmptyError(bag.path, f'no messages on {", ".join(names)} (in the time range '
+                                      'read)', partial=partial)
 
 
 def _check_arguments(topics: Sequence[str], start_ns: int | None, end_ns: int | None,
@@ -451,15 +578,24 @@ class WrenchWindows:
         self.window_messages = int(window_messages)
         self.error: BagTruncatedError | None = None
         self._progress = progress
-        self._bag: BagSource | None = BagSource(path)
+        self._started = False
+        self.engine = 'rosbags' if engine == 'rosbags' else 'fast'
+        # A break found before reading (a broken bag, not a usage problem) is the iteration's
+        # error: it then reads nothing, and its caller writes what it writes for a break.
+        self._pending: BagTruncatedError | None = None
+        self._bag: BagSource | None = None
         try:
+            self._bag = BagSource(path)
             self._lo, self._hi, use_fast = _plan(self._bag, self.names, start_ns, end_ns,
                                                  start_s, end_s, engine)
+        except BagTruncatedError as err:
+            self._pending = _with_partial(err, Path(path), self.names, self.engine)
+            self.close()
+            return
         except BaseException:
             self.close()
             raise
         self.engine = 'fast' if use_fast else 'rosbags'
-        self._started = False
 
     def close(self) -> None:
         """Close the bag (the end of the iteration does it)."""
@@ -474,24 +610,25 @@ class WrenchWindows:
         self.close()
 
     def __iter__(self) -> Iterator[WrenchRecords]:
-        if self._started or self._bag is None:
+        if self._started or (self._bag is None and self._pending is None):
             raise RuntimeError('WrenchWindows can be iterated once')
         self._started = True
+        if self._pending is not None:
+            self.error = self._pending
+            return
         bag = self._bag
+        seen = dict.fromkeys(self.names, 0)
         try:
             out = WrenchCollector(bag.path, self.names, self.engine)
             try:
-                if self.engine == 'fast':
-                    yield from iter_fast_windows(bag.mcap_files(), bag.typestore, out, self._lo,
-                                                 self._hi, self.window_messages,
-                                                 self._progress)
-                elif bag.damaged is not None:
-                    err = bag.damaged
-                    raise BagTruncatedError(err.path, err.problem, where=err.where,
-                                            partial=out.finish())
-                else:
-                    yield from self._rosbags_windows(bag, out)
+                for window in self._windows(bag, out):
+                    for topic in self.names:
+                        seen[topic] += len(window[topic])
+                    yield window
                 rest = out.finish()
+                for topic in self.names:
+                    seen[topic] += len(rest[topic])
+                _check_read(bag, seen, self.engine == 'fast', rest)
             except BagTruncatedError as err:
                 self.error = err
                 rest = err.partial
@@ -499,6 +636,17 @@ class WrenchWindows:
                 yield rest
         finally:
             self.close()
+
+    def _windows(self, bag: BagSource, out: WrenchCollector) -> Iterator[WrenchRecords]:
+        if self.engine == 'fast':
+            yield from iter_fast_windows(bag.mcap_files(), bag.typestore, out, self._lo,
+                                         self._hi, self.window_messages, self._progress)
+        elif bag.damaged is not None:
+            err = bag.damaged
+            raise BagTruncatedError(err.path, err.problem, where=err.where, offset=err.offset,
+                                    partial=out.finish())
+        else:
+            yield from self._rosbags_windows(bag, out)
 
     def _rosbags_windows(self, bag: BagSource, out: WrenchCollector
                          ) -> Iterator[WrenchRecords]:
