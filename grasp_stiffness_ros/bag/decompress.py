@@ -38,6 +38,11 @@ __all__ = ['DecompressError', 'MAX_CHUNK_BYTES', 'bound_rosbags_decompressors',
 MAX_CHUNK_BYTES = 256 * 1024 * 1024
 
 
+#: Output asked of a streaming decompressor at a time [bytes]: the decompressors allocate what
+#: is asked before they know what the data holds.
+_PIECE = 1 << 20
+
+
 class DecompressError(ValueError):
     """A chunk cannot be decompressed within its declared size; ``problem`` says why."""
 
@@ -92,14 +97,14 @@ def _zstd(data: Any, declared: int) -> bytes:
         if size == declared:
             # The frame's own size bounds the output (zstd refuses to write past it).
             return zstandard.ZstdDecompressor().decompress(data)
-        if size != zstandard.CONTENTSIZE_UNKNOWN:
+        if size not in (-1, zstandard.CONTENTSIZE_UNKNOWN):   # -1: unknown, as 0.26 says it
             raise DecompressError(f'its zstd frame declares {size} bytes, the chunk header '
                                   f'{declared}')
         reader = zstandard.ZstdDecompressor().stream_reader(data, read_across_frames=True)
         parts = []
         left = declared + 1
         while left > 0:
-            part = reader.read(left)
+            part = reader.read(min(left, _PIECE))
             if not part:
                 break
             parts.append(part)
@@ -117,9 +122,13 @@ def _lz4(data: Any, declared: int) -> bytes:
     try:
         while rest and left > 0:
             decoder = lz4.frame.LZ4FrameDecompressor()
-            part = decoder.decompress(rest, max_length=left)
+            part = decoder.decompress(rest, max_length=min(left, _PIECE))
             parts.append(part)
             left -= len(part)
+            while left > 0 and not decoder.eof and not decoder.needs_input:
+                part = decoder.decompress(b'', max_length=min(left, _PIECE))
+                parts.append(part)
+                left -= len(part)
             if not decoder.eof:
                 if left > 0:
                     raise DecompressError('lz4 data ends inside its frame')

@@ -53,6 +53,7 @@ OP_CHANNEL = 0x04
 OP_MESSAGE = 0x05
 OP_CHUNK = 0x06
 OP_MESSAGE_INDEX = 0x07
+OP_CHUNK_INDEX = 0x08
 OP_STATISTICS = 0x0B
 OP_DATA_END = 0x0F
 
@@ -192,6 +193,9 @@ class McapFile:
         self.loose: list[int] = []
         self.profile = ''
         self.broken: tuple[int, str] | None = None
+        #: True when the footer's summary CRC (if not 0) does not match: the summary is ignored.
+        self.summary_damaged = False
+        self.summary_start = 0
         try:
             with self.path.open('rb') as fobj:
                 self.size = self.path.stat().st_size
@@ -246,12 +250,18 @@ class McapFile:
                     duplicate = False
                     self.chunks.append(last_chunk)
                 elif op == OP_MESSAGE_INDEX:
-                    if last_chunk is not None:
-                        if length < 6:
-                            raise ValueError(f'message index record of {length} bytes')
-                        (channel,) = _U16.unpack_from(mm, body)
-                        duplicate = duplicate or channel in last_chunk.indexes
-                        last_chunk.indexes[channel] = (pos, length)
+                    # Only right after a chunk, and framed exactly: a damaged opcode that turns
+                    # a chunk into an index would otherwise drop that chunk silently.
+                    if last_chunk is None:
+                        raise ValueError('message index record follows no chunk')
+                    if length < 6:
+                        raise ValueError(f'message index record of {length} bytes')
+                    channel, nbytes = struct.unpack_from('<HI', mm, body)
+                    if 6 + nbytes != length or nbytes % 16:
+                        raise ValueError(f'message index record of {length} bytes holds '
+                                         f'{nbytes} bytes of entries')
+                    duplicate = duplicate or channel in last_chunk.indexes
+                    last_chunk.indexes[channel] = (pos, length)
                 elif op == OP_MESSAGE:
                     if length < 22:
                         raise ValueError(f'message record of {length} bytes')
@@ -267,6 +277,9 @@ class McapFile:
                 elif op in (OP_DATA_END, OP_FOOTER):
                     ended = True
                     break
+                elif op == 0 or OP_DATA_END < op < 0x80:
+                    # reserved and not defined by the specification (0x80+ are private)
+                    raise ValueError('unknown opcode (a damaged record)')
             except (ValueError, struct.error, UnicodeDecodeError) as err:
                 self.broken = (pos, f'bad record (opcode 0x{op:02x}): {err}')
                 return
@@ -314,10 +327,15 @@ class McapFile:
         foot = self.size - len(MAGIC) - 29
         if foot < len(MAGIC) or mm[foot] != OP_FOOTER:
             return
-        (summary_start,) = _U64.unpack_from(mm, foot + 9)
+        summary_start, _, crc = struct.unpack_from('<QQI', mm, foot + 9)
         if not summary_start or summary_start >= foot:
             return
+        self.summary_start = summary_start
+        if crc and zlib.crc32(mm[summary_start:foot + 9 + 16]) != crc:
+            self.summary_damaged = True
+            return
         pos = summary_start
+        indexed: list[int] = []
         while pos + 9 <= foot:
             op, length = _REC.unpack_from(mm, pos)
             if pos + 9 + length > foot:
@@ -327,7 +345,20 @@ class McapFile:
                     self._register(op, mm[pos + 9:pos + 9 + length])
                 except (ValueError, struct.error, UnicodeDecodeError):
                     return
+            elif op == OP_CHUNK_INDEX and length >= 24:
+                indexed.append(_U64.unpack_from(mm, pos + 9 + 16)[0])
             pos += 9 + length
+        # Every chunk a CRC-checked summary indexes must be in the data section: one whose
+        # record was damaged (its opcode) would otherwise be skipped silently. The data
+        # section breaks there; nothing after it is read. (Without a summary CRC the index
+        # may be the damaged part: not trusted for this.)
+        missing = sorted(set(indexed) - {c.offset for c in self.chunks}) if crc else []
+        if missing:
+            at = missing[0]
+            self.broken = (at, 'the summary indexes a chunk here that the data section does '
+                               'not hold (a damaged record)')
+            self.chunks = [c for c in self.chunks if c.offset < at]
+            self.loose = [x for x in self.loose if x < at]
 
     # -- chunks -----------------------------------------------------------------------------
     def chunk_channels(self, chunk: McapChunk) -> set[int] | None:

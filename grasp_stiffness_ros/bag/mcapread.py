@@ -15,12 +15,12 @@
 The direct MCAP path of the bag reader: raw iteration, and WrenchStamped chunks into arrays.
 
 :func:`iter_mcap` merges the loose messages and chunks of scanned MCAP files (:mod:`.mcapfile`)
-in log-time order for :meth:`BagSource.iter_raw <.reader.BagSource.iter_raw>`. :func:`read_fast`
+in log-time order for :meth:`BagSource.iter_raw <.source.BagSource.iter_raw>`. :func:`read_fast`
 is the fast engine of :func:`~.reader.read_wrenches`: the chunks that hold wanted channels are
 decompressed up to two ahead on a second thread while this one decodes them with the vectorised
 CDR decoder (:func:`grasp_stiffness_ros.cdr.decode_wrench_stamped`), rosbags decoding any
-message it refuses. :mod:`.reader` opens bags and holds the rosbags path; this module does not
-import it.
+message it refuses. :mod:`.source` opens bags and :mod:`.reader` holds the rosbags path; this
+module imports neither.
 """
 from __future__ import annotations
 
@@ -50,7 +50,7 @@ def iter_mcap(mcaps: Sequence[McapFile], wanted: set[str], lo: int, hi: int
     """
     Yield ``(topic, log_time_ns, raw CDR bytes)`` of MCAP files in log-time order.
 
-    The engine of :meth:`BagSource.iter_raw <.reader.BagSource.iter_raw>` for MCAP storage:
+    The engine of :meth:`.source.BagSource.iter_raw` for MCAP storage:
     loose messages and chunks are merged lazily, so a chunk is decompressed only when its time
     comes. Ties go in file order. Raises BagTruncatedError after the last readable message
     when a file breaks part-way.

@@ -12,13 +12,15 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """
-Open any rosbag2 bag, iterate its raw messages, read WrenchStamped topics into arrays fast.
+Read WrenchStamped topics of any rosbag2 bag into arrays fast, whole or window by window.
 
 A bag is a rosbag2 directory (``metadata.yaml`` + ``.mcap`` or ``.db3`` files) or a bare
-``.mcap``/``.db3`` storage file. Metadata and the general path go through rosbags'
-``AnyReader``; MCAP storage is also read directly (:mod:`.mcapfile`,
-:mod:`grasp_stiffness_ros.cdr`), which makes :func:`read_wrenches` fast and lets a truncated or
-corrupt MCAP give up what precedes the break.
+``.mcap``/``.db3`` storage file, opened by :class:`.source.BagSource` (re-exported here).
+Metadata and the general path go through rosbags' ``AnyReader``; MCAP storage is also read
+directly (:mod:`.mcapfile`, :mod:`grasp_stiffness_ros.cdr`), which makes :func:`read_wrenches`
+fast and lets a truncated or corrupt MCAP give up what precedes the break. A read that finds
+nothing where the bag promised something is an error (:class:`.errors.BagEmptyError`), never
+an empty success.
 
 Examples
 --------
@@ -29,17 +31,13 @@ Examples
 """
 from __future__ import annotations
 
-from contextlib import suppress
-from pathlib import Path, PurePath
-from typing import Any, Callable, Iterable, Iterator, Sequence
+from pathlib import Path
+from typing import Callable, Iterator, Sequence
 
-import yaml
-
-from .decompress import bound_rosbags_decompressors
-from .errors import BagEmptyError, BagError, BagTopicError, BagTruncatedError
-from .mcapfile import ChunkError, McapFile
-from .mcapread import break_of, iter_fast_windows, iter_mcap, MAX_NS, read_fast, wrench_fields
+from .errors import BagEmptyError, BagError, BagTruncatedError
+from .mcapread import iter_fast_windows, MAX_NS, read_fast, wrench_fields
 from .records import TopicWrenches, WrenchCollector, WrenchRecords
+from .source import BagSource, normalize_msgtype
 from ..cdr import WRENCH_STAMPED
 
 __all__ = ['BagSource', 'DEFAULT_WINDOW_MESSAGES', 'Progress', 'TopicWrenches', 'WrenchRecords',
@@ -49,359 +47,9 @@ __all__ = ['BagSource', 'DEFAULT_WINDOW_MESSAGES', 'Progress', 'TopicWrenches', 
 #: times 3: 20 000 messages, a few MB of arrays per window).
 DEFAULT_WINDOW_MESSAGES = 20_000
 
-#: The largest ``metadata.yaml`` read [bytes] (a real one is a few kB per storage file).
-MAX_METADATA_BYTES = 16 * 1024 * 1024
-
 #: ``progress(done, total)``: called while reading, in bytes of chunk data for the MCAP fast path
 #: and in messages for the rosbags path.
 Progress = Callable[[int, int], None]
-
-
-def normalize_msgtype(msgtype: str) -> str:
-    """
-    Spell a message type ``pkg/msg/Type`` (rosbag2 also accepts ``pkg/Type``).
-
-    Examples
-    --------
-    >>> normalize_msgtype('geometry_msgs/WrenchStamped')
-    'geometry_msgs/msg/WrenchStamped'
-
-    """
-    parts = msgtype.split('/')
-    if len(parts) == 2:
-        return f'{parts[0]}/msg/{parts[1]}'
-    return msgtype
-
-
-def _read_metadata(meta_path: Path) -> tuple[str, list[str], str]:
-    """
-    Return ``(storage, storage file names, compression mode)`` of a rosbag2 ``metadata.yaml``.
-
-    Raises
-    ------
-    BagError
-        Naming the file and, where the text is at fault, the byte offset or line.
-
-    """
-    try:
-        size = meta_path.stat().st_size
-        if size > MAX_METADATA_BYTES:
-            raise BagError(meta_path, f'{size} bytes, more than the {MAX_METADATA_BYTES} a '
-                                      'rosbag2 metadata file may have')
-        data = meta_path.read_bytes()
-    except OSError as err:
-        raise BagError(meta_path, f'cannot read: {err.strerror or err}') from err
-    try:
-        text = data.decode('utf-8')
-    except UnicodeDecodeError as err:
-        raise BagError(meta_path, f'not UTF-8 text ({err.reason})', offset=err.start,
-                       where=f'byte offset {err.start}') from err
-    try:
-        doc = yaml.safe_load(text)
-    except (yaml.YAMLError, RecursionError) as err:
-        raise BagError(meta_path, f'not valid YAML ({err})'.replace('\n', ' ')) from err
-    info = doc.get('rosbag2_bagfile_information') if isinstance(doc, dict) else None
-    if not isinstance(info, dict):
-        raise BagError(meta_path, 'unreadable rosbag2 metadata (no '
-                                  'rosbag2_bagfile_information mapping)')
-    storage = info.get('storage_identifier')
-    paths = info.get('relative_file_paths')
-    mode = info.get('compression_mode') or ''
-    if not isinstance(storage, str):
-        raise BagError(meta_path, 'unreadable rosbag2 metadata (storage_identifier is '
-                                  f'{storage!r}, not a name)')
-    if not isinstance(paths, list) or not all(isinstance(x, str) and PurePath(x).name
-                                              for x in paths):
-        raise BagError(meta_path, 'unreadable rosbag2 metadata (relative_file_paths is '
-                                  f'{paths!r}, not a list of file names)')
-    if not isinstance(mode, str):
-        raise BagError(meta_path, f'unreadable rosbag2 metadata (compression_mode is {mode!r})')
-    return storage, [PurePath(x).name for x in paths], mode.lower()
-
-
-def _jazzy_typestore() -> Any:
-    from rosbags.typesys import Stores, get_typestore
-    return get_typestore(Stores.ROS2_JAZZY)
-
-
-class BagSource:
-    """
-    A rosbag2 bag, opened for reading on construction (a context manager; ``close()`` it).
-
-    Parameters
-    ----------
-    path : str or Path
-        A bag directory, or a bare ``.mcap`` / ``.db3`` file.
-
-    Attributes
-    ----------
-    path : Path
-        As given.
-    storage : str
-        ``'mcap'`` or ``'sqlite3'``.
-    files : list of Path
-        The storage files, in bag order.
-    damaged : BagTruncatedError or None
-        Set when rosbags could not open an MCAP bag (e.g. a truncated file) and the bag is read
-        through the MCAP scanner up to the break instead.
-
-    Raises
-    ------
-    BagError
-        If the path does not exist or is no readable bag.
-
-    """
-
-    def __init__(self, path: str | Path) -> None:
-        self.path = Path(path)
-        if not self.path.exists():
-            raise BagError(self.path, 'no such bag (file or directory)')
-        self.storage, self.files, self.compression_mode, self._open_path = self._resolve()
-        self.damaged: BagTruncatedError | None = None
-        self._reader: Any = None
-        self._mcaps: list[McapFile] | None = None
-        self._topics: dict[str, str] = {}
-        self._counts: dict[str, int] = {}
-        self._start: int | None = None
-        self._end: int | None = None
-        self.typestore: Any = None
-        self._open()
-
-    # -- opening ----------------------------------------------------------------------------
-    def _resolve(self) -> tuple[str, list[Path], str, Path]:
-        path = self.path
-        if path.is_dir():
-            meta_path = path / 'metadata.yaml'
-            if not meta_path.exists():
-                found = sorted(path.glob('*.mcap')) or sorted(path.glob('*.db3'))
-                if len(found) != 1:
-                    raise BagError(path, 'no metadata.yaml and not exactly one storage file')
-                return self._resolve_file(found[0])
-            storage, names, mode = _read_metadata(meta_path)
-            if storage not in ('mcap', 'sqlite3'):
-                raise BagError(meta_path, f'storage {storage!r} is not supported')
-            if not names:
-                raise BagEmptyError(meta_path, 'relative_file_paths lists no storage file: '
-                                               'the bag holds no data')
-            files = [path / name for name in names]
-            return storage, files, '' if mode == 'none' else mode, path
-        return self._resolve_file(path)
-
-    @staticmethod
-    def _resolve_file(path: Path) -> tuple[str, list[Path], str, Path]:
-        if path.suffix == '.mcap':
-            return 'mcap', [path], '', path
-        if path.suffix == '.db3':
-            return 'sqlite3', [path], '', path
-        raise BagError(path, f'unrecognised storage file {path.suffix!r} (expected .mcap or .db3)')
-
-    def _open(self) -> None:
-        from rosbags.highlevel import AnyReader
-        bound_rosbags_decompressors()   # rosbags may decompress chunks while opening
-        default = _jazzy_typestore()
-        try:
-            reader = AnyReader([self._open_path], default_typestore=default)
-            reader.open()
-        except Exception as err:  # noqa: BLE001 - rosbags raises many kinds here
-            if not self.fast_capable:
-                raise BagError(self.path, f'cannot open ({err})') from err
-            self.typestore = default
-            self._open_damaged(err)
-            return
-        self._reader = reader
-        self.typestore = reader.typestore
-        counts: dict[str, int] = {}
-        for name, info in reader.topics.items():
-            self._topics[name] = normalize_msgtype(info.msgtype or '')
-            counts[name] = int(info.msgcount)
-        self._counts = counts
-        if reader.message_count:
-            self._start = int(reader.start_time)
-            self._end = int(reader.end_time) - 1
-
-    def _open_damaged(self, err: Exception) -> None:
-        """Take the metadata from the MCAP scanner (rosbags refused the file), note the break."""
-        counts: dict[int, int]
-        for index, mcap in enumerate(self.mcap_files()):
-            counts, start, end, error = mcap.inventory()
-            for cid, channel in mcap.channels.items():
-                self._topics.setdefault(channel.topic, normalize_msgtype(channel.msgtype))
-                self._counts[channel.topic] = self._counts.get(channel.topic, 0) + counts.get(
-                    cid, 0)
-            if start is not None:
-                self._start = start if self._start is None else min(self._start, start)
-                self._end = end if self._end is None else max(self._end or 0, end or 0)
-            where, problem, offset = break_of(mcap, error)
-            if where is not None:
-                self.damaged = BagTruncatedError(mcap.path, problem, where=where, offset=offset)
-                break
-        if self.damaged is None:
-            self.damaged = BagTruncatedError(self.path, f'rosbags cannot open it ({err})')
-
-    def close(self) -> None:
-        """Close the bag (``with`` does it); closing twice is harmless."""
-        if self._reader is not None:
-            with suppress(Exception):
-                self._reader.close()
-            self._reader = None
-        for mcap in self._mcaps or []:
-            mcap.close()
-        self._mcaps = None
-
-    def __enter__(self) -> BagSource:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    # -- metadata ---------------------------------------------------------------------------
-    @property
-    def fast_capable(self) -> bool:
-        """Tell whether the storage can be read directly (MCAP, no rosbag2 file compression)."""
-        return self.storage == 'mcap' and self.compression_mode in ('', 'none')
-
-    @property
-    def topics(self) -> dict[str, str]:
-        """Topic name -> message type (``pkg/msg/Type``)."""
-        return dict(self._topics)
-
-    @property
-    def start_ns(self) -> int | None:
-        """Log time of the first message (ns), None for an empty bag."""
-        return self._start
-
-    @property
-    def end_ns(self) -> int | None:
-        """Log time of the last message (ns, inclusive), None for an empty bag."""
-        return self._end
-
-    def message_count(self, topic: str) -> int:
-        """Return the number of messages on ``topic`` (BagTopicError if there is none)."""
-        self.check_topics([topic])
-        return self._counts.get(topic, 0)
-
-    def check_topics(self, topics: Iterable[str], msgtype: str | None = None) -> None:
-        """
-        Check that every topic is in the bag (and has ``msgtype`` when given).
-
-        Raises
-        ------
-        BagTopicError
-            Naming the first missing or mistyped topic and listing the bag's topics.
-        BagTruncatedError
-            If the bag is :attr:`damaged` and a topic is not among the channels found before
-            its break (the damage is reported where it is, not as a missing topic).
-
-        """
-        for topic in topics:
-            if topic not in self._topics and self.damaged is not None:
-                err = self.damaged
-                raise BagTruncatedError(err.path, f'{err.problem}; no channel of {topic} comes '
-                                                  'before the break', topic=topic,
-                                        where=err.where, offset=err.offset)
-            if topic not in self._topics:
-                raise BagTopicError(self.path, 'no such topic in the bag', topic=topic,
-                                    available=self._topics)
-            if msgtype is not None and self._topics[topic] != msgtype:
-                raise BagTopicError(self.path, f'has type {self._topics[topic]}, expected '
-                                               f'{msgtype}', topic=topic, available=self._topics)
-
-    def mcap_files(self) -> list[McapFile]:
-        """Return the MCAP storage files, scanned (opened on first use)."""
-        if self.storage != 'mcap':
-            raise BagError(self.path, 'not an MCAP bag')
-        if self._mcaps is None:
-            opened: list[McapFile] = []
-            try:
-                for path in self.files:
-                    opened.append(McapFile(path))
-            except BaseException:
-                for mcap in opened:
-                    mcap.close()
-                raise
-            self._mcaps = opened
-        return self._mcaps
-
-    # -- messages ---------------------------------------------------------------------------
-    def deserialize(self, raw: bytes | memoryview, msgtype: str) -> Any:
-        """
-        Deserialize CDR bytes into a rosbags message object.
-
-        Raises
-        ------
-        BagError
-            If the bytes do not decode as ``msgtype``.
-
-        """
-        try:
-            return self.typestore.deserialize_cdr(raw, normalize_msgtype(msgtype))
-        except Exception as err:  # noqa: BLE001 - SerdeError, KeyError for unknown types
-            raise BagError(self.path, f'cannot deserialize as {msgtype} ({err})') from err
-
-    def iter_raw(self, topics: Sequence[str] | None = None, start_ns: int | None = None,
-                 end_ns: int | None = None) -> Iterator[tuple[str, int, bytes]]:
-        """
-        Yield ``(topic, log_time_ns, raw CDR bytes)`` in log-time order (ties in file order).
-
-        Parameters
-        ----------
-        topics : sequence of str, optional
-            Only these topics (all must exist); default every topic.
-        start_ns, end_ns : int, optional
-            Keep log times in ``[start_ns, end_ns]``.
-
-        Raises
-        ------
-        BagTopicError
-            If a requested topic is not in the bag.
-        BagTruncatedError
-            After the last readable message, when the bag breaks part-way.
-
-        """
-        wanted = set(self._topics if topics is None else topics)
-        self.check_topics(wanted)
-        lo = 0 if start_ns is None else int(start_ns)
-        hi = MAX_NS if end_ns is None else int(end_ns)
-        if self.fast_capable:
-            yield from iter_mcap(self.mcap_files(), wanted, lo, hi)
-        else:
-            yield from self._iter_rosbags(wanted, lo, hi)
-
-    def _iter_rosbags(self, wanted: set[str], lo: int, hi: int
-                      ) -> Iterator[tuple[str, int, bytes]]:
-        reader = self._reader
-        conns = [c for c in reader.connections if c.topic in wanted]
-        count = 0
-        try:
-            for conn, stamp, raw in reader.messages(connections=conns, start=lo,
-                                                    stop=min(hi, MAX_NS - 1) + 1):
-                yield conn.topic, int(stamp), bytes(raw)
-                count += 1
-        except (GeneratorExit, KeyboardInterrupt):
-            raise
-        except Exception as err:  # noqa: BLE001 - storage errors of any kind
-            path, where, offset = self._locate_break()
-            raise BagTruncatedError(path, f'read failed ({err})', offset=offset,
-                                    where=where or f'after message {count}') from err
-
-    def _locate_break(self) -> tuple[Path, str | None, int | None]:
-        """Find where an MCAP bag rosbags failed on breaks: ``(file, where, offset)``."""
-        if self.storage != 'mcap':
-            return self.path, None, None
-        try:
-            for mcap in self.mcap_files():
-                for chunk in mcap.chunks:
-                    try:
-                        mcap.read_chunk(chunk)
-                    except ChunkError as err:
-                        where, _, offset = break_of(mcap, err)
-                        return mcap.path, where, offset
-                where, _, offset = break_of(mcap, None)
-                if where is not None:
-                    return mcap.path, where, offset
-        except BagError:
-            pass
-        return self.path, None, None
 
 
 # -- read_wrenches ----------------------------------------------------------------------------
@@ -495,7 +143,7 @@ def _check_read(bag: BagSource, counts: dict[str, int], fast: bool,
     BagEmptyError
         If a requested topic has no channel in any storage file although the bag lists it
         (its ``metadata.yaml`` does; known after a fast read, which registers every channel),
-        or if no requested topic has a message.
+        or if a requested topic has no message (analyze could then compute no sample).
 
     """
     names = list(counts)
@@ -508,9 +156,13 @@ def _check_read(bag: BagSource, counts: dict[str, int], fast: bool,
                                 f'({", ".join(f.name for f in bag.files)}) has a channel of '
                                 f'{"it" if len(missing) == 1 else "them"}',
                                 topic=missing[0], partial=partial)
-    if not any(counts.values()):
-        raise BagEmptyError(bag.path, f'no messages on {", ".join(names)} (in the time range '
-                                      'read)', partial=partial)
+    empty = [t for t in names if not counts[t]]
+    if empty:
+        others = [f'{t} {counts[t]}' for t in names if counts[t]]
+        raise BagEmptyError(bag.path, f'no messages on {", ".join(empty)} in the time range '
+                                      'read' + (f' (messages on the other topics asked: '
+                                                f'{", ".join(others)})' if others else ''),
+                            topic=empty[0], partial=partial)
 
 
 def _check_arguments(topics: Sequence[str], start_ns: int | None, end_ns: int | None,
@@ -538,6 +190,13 @@ def _plan(bag: BagSource, names: Sequence[str], start_ns: int | None, end_ns: in
         end_ns = origin + int(round(end_s * 1e9))
     lo = 0 if start_ns is None else max(int(start_ns), 0)
     hi = MAX_NS if end_ns is None else int(end_ns)
+    if lo > hi or (bag.start_ns is not None and bag.end_ns is not None
+                   and (lo > bag.end_ns or hi < bag.start_ns)):
+        span = ('it is empty' if bag.start_ns is None or bag.end_ns is None else
+                f'it spans {(bag.end_ns - origin) / 1e9:.3f} s')
+        raise BagError(bag.path, f'the time range asked ({(lo - origin) / 1e9:.3f} .. '
+                                 f'{(hi - origin) / 1e9:.3f} s from the start) holds no part of '
+                                 f'the bag: {span}')
     use_fast = engine == 'fast' or (engine == 'auto' and bag.fast_capable)
     if use_fast and not bag.fast_capable:
         raise BagError(bag.path, 'the fast path reads only MCAP storage without rosbag2 '
