@@ -36,15 +36,14 @@ import struct
 from bag_craft import build_mcap, records_of, TOPICS, with_bomb, wrench_cdr
 from grasp_stiffness_ros.bag.errors import BagError
 from grasp_stiffness_ros.bag.reader import iter_wrench_windows, read_wrenches
-from hypothesis import HealthCheck, settings, strategies as st
 from hypothesis import given
+from hypothesis import HealthCheck, settings, strategies as st
 import numpy as np
 import pytest
 
 #: The largest growth of the process's peak RSS over every case of this module [MB]; a bomb
 #: decompressed unbounded would take hundreds of MB at least.
 RSS_BOUND_MB = 150
-
 
 
 def fuzz(cases):

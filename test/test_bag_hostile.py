@@ -28,7 +28,7 @@ import subprocess
 import sys
 import tracemalloc
 
-from bag_craft import (build_mcap, chunk_record, channel_record, header_record, MAGIC,
+from bag_craft import (build_mcap, channel_record, chunk_record, header_record, MAGIC,
                        message_index_record, message_record, records_of, schema_record,
                        T0, tail_records, TOPICS, with_bomb, wrench_cdr)
 from grasp_stiffness_ros.bag.decompress import MAX_CHUNK_BYTES
@@ -106,7 +106,7 @@ def test_declaration_above_the_cap_is_refused_unread(tmp_path):
 # -- item 4: malformed fields are BagErrors with file and offset ---------------------------
 @pytest.mark.parametrize('text,match', [
     (b'rosbag2_bagfile_information:\n  storage_identifier: mcap\xff\xfe\n', 'byte offset 55'),
-    (b"[1, 2, 3]\n", "rosbag2_bagfile_information"),
+    (b'[1, 2, 3]\n', 'rosbag2_bagfile_information'),
     (b'rosbag2_bagfile_information: {storage_identifier: mcap}\n', 'relative_file_paths'),
     (b'rosbag2_bagfile_information: {storage_identifier: 7, relative_file_paths: [a]}\n',
      'storage_identifier'),
@@ -140,7 +140,8 @@ def _bag_with_log_time(log_time, index):
     out += chunk_record(bytes(body), T0, max(T0 + 8, log_time), compression='')
     if index:
         for cid in (1, 2, 3):
-            out += message_index_record(cid, [e for j, e in enumerate(entries) if j % 3 + 1 == cid])
+            out += message_index_record(
+                cid, [e for j, e in enumerate(entries) if j % 3 + 1 == cid])
     return bytes(out + tail_records()), offset
 
 
@@ -323,7 +324,7 @@ def _second_chunk(data):
 
 
 def _bomb(data):
-    """The bundled bag up to its second chunk, then an lz4 bomb (1 MiB declared, 1 GiB)."""
+    """Return the bundled bag up to its second chunk, then an lz4 bomb (1 MiB for 1 GiB)."""
     from bag_craft import zeros_lz4
     second = _second_chunk(data)
     return data[:second] + chunk_record(b'', T0, T0 + 1, compression='lz4', crc=False,

@@ -67,7 +67,7 @@ class BagError(Exception):
 
     @property
     def file(self) -> Path:
-        """The file (or bag directory) concerned: ``path``."""
+        """Return ``path``: the storage file, metadata file or bag directory concerned."""
         return self.path
 
 

@@ -39,7 +39,7 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from numpy.typing import NDArray
 
-from .decompress import DecompressError, decompress_chunk
+from .decompress import decompress_chunk, DecompressError
 from .errors import BagError
 
 __all__ = ['MAGIC', 'McapChannel', 'McapChunk', 'ChunkMessages', 'ChunkError', 'McapFile']
@@ -301,8 +301,13 @@ class McapFile:
             raise ValueError('compressed data exceeds its chunk record')
         return McapChunk(pos, start, end, usize, crc, compression, data_start, clen)
 
-    def _register(self, op: int, data: bytes) -> None:
-        """Record a Schema or Channel record (from the data section, a chunk or the summary)."""
+    def _register(self, op: int, data: bytes, override: bool = False) -> None:
+        """
+        Record a Schema or Channel record (from the data section, a chunk or the summary).
+
+        The first definition of a channel id stands, unless ``override`` (a CRC-checked
+        summary: its definitions are the verified ones).
+        """
         (key,) = _U16.unpack_from(data, 0)
         if op == OP_SCHEMA:
             name, at = _read_string(data, 2)
@@ -316,7 +321,7 @@ class McapFile:
         (schema_id,) = _U16.unpack_from(data, 2)
         topic, at = _read_string(data, 4)
         encoding, at = _read_string(data, at)
-        if key in self.channels:
+        if key in self.channels and not override:
             return
         name = self.schemas.get(schema_id, ('', '', b''))[0]
         self.channels[key] = McapChannel(key, topic, name, encoding, schema_id)
@@ -342,7 +347,7 @@ class McapFile:
                 return
             if op in (OP_SCHEMA, OP_CHANNEL):
                 try:
-                    self._register(op, mm[pos + 9:pos + 9 + length])
+                    self._register(op, mm[pos + 9:pos + 9 + length], override=bool(crc))
                 except (ValueError, struct.error, UnicodeDecodeError):
                     return
             elif op == OP_CHUNK_INDEX and length >= 24:
