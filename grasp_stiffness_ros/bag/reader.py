@@ -90,6 +90,10 @@ def read_wrenches(path: str | Path, topics: Sequence[str], *, start_ns: int | No
     BagTruncatedError
         The bag breaks part-way; ``.partial`` holds the WrenchRecords read before the break and
         ``.where`` where it broke.
+    BagEmptyError
+        A topic yields no message (its channel is absent from the storage files although
+        ``metadata.yaml`` lists it, or it has none in the range read), or ``metadata.yaml``
+        lists no storage file; ``.partial`` holds what was read.
     BagError
         The bag cannot be opened at all.
     ValueError
