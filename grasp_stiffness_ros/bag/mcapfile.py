@@ -39,6 +39,7 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from numpy.typing import NDArray
 
+from .decompress import decompress_chunk, DecompressError
 from .errors import BagError
 
 __all__ = ['MAGIC', 'McapChannel', 'McapChunk', 'ChunkMessages', 'ChunkError', 'McapFile']
@@ -52,6 +53,7 @@ OP_CHANNEL = 0x04
 OP_MESSAGE = 0x05
 OP_CHUNK = 0x06
 OP_MESSAGE_INDEX = 0x07
+OP_CHUNK_INDEX = 0x08
 OP_STATISTICS = 0x0B
 OP_DATA_END = 0x0F
 
@@ -62,6 +64,8 @@ _REC = struct.Struct('<BQ')
 _MSG_HEAD = struct.Struct('<HIQQ')   # channel, sequence, log_time, publish_time (22 bytes)
 _CHUNK_HEAD = struct.Struct('<QQQI')  # start, end, uncompressed size, crc (28 bytes)
 _MSG_FIXED = 9 + 22                  # record header + message header, before the payload
+#: The largest log time this reader handles [ns] (int64 arrays; ROS time fits in it).
+MAX_LOG_TIME = 2**63 - 1
 
 _RECORD_DTYPE = np.dtype({
     'names': ['op', 'length', 'channel', 'log_time'],
@@ -112,6 +116,10 @@ class McapChunk:
     data_length: int
     #: channel id -> (file offset, record length) of its MessageIndex record after the chunk.
     indexes: dict[int, tuple[int, int]] = field(default_factory=dict)
+    #: True once the scan has passed every MessageIndex record of the chunk (another record
+    #: follows them) with no channel indexed twice: only then does ``indexes`` list every
+    #: channel the chunk holds (a cut or damage among them leaves it False).
+    index_complete: bool = False
 
 
 @dataclass
@@ -146,27 +154,11 @@ def _read_string(data: bytes, pos: int) -> tuple[str, int]:
 
 
 def _decompress(chunk: McapChunk, data: bytes) -> bytes:
-    """Decompress one chunk's records and check size and CRC; raise ChunkError."""
-    kind = chunk.compression
+    """Decompress one chunk's records (bounded, :mod:`.decompress`), check the CRC."""
     try:
-        if kind == '':
-            raw = data
-        elif kind == 'zstd':
-            import zstandard
-            raw = zstandard.ZstdDecompressor().decompress(
-                data, max_output_size=chunk.uncompressed_size)
-        elif kind == 'lz4':
-            import lz4.frame
-            raw = lz4.frame.decompress(data)
-        else:
-            raise ChunkError(chunk.offset, f'unsupported chunk compression {kind!r}')
-    except ChunkError:
-        raise
-    except Exception as err:  # zstandard.ZstdError, RuntimeError from lz4, ...
-        raise ChunkError(chunk.offset, f'{kind} decompression failed ({err})') from err
-    if len(raw) != chunk.uncompressed_size:
-        raise ChunkError(chunk.offset, f'decompressed to {len(raw)} bytes, header says '
-                                       f'{chunk.uncompressed_size}')
+        raw = decompress_chunk(chunk.compression, data, chunk.uncompressed_size)
+    except DecompressError as err:
+        raise ChunkError(chunk.offset, err.problem) from err
     if chunk.crc and zlib.crc32(raw) != chunk.crc:
         raise ChunkError(chunk.offset, 'CRC mismatch (corrupt chunk)')
     return raw
@@ -201,6 +193,9 @@ class McapFile:
         self.loose: list[int] = []
         self.profile = ''
         self.broken: tuple[int, str] | None = None
+        #: True when the footer's summary CRC (if not 0) does not match: the summary is ignored.
+        self.summary_damaged = False
+        self.summary_start = 0
         try:
             with self.path.open('rb') as fobj:
                 self.size = self.path.stat().st_size
@@ -234,6 +229,7 @@ class McapFile:
         size = self.size
         pos = len(MAGIC)
         last_chunk: McapChunk | None = None
+        duplicate = False
         ended = False
         while pos < size:
             if pos + 9 > size:
@@ -245,29 +241,45 @@ class McapFile:
                 self.broken = (pos, f'opcode 0x{op:02x} record of {length} bytes runs past '
                                     f'the end of the file ({size} bytes): truncated file')
                 return
+            if last_chunk is not None and op != OP_MESSAGE_INDEX:
+                last_chunk.index_complete = not duplicate
+                last_chunk = None
             try:
                 if op == OP_CHUNK:
                     last_chunk = self._parse_chunk(pos, body, length)
+                    duplicate = False
                     self.chunks.append(last_chunk)
                 elif op == OP_MESSAGE_INDEX:
-                    if last_chunk is not None and length >= 6:
-                        (channel,) = _U16.unpack_from(mm, body)
-                        last_chunk.indexes[channel] = (pos, length)
+                    # Only right after a chunk, and framed exactly: a damaged opcode that turns
+                    # a chunk into an index would otherwise drop that chunk silently.
+                    if last_chunk is None:
+                        raise ValueError('message index record follows no chunk')
+                    if length < 6:
+                        raise ValueError(f'message index record of {length} bytes')
+                    channel, nbytes = struct.unpack_from('<HI', mm, body)
+                    if 6 + nbytes != length or nbytes % 16:
+                        raise ValueError(f'message index record of {length} bytes holds '
+                                         f'{nbytes} bytes of entries')
+                    duplicate = duplicate or channel in last_chunk.indexes
+                    last_chunk.indexes[channel] = (pos, length)
                 elif op == OP_MESSAGE:
                     if length < 22:
                         raise ValueError(f'message record of {length} bytes')
+                    (log_time,) = _U64.unpack_from(mm, body + 6)
+                    if log_time > MAX_LOG_TIME:
+                        raise ValueError(f'message log time {log_time} ns is beyond the int64 '
+                                         'range')
                     self.loose.append(pos)
-                    last_chunk = None
                 elif op in (OP_SCHEMA, OP_CHANNEL):
                     self._register(op, mm[body:body + length])
-                    last_chunk = None
                 elif op == OP_HEADER:
                     self.profile, _ = _read_string(mm[body:body + length], 0)
                 elif op in (OP_DATA_END, OP_FOOTER):
                     ended = True
                     break
-                else:
-                    last_chunk = None
+                elif op == 0 or OP_DATA_END < op < 0x80:
+                    # reserved and not defined by the specification (0x80+ are private)
+                    raise ValueError('unknown opcode (a damaged record)')
             except (ValueError, struct.error, UnicodeDecodeError) as err:
                 self.broken = (pos, f'bad record (opcode 0x{op:02x}): {err}')
                 return
@@ -289,8 +301,13 @@ class McapFile:
             raise ValueError('compressed data exceeds its chunk record')
         return McapChunk(pos, start, end, usize, crc, compression, data_start, clen)
 
-    def _register(self, op: int, data: bytes) -> None:
-        """Record a Schema or Channel record (from the data section, a chunk or the summary)."""
+    def _register(self, op: int, data: bytes, override: bool = False) -> None:
+        """
+        Record a Schema or Channel record (from the data section, a chunk or the summary).
+
+        The first definition of a channel id stands, unless ``override`` (a CRC-checked
+        summary: its definitions are the verified ones).
+        """
         (key,) = _U16.unpack_from(data, 0)
         if op == OP_SCHEMA:
             name, at = _read_string(data, 2)
@@ -304,7 +321,7 @@ class McapFile:
         (schema_id,) = _U16.unpack_from(data, 2)
         topic, at = _read_string(data, 4)
         encoding, at = _read_string(data, at)
-        if key in self.channels:
+        if key in self.channels and not override:
             return
         name = self.schemas.get(schema_id, ('', '', b''))[0]
         self.channels[key] = McapChannel(key, topic, name, encoding, schema_id)
@@ -315,25 +332,51 @@ class McapFile:
         foot = self.size - len(MAGIC) - 29
         if foot < len(MAGIC) or mm[foot] != OP_FOOTER:
             return
-        (summary_start,) = _U64.unpack_from(mm, foot + 9)
+        summary_start, _, crc = struct.unpack_from('<QQI', mm, foot + 9)
         if not summary_start or summary_start >= foot:
             return
+        self.summary_start = summary_start
+        if crc and zlib.crc32(mm[summary_start:foot + 9 + 16]) != crc:
+            self.summary_damaged = True
+            return
         pos = summary_start
+        indexed: list[int] = []
         while pos + 9 <= foot:
             op, length = _REC.unpack_from(mm, pos)
             if pos + 9 + length > foot:
                 return
             if op in (OP_SCHEMA, OP_CHANNEL):
                 try:
-                    self._register(op, mm[pos + 9:pos + 9 + length])
+                    self._register(op, mm[pos + 9:pos + 9 + length], override=bool(crc))
                 except (ValueError, struct.error, UnicodeDecodeError):
                     return
+            elif op == OP_CHUNK_INDEX and length >= 24:
+                indexed.append(_U64.unpack_from(mm, pos + 9 + 16)[0])
             pos += 9 + length
+        # Every chunk a CRC-checked summary indexes must be in the data section: one whose
+        # record was damaged (its opcode) would otherwise be skipped silently. The data
+        # section breaks there; nothing after it is read. (Without a summary CRC the index
+        # may be the damaged part: not trusted for this.)
+        missing = sorted(set(indexed) - {c.offset for c in self.chunks}) if crc else []
+        if missing:
+            at = missing[0]
+            self.broken = (at, 'the summary indexes a chunk here that the data section does '
+                               'not hold (a damaged record)')
+            self.chunks = [c for c in self.chunks if c.offset < at]
+            self.loose = [x for x in self.loose if x < at]
 
     # -- chunks -----------------------------------------------------------------------------
     def chunk_channels(self, chunk: McapChunk) -> set[int] | None:
-        """Channel ids a chunk holds according to its message indexes (None: unknown)."""
-        return set(chunk.indexes) if chunk.indexes else None
+        """
+        Return the channel ids a chunk holds according to its message indexes (None: unknown).
+
+        Known only when the chunk's index records are complete and name known channels: a
+        partial or damaged index says nothing about the channels it does not list.
+        """
+        if not chunk.index_complete or not chunk.indexes:
+            return None
+        held = set(chunk.indexes)
+        return held if held <= set(self.channels) else None
 
     def read_chunk(self, chunk: McapChunk) -> ChunkMessages:
         """
@@ -375,6 +418,13 @@ class McapFile:
         located = self._from_index(chunk, raw) if chunk.indexes else None
         if located is None:
             located = self._walk(chunk.offset, raw)
+        if located.log_time.size:
+            # The header's range places the chunk among the others (merge order, windows).
+            first, last = int(located.log_time.min()), int(located.log_time.max())
+            if first < chunk.start_time or last > chunk.end_time:
+                raise ChunkError(chunk.offset, f'its messages are logged {first}..{last} ns, '
+                                               f'outside the {chunk.start_time}..'
+                                               f'{chunk.end_time} ns its header declares')
         return located
 
     def _from_index(self, chunk: McapChunk, raw: bytes) -> ChunkMessages | None:
@@ -389,7 +439,10 @@ class McapFile:
             parts_t.append(entries[:, 0])
             parts_o.append(entries[:, 1])
             parts_c.append(np.full(entries.shape[0], channel, dtype=np.int64))
-        times = np.concatenate(parts_t).astype(np.int64)
+        times = np.concatenate(parts_t)
+        if times.size and int(times.max()) > MAX_LOG_TIME:
+            return None   # the walk locates the message
+        times = times.astype(np.int64)
         offs = np.concatenate(parts_o).astype(np.int64)
         chans = np.concatenate(parts_c)
         order = np.argsort(offs, kind='stable')
@@ -471,6 +524,9 @@ class McapFile:
                     raise ChunkError(where, f'message record at chunk byte {pos} is too short',
                                      found())
                 channel, _, log_time, _ = unpack_msg(raw, pos + 9)
+                if log_time > MAX_LOG_TIME:
+                    raise ChunkError(where, f'message at chunk byte {pos} has log time '
+                                            f'{log_time} ns, beyond the int64 range', found())
                 chans.append(channel)
                 times.append(log_time)
                 offs.append(pos)

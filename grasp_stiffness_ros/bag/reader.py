@@ -12,13 +12,15 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """
-Open any rosbag2 bag, iterate its raw messages, read WrenchStamped topics into arrays fast.
+Read WrenchStamped topics of any rosbag2 bag into arrays fast, whole or window by window.
 
 A bag is a rosbag2 directory (``metadata.yaml`` + ``.mcap`` or ``.db3`` files) or a bare
-``.mcap``/``.db3`` storage file. Metadata and the general path go through rosbags'
-``AnyReader``; MCAP storage is also read directly (:mod:`.mcapfile`,
-:mod:`grasp_stiffness_ros.cdr`), which makes :func:`read_wrenches` fast and lets a truncated or
-corrupt MCAP give up what precedes the break.
+``.mcap``/``.db3`` storage file, opened by :class:`.source.BagSource` (re-exported here).
+Metadata and the general path go through rosbags' ``AnyReader``; MCAP storage is also read
+directly (:mod:`.mcapfile`, :mod:`grasp_stiffness_ros.cdr`), which makes :func:`read_wrenches`
+fast and lets a truncated or corrupt MCAP give up what precedes the break. A read that finds
+nothing where the bag promised something is an error (:class:`.errors.BagEmptyError`), never
+an empty success.
 
 Examples
 --------
@@ -29,16 +31,13 @@ Examples
 """
 from __future__ import annotations
 
-from contextlib import suppress
-from pathlib import Path, PurePath
-from typing import Any, Callable, Iterable, Iterator, Sequence
+from pathlib import Path
+from typing import Callable, Iterator, Sequence
 
-import yaml
-
-from .errors import BagError, BagTopicError, BagTruncatedError
-from .mcapfile import McapFile
-from .mcapread import break_of, iter_fast_windows, iter_mcap, MAX_NS, read_fast, wrench_fields
+from .errors import BagEmptyError, BagError, BagTruncatedError
+from .mcapread import iter_fast_windows, MAX_NS, read_fast, wrench_fields
 from .records import TopicWrenches, WrenchCollector, WrenchRecords
+from .source import BagSource, normalize_msgtype
 from ..cdr import WRENCH_STAMPED
 
 __all__ = ['BagSource', 'DEFAULT_WINDOW_MESSAGES', 'Progress', 'TopicWrenches', 'WrenchRecords',
@@ -51,280 +50,6 @@ DEFAULT_WINDOW_MESSAGES = 20_000
 #: ``progress(done, total)``: called while reading, in bytes of chunk data for the MCAP fast path
 #: and in messages for the rosbags path.
 Progress = Callable[[int, int], None]
-
-
-def normalize_msgtype(msgtype: str) -> str:
-    """
-    Spell a message type ``pkg/msg/Type`` (rosbag2 also accepts ``pkg/Type``).
-
-    Examples
-    --------
-    >>> normalize_msgtype('geometry_msgs/WrenchStamped')
-    'geometry_msgs/msg/WrenchStamped'
-
-    """
-    parts = msgtype.split('/')
-    if len(parts) == 2:
-        return f'{parts[0]}/msg/{parts[1]}'
-    return msgtype
-
-
-def _jazzy_typestore() -> Any:
-    from rosbags.typesys import Stores, get_typestore
-    return get_typestore(Stores.ROS2_JAZZY)
-
-
-class BagSource:
-    """
-    A rosbag2 bag, opened for reading on construction (a context manager; ``close()`` it).
-
-    Parameters
-    ----------
-    path : str or Path
-        A bag directory, or a bare ``.mcap`` / ``.db3`` file.
-
-    Attributes
-    ----------
-    path : Path
-        As given.
-    storage : str
-        ``'mcap'`` or ``'sqlite3'``.
-    files : list of Path
-        The storage files, in bag order.
-    damaged : BagTruncatedError or None
-        Set when rosbags could not open an MCAP bag (e.g. a truncated file) and the bag is read
-        through the MCAP scanner up to the break instead.
-
-    Raises
-    ------
-    BagError
-        If the path does not exist or is no readable bag.
-
-    """
-
-    def __init__(self, path: str | Path) -> None:
-        self.path = Path(path)
-        if not self.path.exists():
-            raise BagError(self.path, 'no such bag (file or directory)')
-        self.storage, self.files, self.compression_mode, self._open_path = self._resolve()
-        self.damaged: BagTruncatedError | None = None
-        self._reader: Any = None
-        self._mcaps: list[McapFile] | None = None
-        self._topics: dict[str, str] = {}
-        self._counts: dict[str, int] = {}
-        self._start: int | None = None
-        self._end: int | None = None
-        self.typestore: Any = None
-        self._open()
-
-    # -- opening ----------------------------------------------------------------------------
-    def _resolve(self) -> tuple[str, list[Path], str, Path]:
-        path = self.path
-        if path.is_dir():
-            meta_path = path / 'metadata.yaml'
-            if not meta_path.exists():
-                found = sorted(path.glob('*.mcap')) or sorted(path.glob('*.db3'))
-                if len(found) != 1:
-                    raise BagError(path, 'no metadata.yaml and not exactly one storage file')
-                return self._resolve_file(found[0])
-            try:
-                info = yaml.safe_load(meta_path.read_text())['rosbag2_bagfile_information']
-                storage = str(info['storage_identifier'])
-                files = [path / PurePath(x).name for x in info['relative_file_paths']]
-                mode = str(info.get('compression_mode') or '').lower()
-            except (OSError, yaml.YAMLError, KeyError, TypeError) as err:
-                raise BagError(meta_path, f'unreadable rosbag2 metadata ({err})') from err
-            if storage not in ('mcap', 'sqlite3'):
-                raise BagError(meta_path, f'storage {storage!r} is not supported')
-            return storage, files, '' if mode == 'none' else mode, path
-        return self._resolve_file(path)
-
-    @staticmethod
-    def _resolve_file(path: Path) -> tuple[str, list[Path], str, Path]:
-        if path.suffix == '.mcap':
-            return 'mcap', [path], '', path
-        if path.suffix == '.db3':
-            return 'sqlite3', [path], '', path
-        raise BagError(path, f'unrecognised storage file {path.suffix!r} (expected .mcap or .db3)')
-
-    def _open(self) -> None:
-        from rosbags.highlevel import AnyReader
-        default = _jazzy_typestore()
-        try:
-            reader = AnyReader([self._open_path], default_typestore=default)
-            reader.open()
-        except Exception as err:  # noqa: BLE001 - rosbags raises many kinds here
-            if not self.fast_capable:
-                raise BagError(self.path, f'cannot open ({err})') from err
-            self.typestore = default
-            self._open_damaged(err)
-            return
-        self._reader = reader
-        self.typestore = reader.typestore
-        counts: dict[str, int] = {}
-        for name, info in reader.topics.items():
-            self._topics[name] = normalize_msgtype(info.msgtype or '')
-            counts[name] = int(info.msgcount)
-        self._counts = counts
-        if reader.message_count:
-            self._start = int(reader.start_time)
-            self._end = int(reader.end_time) - 1
-
-    def _open_damaged(self, err: Exception) -> None:
-        """Take the metadata from the MCAP scanner (rosbags refused the file), note the break."""
-        counts: dict[int, int]
-        for index, mcap in enumerate(self.mcap_files()):
-            counts, start, end, error = mcap.inventory()
-            for cid, channel in mcap.channels.items():
-                self._topics.setdefault(channel.topic, normalize_msgtype(channel.msgtype))
-                self._counts[channel.topic] = self._counts.get(channel.topic, 0) + counts.get(
-                    cid, 0)
-            if start is not None:
-                self._start = start if self._start is None else min(self._start, start)
-                self._end = end if self._end is None else max(self._end or 0, end or 0)
-            where, problem = break_of(mcap, error)
-            if where is not None:
-                self.damaged = BagTruncatedError(mcap.path, problem, where=where)
-                break
-        if self.damaged is None:
-            self.damaged = BagTruncatedError(self.path, f'rosbags cannot open it ({err})')
-
-    def close(self) -> None:
-        """Close the bag (``with`` does it); closing twice is harmless."""
-        if self._reader is not None:
-            with suppress(Exception):
-                self._reader.close()
-            self._reader = None
-        for mcap in self._mcaps or []:
-            mcap.close()
-        self._mcaps = None
-
-    def __enter__(self) -> BagSource:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    # -- metadata ---------------------------------------------------------------------------
-    @property
-    def fast_capable(self) -> bool:
-        """Tell whether the storage can be read directly (MCAP, no rosbag2 file compression)."""
-        return self.storage == 'mcap' and self.compression_mode in ('', 'none')
-
-    @property
-    def topics(self) -> dict[str, str]:
-        """Topic name -> message type (``pkg/msg/Type``)."""
-        return dict(self._topics)
-
-    @property
-    def start_ns(self) -> int | None:
-        """Log time of the first message (ns), None for an empty bag."""
-        return self._start
-
-    @property
-    def end_ns(self) -> int | None:
-        """Log time of the last message (ns, inclusive), None for an empty bag."""
-        return self._end
-
-    def message_count(self, topic: str) -> int:
-        """Return the number of messages on ``topic`` (BagTopicError if there is none)."""
-        self.check_topics([topic])
-        return self._counts.get(topic, 0)
-
-    def check_topics(self, topics: Iterable[str], msgtype: str | None = None) -> None:
-        """
-        Check that every topic is in the bag (and has ``msgtype`` when given).
-
-        Raises
-        ------
-        BagTopicError
-            Naming the first missing or mistyped topic and listing the bag's topics.
-
-        """
-        for topic in topics:
-            if topic not in self._topics:
-                raise BagTopicError(self.path, 'no such topic in the bag', topic=topic,
-                                    available=self._topics)
-            if msgtype is not None and self._topics[topic] != msgtype:
-                raise BagTopicError(self.path, f'has type {self._topics[topic]}, expected '
-                                               f'{msgtype}', topic=topic, available=self._topics)
-
-    def mcap_files(self) -> list[McapFile]:
-        """Return the MCAP storage files, scanned (opened on first use)."""
-        if self.storage != 'mcap':
-            raise BagError(self.path, 'not an MCAP bag')
-        if self._mcaps is None:
-            opened: list[McapFile] = []
-            try:
-                for path in self.files:
-                    opened.append(McapFile(path))
-            except BaseException:
-                for mcap in opened:
-                    mcap.close()
-                raise
-            self._mcaps = opened
-        return self._mcaps
-
-    # -- messages ---------------------------------------------------------------------------
-    def deserialize(self, raw: bytes | memoryview, msgtype: str) -> Any:
-        """
-        Deserialize CDR bytes into a rosbags message object.
-
-        Raises
-        ------
-        BagError
-            If the bytes do not decode as ``msgtype``.
-
-        """
-        try:
-            return self.typestore.deserialize_cdr(raw, normalize_msgtype(msgtype))
-        except Exception as err:  # noqa: BLE001 - SerdeError, KeyError for unknown types
-            raise BagError(self.path, f'cannot deserialize as {msgtype} ({err})') from err
-
-    def iter_raw(self, topics: Sequence[str] | None = None, start_ns: int | None = None,
-                 end_ns: int | None = None) -> Iterator[tuple[str, int, bytes]]:
-        """
-        Yield ``(topic, log_time_ns, raw CDR bytes)`` in log-time order (ties in file order).
-
-        Parameters
-        ----------
-        topics : sequence of str, optional
-            Only these topics (all must exist); default every topic.
-        start_ns, end_ns : int, optional
-            Keep log times in ``[start_ns, end_ns]``.
-
-        Raises
-        ------
-        BagTopicError
-            If a requested topic is not in the bag.
-        BagTruncatedError
-            After the last readable message, when the bag breaks part-way.
-
-        """
-        wanted = set(self._topics if topics is None else topics)
-        self.check_topics(wanted)
-        lo = 0 if start_ns is None else int(start_ns)
-        hi = MAX_NS if end_ns is None else int(end_ns)
-        if self.fast_capable:
-            yield from iter_mcap(self.mcap_files(), wanted, lo, hi)
-        else:
-            yield from self._iter_rosbags(wanted, lo, hi)
-
-    def _iter_rosbags(self, wanted: set[str], lo: int, hi: int
-                      ) -> Iterator[tuple[str, int, bytes]]:
-        reader = self._reader
-        conns = [c for c in reader.connections if c.topic in wanted]
-        count = 0
-        try:
-            for conn, stamp, raw in reader.messages(connections=conns, start=lo,
-                                                    stop=min(hi, MAX_NS - 1) + 1):
-                yield conn.topic, int(stamp), bytes(raw)
-                count += 1
-        except (GeneratorExit, KeyboardInterrupt):
-            raise
-        except Exception as err:  # noqa: BLE001 - storage errors of any kind
-            raise BagTruncatedError(self.path, f'read failed ({err})',
-                                    where=f'after message {count}') from err
 
 
 # -- read_wrenches ----------------------------------------------------------------------------
@@ -365,6 +90,10 @@ def read_wrenches(path: str | Path, topics: Sequence[str], *, start_ns: int | No
     BagTruncatedError
         The bag breaks part-way; ``.partial`` holds the WrenchRecords read before the break and
         ``.where`` where it broke.
+    BagEmptyError
+        A topic yields no message (its channel is absent from the storage files although
+        ``metadata.yaml`` lists it, or it has none in the range read), or ``metadata.yaml``
+        lists no storage file; ``.partial`` holds what was read.
     BagError
         The bag cannot be opened at all.
     ValueError
@@ -372,18 +101,72 @@ def read_wrenches(path: str | Path, topics: Sequence[str], *, start_ns: int | No
 
     """
     names = _check_arguments(topics, start_ns, end_ns, start_s, end_s, engine)
-    with BagSource(path) as bag:
-        lo, hi, use_fast = _plan(bag, names, start_ns, end_ns, start_s, end_s, engine)
+    kind = 'rosbags' if engine == 'rosbags' else 'fast'
+    try:
+        bag = BagSource(path)
+    except BagTruncatedError as err:   # e.g. metadata.yaml lists no storage file
+        raise _with_partial(err, Path(path), names, kind)
+    with bag:
+        try:
+            lo, hi, use_fast = _plan(bag, names, start_ns, end_ns, start_s, end_s, engine)
+        except BagTruncatedError as err:   # damage before any channel of a topic
+            raise _with_partial(err, bag.path, names, kind)
         if not use_fast and bag.damaged is not None:
             err = bag.damaged
-            raise BagTruncatedError(err.path, err.problem, where=err.where,
+            raise BagTruncatedError(err.path, err.problem, where=err.where, offset=err.offset,
                                     partial=WrenchCollector(bag.path, names, 'rosbags').finish())
         collector = WrenchCollector(bag.path, names, 'fast' if use_fast else 'rosbags')
         if use_fast:
             read_fast(bag.mcap_files(), bag.typestore, collector, lo, hi, progress)
         else:
             _read_rosbags(bag, collector, lo, hi, progress)
-        return collector.finish()
+        records = collector.finish()
+        _check_read(bag, _counts(records), use_fast, records)
+        return records
+
+
+def _with_partial(err: BagTruncatedError, path: Path, names: Sequence[str], engine: str
+                  ) -> BagTruncatedError:
+    """Give a break found before reading its ``partial``: no messages."""
+    if err.partial is None:
+        err.partial = WrenchCollector(path, names, engine).finish()
+    return err
+
+
+def _counts(records: WrenchRecords) -> dict[str, int]:
+    return {t: len(records[t]) for t in records.topic_names}
+
+
+def _check_read(bag: BagSource, counts: dict[str, int], fast: bool,
+                partial: WrenchRecords) -> None:
+    """
+    Refuse a read that found nothing where the bag promised something.
+
+    Raises
+    ------
+    BagEmptyError
+        If a requested topic has no channel in any storage file although the bag lists it
+        (its ``metadata.yaml`` does; known after a fast read, which registers every channel),
+        or if a requested topic has no message (analyze could then compute no sample).
+
+    """
+    names = list(counts)
+    if fast and bag.path.is_dir():
+        held = {ch.topic for mcap in bag.mcap_files() for ch in mcap.channels.values()}
+        missing = [t for t in names if t not in held]
+        if missing:
+            raise BagEmptyError(bag.path / 'metadata.yaml',
+                                f'lists {", ".join(missing)}, but no storage file '
+                                f'({", ".join(f.name for f in bag.files)}) has a channel of '
+                                f'{"it" if len(missing) == 1 else "them"}',
+                                topic=missing[0], partial=partial)
+    empty = [t for t in names if not counts[t]]
+    if empty:
+        others = [f'{t} {counts[t]}' for t in names if counts[t]]
+        raise BagEmptyError(bag.path, f'no messages on {", ".join(empty)} in the time range '
+                                      'read' + (f' (messages on the other topics asked: '
+                                                f'{", ".join(others)})' if others else ''),
+                            topic=empty[0], partial=partial)
 
 
 def _check_arguments(topics: Sequence[str], start_ns: int | None, end_ns: int | None,
@@ -411,6 +194,13 @@ def _plan(bag: BagSource, names: Sequence[str], start_ns: int | None, end_ns: in
         end_ns = origin + int(round(end_s * 1e9))
     lo = 0 if start_ns is None else max(int(start_ns), 0)
     hi = MAX_NS if end_ns is None else int(end_ns)
+    if lo > hi or (bag.start_ns is not None and bag.end_ns is not None
+                   and (lo > bag.end_ns or hi < bag.start_ns)):
+        span = ('it is empty' if bag.start_ns is None or bag.end_ns is None else
+                f'it spans {(bag.end_ns - origin) / 1e9:.3f} s')
+        raise BagError(bag.path, f'the time range asked ({(lo - origin) / 1e9:.3f} .. '
+                                 f'{(hi - origin) / 1e9:.3f} s from the start) holds no part of '
+                                 f'the bag: {span}')
     use_fast = engine == 'fast' or (engine == 'auto' and bag.fast_capable)
     if use_fast and not bag.fast_capable:
         raise BagError(bag.path, 'the fast path reads only MCAP storage without rosbag2 '
@@ -451,15 +241,24 @@ class WrenchWindows:
         self.window_messages = int(window_messages)
         self.error: BagTruncatedError | None = None
         self._progress = progress
-        self._bag: BagSource | None = BagSource(path)
+        self._started = False
+        self.engine = 'rosbags' if engine == 'rosbags' else 'fast'
+        # A break found before reading (a broken bag, not a usage problem) is the iteration's
+        # error: it then reads nothing, and its caller writes what it writes for a break.
+        self._pending: BagTruncatedError | None = None
+        self._bag: BagSource | None = None
         try:
+            self._bag = BagSource(path)
             self._lo, self._hi, use_fast = _plan(self._bag, self.names, start_ns, end_ns,
                                                  start_s, end_s, engine)
+        except BagTruncatedError as err:
+            self._pending = _with_partial(err, Path(path), self.names, self.engine)
+            self.close()
+            return
         except BaseException:
             self.close()
             raise
         self.engine = 'fast' if use_fast else 'rosbags'
-        self._started = False
 
     def close(self) -> None:
         """Close the bag (the end of the iteration does it)."""
@@ -474,24 +273,25 @@ class WrenchWindows:
         self.close()
 
     def __iter__(self) -> Iterator[WrenchRecords]:
-        if self._started or self._bag is None:
+        if self._started or (self._bag is None and self._pending is None):
             raise RuntimeError('WrenchWindows can be iterated once')
         self._started = True
+        if self._pending is not None:
+            self.error = self._pending
+            return
         bag = self._bag
+        seen = dict.fromkeys(self.names, 0)
         try:
             out = WrenchCollector(bag.path, self.names, self.engine)
             try:
-                if self.engine == 'fast':
-                    yield from iter_fast_windows(bag.mcap_files(), bag.typestore, out, self._lo,
-                                                 self._hi, self.window_messages,
-                                                 self._progress)
-                elif bag.damaged is not None:
-                    err = bag.damaged
-                    raise BagTruncatedError(err.path, err.problem, where=err.where,
-                                            partial=out.finish())
-                else:
-                    yield from self._rosbags_windows(bag, out)
+                for window in self._windows(bag, out):
+                    for topic in self.names:
+                        seen[topic] += len(window[topic])
+                    yield window
                 rest = out.finish()
+                for topic in self.names:
+                    seen[topic] += len(rest[topic])
+                _check_read(bag, seen, self.engine == 'fast', rest)
             except BagTruncatedError as err:
                 self.error = err
                 rest = err.partial
@@ -499,6 +299,17 @@ class WrenchWindows:
                 yield rest
         finally:
             self.close()
+
+    def _windows(self, bag: BagSource, out: WrenchCollector) -> Iterator[WrenchRecords]:
+        if self.engine == 'fast':
+            yield from iter_fast_windows(bag.mcap_files(), bag.typestore, out, self._lo,
+                                         self._hi, self.window_messages, self._progress)
+        elif bag.damaged is not None:
+            err = bag.damaged
+            raise BagTruncatedError(err.path, err.problem, where=err.where, offset=err.offset,
+                                    partial=out.finish())
+        else:
+            yield from self._rosbags_windows(bag, out)
 
     def _rosbags_windows(self, bag: BagSource, out: WrenchCollector
                          ) -> Iterator[WrenchRecords]:
