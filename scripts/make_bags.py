@@ -50,17 +50,21 @@ file**: regenerate the bags and this page with
 grasp-stiffness simulate NAME --out bags/NAME --seed N [--no-noise] [--force]     # one bag
 ```
 
-Same seed, same messages (stamps and values) and, with the same rosbags version, the same bytes.
+Same seed, same messages (stamps and values) and, with the same rosbags and mcap versions, the
+same bytes (running the script twice gives identical files).
 
 ## Format
 
 Each bag is a rosbag2 directory as `ros2 bag record` writes it: `metadata.yaml` (version 9) and
 `<name>.mcap` (profile `ros2`, CDR, full Jazzy message definitions, Statistics and chunk indexes),
-written with rosbags `Writer(version=9, storage_plugin=StoragePlugin.MCAP)`. MCAP **chunks are
-zstd-compressed** (rosbags `CompressionMode.STORAGE`; `metadata.yaml` declares no rosbag2
-file/message compression). Every connection has `offered_qos_profiles` reliable / volatile /
-keep_last 10. Beside them, `grasp_monitor.yaml` is the scenario's parameter file in the
-docs/design.md §4 layout (`/**: ros__parameters:`), the first `*.yaml` in sorted order:
+made with rosbags `Writer(version=9, storage_plugin=StoragePlugin.MCAP)` whose `.mcap` is
+written by the `mcap` library's writer (`sim/bag_writer.py`, `CrcMcapStorage`) in rosbags'
+layout. MCAP **chunks are zstd-compressed** (1 MiB; `metadata.yaml` declares no rosbag2
+file/message compression) and **carry CRCs**: every chunk's CRC of its uncompressed records,
+the data-section CRC (DataEnd) and the summary CRC (Footer), so a damaged chunk is detected
+rather than read as other values. Every connection has `offered_qos_profiles` reliable /
+volatile / keep_last 10. Beside them, `grasp_monitor.yaml` is the scenario's parameter file in
+the docs/design.md §4 layout (`/**: ros__parameters:`), the first `*.yaml` in sorted order:
 
 ```
 grasp-stiffness analyze bags/three_finger_hold \\

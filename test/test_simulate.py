@@ -187,10 +187,12 @@ def test_bundled_bag_format(name):
             ('reliable', 'keep_last', 10, 'volatile')
     assert seen == types
     # the mcap library (and mcap_ros2) reads it on its own
-    with mcap_file.open('rb') as f:
-        chunks = [r for r in mcap_stream.StreamReader(f, emit_chunks=True).records
+    with mcap_file.open('rb') as f:   # the CRCs verify (test/test_crcs.py checks them apart)
+        chunks = [r for r in mcap_stream.StreamReader(f, emit_chunks=True,
+                                                      validate_crcs=True).records
                   if isinstance(r, mcap_records.Chunk)]
     assert chunks and all(c.compression == 'zstd' for c in chunks)
+    assert all(c.uncompressed_crc != 0 for c in chunks)
     assert all(len(c.data) < c.uncompressed_size for c in chunks)
     with mcap_file.open('rb') as f:
         reader = mcap_reader.make_reader(

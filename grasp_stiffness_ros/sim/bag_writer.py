@@ -17,6 +17,15 @@ Serialise a simulated recording as a rosbag2 bag (metadata.yaml v9 + zstd-chunke
 The messages and their order (:func:`bag_messages`), the connections (:mod:`.topics`, QoS
 reliable / volatile / keep_last 10), the custom data (scenario, seed, noise) and the scenario's
 ``grasp_monitor.yaml`` (:mod:`.params`) beside the MCAP file. rosbags is imported when used.
+
+rosbags' ``Writer`` makes the bag (connections, metadata.yaml), but its MCAP storage writes every
+CRC as 0 ("not computed"), so a flipped byte in a chunk goes unnoticed. The ``.mcap`` is
+therefore written by :class:`CrcMcapStorage`, the ``mcap`` library's writer in rosbags' storage
+protocol, with the layout of rosbags' own: schemas and channels in the first chunk, zstd chunks
+closed after 1 MiB, a MessageIndex per channel after each chunk, the ``rosbag2`` Metadata record
+(``serialized_metadata``: the metadata.yaml content), a summary with schemas, channels,
+Statistics, chunk and metadata indexes, plus the chunk CRCs, the data-section CRC (DataEnd) and
+the summary CRC (Footer) that the MCAP specification defines.
 """
 from __future__ import annotations
 
@@ -119,9 +128,69 @@ def _reliable_qos() -> Any:
                avoid_ros_namespace_conventions=False)
 
 
+class CrcMcapStorage:
+    """
+    rosbags' MCAP storage protocol (``rosbags.rosbag2.writer.StorageWriter``) with CRCs.
+
+    Written by ``mcap.writer.Writer(enable_crcs=True, enable_data_crcs=True)``, zstd chunks of
+    1 MiB (closed, as rosbags closes them, by the first record that takes the chunk over 1 MiB),
+    channel metadata ``offered_qos_profiles`` as rosbags writes it, channel id = connection id.
+    """
+
+    def __init__(self, path: Path, compression: Any) -> None:
+        from mcap.writer import CompressionType, Writer
+        from rosbags.rosbag2 import CompressionMode
+
+        self.path = path / f'{path.name}.mcap'
+        self._stream = self.path.open('xb')
+        zstd = compression == CompressionMode.STORAGE
+        self._writer = Writer(self._stream, chunk_size=1 << 20,
+                              compression=CompressionType.ZSTD if zstd else CompressionType.NONE,
+                              enable_crcs=True, enable_data_crcs=True)
+        self._writer.start(profile='ros2', library=f'grasp_stiffness_ros.sim ({_mcap_version()})')
+        self._schemas: dict[str, int] = {}
+
+    def add_msgtype(self, connection: Any) -> None:
+        """Register the schema of ``connection``'s message type (full ``ros2msg`` definition)."""
+        from rosbags.interfaces import MessageDefinitionFormat
+
+        encoding = ('ros2msg' if connection.msgdef.format == MessageDefinitionFormat.MSG
+                    else 'ros2idl')
+        self._schemas[connection.msgtype] = self._writer.register_schema(
+            name=connection.msgtype, encoding=encoding, data=connection.msgdef.data.encode())
+
+    def add_connection(self, connection: Any, offered_qos_profiles: str) -> None:
+        """Register ``connection`` as a channel (its id must be the next channel id)."""
+        channel = self._writer.register_channel(
+            topic=connection.topic, message_encoding=connection.ext.serialization_format,
+            schema_id=self._schemas[connection.msgtype],
+            metadata={'offered_qos_profiles': offered_qos_profiles})
+        if channel != connection.id:
+            raise RuntimeError(f'channel id {channel} != connection id {connection.id}')
+
+    def write(self, connection: Any, timestamp: int, data: bytes | memoryview) -> None:
+        """Write one message (log time = publish time = ``timestamp``, sequence 0)."""
+        self._writer.add_message(connection.id, timestamp, bytes(data), timestamp)
+
+    def close(self, version: int, metadata: str) -> None:
+        """Write the ``rosbag2`` metadata record, the summary and the footer; close the file."""
+        self._writer.add_metadata('rosbag2', {'serialized_metadata': metadata})
+        self._writer.finish()
+        self._stream.close()
+
+    def abort(self) -> None:
+        """Close without summary and footer."""
+        self._stream.close()
+
+
+def _mcap_version() -> str:
+    from importlib.metadata import version
+    return f'mcap {version("mcap")}'
+
+
 def write_bag(rec: Recording, out_dir: str | Path) -> Path:
     """
-    Write a recording as a rosbag2 directory (metadata.yaml v9 + zstd-chunked MCAP).
+    Write a recording as a rosbag2 directory (metadata.yaml v9 + zstd-chunked MCAP with CRCs).
 
     Parameters
     ----------
@@ -139,13 +208,18 @@ def write_bag(rec: Recording, out_dir: str | Path) -> Path:
     from rosbags.rosbag2 import CompressionFormat, CompressionMode, StoragePlugin, Writer
     from rosbags.typesys import get_typestore, Stores
 
+    class _CrcWriter(Writer):
+        """rosbags' rosbag2 writer with :class:`CrcMcapStorage` as its MCAP storage."""
+
+        STORAGE_PLUGINS = {**Writer.STORAGE_PLUGINS, StoragePlugin.MCAP: CrcMcapStorage}
+
     out = Path(out_dir)
     ts = get_typestore(Stores.ROS2_JAZZY)
     sc = rec.truth.scenario
     qos = _reliable_qos()
     types = topic_types(sc)
     messages = bag_messages(rec, ts)
-    writer = Writer(out, version=9, storage_plugin=StoragePlugin.MCAP)
+    writer = _CrcWriter(out, version=9, storage_plugin=StoragePlugin.MCAP)
     # STORAGE mode = MCAP chunk compression (zstd); metadata.yaml then declares no rosbag2
     # file/message compression, as `ros2 bag record --storage mcap` with chunk compression.
     writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
