@@ -22,7 +22,9 @@ block of message records built with numpy (:func:`message_headers`) in a few arr
 splitting it into chunks exactly where adding its messages one by one would.
 The output follows the MCAP specification:
 zstd chunks with CRCs, a MessageIndex per channel after each chunk, and a summary with the
-schemas, channels, Statistics and chunk indexes, plus summary offsets.
+schemas, channels, Statistics and chunk indexes, plus summary offsets. Every CRC the
+specification defines is written: each chunk's ``uncompressed_crc``, the data-section CRC of
+the DataEnd record (all bytes from the leading magic up to DataEnd) and the Footer's summary CRC.
 """
 from __future__ import annotations
 
@@ -121,6 +123,7 @@ class McapWriter:
         self._start = 2**64 - 1
         self._end = 0
         self._offset = 0
+        self._data_crc = 0      # CRC-32 of the data section so far (DataEnd's data_section_crc)
         self._write(_MAGIC)
         builder = RecordBuilder()
         Header(profile=profile, library=library).write(builder)
@@ -129,6 +132,7 @@ class McapWriter:
     def _write(self, data: bytes) -> None:
         self._stream.write(data)
         self._offset += len(data)
+        self._data_crc = zlib.crc32(data, self._data_crc)
 
     def register_schema(self, name: str, encoding: str, data: bytes) -> int:
         """Add a schema record; returns its id (1, 2, ...)."""
@@ -301,7 +305,7 @@ class McapWriter:
 
         self.flush_chunk()
         builder = RecordBuilder()
-        DataEnd(data_section_crc=0).write(builder)
+        DataEnd(data_section_crc=self._data_crc).write(builder)
         self._write(builder.end())
         summary_start = self._offset
         summary = RecordBuilder()
