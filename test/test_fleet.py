@@ -15,13 +15,17 @@
 grasp-stiffness analyze-many: serial, local processes and a Dask cluster give one table.
 
 Bad bags become partial / failed rows without stopping the others; rows equal summary.json.
+A fleet stopped by SIGTERM or Ctrl-C writes fleet.csv.partial (``interrupted`` rows), never
+fleet.csv.
 """
 import csv
 import json
 from pathlib import Path
 import shutil
+import signal
 import subprocess
 import sys
+import time
 
 from grasp_stiffness_ros.bag import fleet
 from grasp_stiffness_ros.bag.analyze import analyze
@@ -202,3 +206,61 @@ def test_analyze_one_never_raises(tmp_path):
     garbage.write_bytes(b'\x00' * 100)
     row = fleet.analyze_one(garbage, bad, tmp_path / 'q')
     assert row['status'] == 'failed' and row['error']
+
+
+def test_a_bag_broken_before_its_first_sample_is_a_failed_row_with_a_summary(tmp_path):
+    early = tmp_path / 'bags' / 'early'
+    shutil.copytree(BAGS / 'two_finger_pinch', early)
+    mcap = early / 'two_finger_pinch.mcap'
+    mcap.write_bytes(mcap.read_bytes()[:300])
+    r = cli('analyze-many', early, BAGS / 'two_finger_pinch', '--out', tmp_path / 'out',
+            '--jobs', '1', '--quiet')
+    assert r.returncode == 1, r.stderr
+    rows = read_table(tmp_path / 'out' / 'fleet.csv')
+    assert [row['status'] for row in rows] == ['failed', 'ok']
+    summary = json.loads((tmp_path / 'out' / 'early' / 'summary.json').read_text())
+    assert summary['error'] and rows[0]['error'] == summary['error']
+    assert summary['samples'] == 0 and summary['interrupted'] is False
+
+
+@pytest.mark.parametrize('sig, jobs', [(signal.SIGTERM, '1'), (signal.SIGINT, '2')],
+                         ids=['SIGTERM-serial', 'SIGINT-jobs2'])
+def test_a_stopped_fleet_writes_only_fleet_csv_partial(tmp_path, sig, jobs):
+    sys.path.insert(0, str(Path(__file__).parent))
+    from long_bag import long_bag
+
+    bags = tmp_path / 'bags'
+    (bags / 'long').mkdir(parents=True)
+    long_bag(bags / 'long' / 'long.mcap', 5)
+    shutil.copy(BAGS / 'three_finger_hold' / 'grasp_monitor.yaml', bags / 'long')
+    shutil.copytree(BAGS / 'three_finger_hold', bags / 'zz_hold')
+    out = tmp_path / 'out'
+    out.mkdir()
+    (out / 'fleet.csv').write_text('of an earlier run\n')
+    proc = subprocess.Popen([sys.executable, '-m', 'grasp_stiffness_ros', 'analyze-many',
+                             str(bags / 'long' / 'long.mcap'), str(bags / 'zz_hold'),
+                             '--out', str(out), '--jobs', jobs, '--quiet'],
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    partial = out / 'long' / 'samples.csv.partial'
+    deadline = time.monotonic() + 180
+    while proc.poll() is None and time.monotonic() < deadline:
+        if partial.exists() and partial.stat().st_size > 400_000:
+            break
+        time.sleep(0.005)
+    assert proc.poll() is None, 'analyze-many ended before it could be stopped'
+    proc.send_signal(sig)
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == (143 if sig == signal.SIGTERM else 130), stderr
+    assert 'Traceback' not in stderr
+    assert not (out / 'fleet.csv').exists()
+    rows = read_table(out / 'fleet.csv.partial')
+    assert [r['name'] for r in rows] == ['long', 'zz_hold']
+    assert rows[0]['status'] == 'interrupted'
+    summary = json.loads((out / 'long' / 'summary.json').read_text())
+    assert summary['interrupted'] is True and summary['complete'] is False
+    assert int(rows[0]['samples']) == summary['samples'] > 0
+    assert not (out / 'long' / 'samples.csv').exists()
+    if jobs == '1':   # not started
+        assert rows[1]['status'] == 'interrupted' and rows[1]['samples'] == ''
+    else:             # ran beside it: finished (short) or stopped as well
+        assert rows[1]['status'] in ('ok', 'interrupted')

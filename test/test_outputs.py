@@ -283,7 +283,7 @@ def test_interruption_leaves_partial_files_and_says_how_far(analysed, tmp_path):
                            error='interrupted: KeyboardInterrupt')
     on_disk = json.loads((out / 'summary.json').read_text())
     assert on_disk == json.loads(json.dumps(summary))
-    assert on_disk['complete'] is False
+    assert on_disk['complete'] is False and on_disk['interrupted'] is True
     assert on_disk['analysed_until_ns'] == int(r.stamp_ns[2499])
     assert on_disk['error'] == 'interrupted: KeyboardInterrupt'
     assert sorted(on_disk['partial_files']) == [
@@ -312,6 +312,8 @@ def test_ctrl_c_while_writing_keeps_partial_files(tmp_path, monkeypatch):
         analyze(bag, bag / 'grasp_monitor.yaml', tmp_path, window_messages=600)
     summary = json.loads((tmp_path / 'summary.json').read_text())
     assert summary['complete'] is False and 'KeyboardInterrupt' in summary['error']
+    assert summary['error'] == 'interrupted: KeyboardInterrupt'   # said once
+    assert summary['interrupted'] is True
     assert summary['samples'] > 0 and summary['analysed_until_ns'] == written[0]
     assert (tmp_path / 'samples.csv.partial').exists()
     assert not (tmp_path / 'samples.csv').exists()
@@ -325,6 +327,7 @@ def test_exit_codes_and_formats_at_the_command_line(tmp_path):
     assert r.stdout == '' and r.stderr == ''   # --quiet, and no bar off a terminal anyway
     summary = json.loads((tmp_path / 'a' / 'summary.json').read_text())
     assert summary['complete'] is True and summary['partial_files'] == []
+    assert summary['interrupted'] is False
     assert sorted(p.name for p in (tmp_path / 'a').iterdir()) == [
         'index.png', 'results.mcap', 'samples.csv', 'summary.json']
     r = cli('analyze', bag, '--params', params, '--out', tmp_path / 'b', '--format', 'parquet')
@@ -343,6 +346,7 @@ def test_exit_codes_and_formats_at_the_command_line(tmp_path):
     summary = json.loads((tmp_path / 'd' / 'summary.json').read_text())
     # A broken bag is not an interruption: what came before is complete and in place.
     assert summary['error'] and summary['complete'] is True
+    assert summary['interrupted'] is False
     assert summary['analysed_until_ns'] > 0
     assert len(rows(tmp_path / 'd' / 'samples.csv')) == summary['samples'] + 1
     assert not list((tmp_path / 'd').glob('*.partial'))

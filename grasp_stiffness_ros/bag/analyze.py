@@ -37,6 +37,13 @@ The output writers get one window at a time through this interface::
 
 ``window_result`` is dropped after ``write_window`` (a writer keeps only what it needs).
 :class:`_Outputs` implements it with :class:`bag.outputs.AnalysisOutputs`.
+
+Stopped part-way (Ctrl-C; SIGTERM under :func:`bag.interrupt.sigterm_as_interrupt`, as the
+command runs it; an error while writing) the outputs stay ``.partial`` and summary.json says
+so; a run never leaves files of an earlier one beside its own (docs/design.md §6 *Outputs*).
+
+(Somewhat over 500 lines: the pipeline, the summary and every way a run can end are kept beside
+each other, since summary.json must describe each of them.)
 """
 from __future__ import annotations
 
@@ -50,8 +57,10 @@ from typing import Any, Iterable, Iterator, Sequence
 
 import numpy as np
 
-from .errors import BagError
-from .outputs import AnalysisOutputs, FORMATS, Progress
+from .errors import BagError, BagTruncatedError
+from .interrupt import (deferred_signals, interrupt_exit_status, interrupt_reason,
+                        sigterm_as_interrupt)
+from .outputs import AnalysisOutputs, clear_outputs, FORMATS, Progress, write_summary
 from .poses import feed_poses, read_finger_poses
 from .reader import DEFAULT_WINDOW_MESSAGES, iter_wrench_windows, WrenchRecords
 from ..core.alerts import alert_message
@@ -83,6 +92,8 @@ class Analysis:
     #: (N,) stamps and index of every sample (what summary.json needs; default: ``result``'s)
     stamp_ns: np.ndarray | None = None
     index: np.ndarray | None = None
+    #: False when the outputs stayed ``.partial`` (the run stopped before completing them)
+    complete: bool = True
 
     def __post_init__(self) -> None:
         if self.stamp_ns is None and self.result is not None:
@@ -330,6 +341,30 @@ class _Outputs:
         return sum(self.files.timings.values())
 
 
+def _guarded(windows: Iterable[Any], broke: list[BaseException]) -> Iterator[Any]:
+    """Yield from ``windows``; a BagError raised while reading ends it, stored in ``broke``."""
+    it = iter(windows)
+    while True:
+        try:
+            item = next(it)
+        except StopIteration:
+            return
+        except BagError as err:
+            broke.append(err)
+            return
+        yield item
+
+
+def _failure_summary(config: GraspConfig, topics: Sequence[str], error: str,
+                     interrupted: bool) -> dict[str, Any]:
+    """Return the summary.json of a run that stopped before its outputs were opened."""
+    analysis = Analysis(config, None, MonitorCore(config), [], error,
+                        {'read_decode': 0.0, 'compute': 0.0, 'write': 0.0}, tuple(topics),
+                        np.zeros(0, np.int64), np.zeros(0))
+    return summary_dict(analysis) | {'complete': False, 'interrupted': interrupted,
+                                     'analysed_until_ns': None, 'partial_files': []}
+
+
 def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
             start_s: float | None = None, end_s: float | None = None,
             remap: dict[str, str] | None = None, quiet: bool = True,
@@ -338,6 +373,12 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
             format: str = 'csv') -> tuple[Analysis, int]:  # noqa: A002 - fleet passes format=
     """
     Analyse a bag window by window and write the outputs; return the analysis and status.
+
+    Status 0: complete; 1: the bag broke part-way (the outputs hold what came before, under
+    their final names, and summary.json the ``error``) or writing failed part-way (the outputs
+    stay ``.partial``). The outputs of an earlier run in ``out_dir`` are removed first; every
+    path out of here that has opened the bag leaves a summary.json, written last (see
+    docs/design.md §6 for its keys).
 
     Parameters
     ----------
@@ -364,9 +405,13 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
     Raises
     ------
     GraspConfigError
-        Invalid params file (exit status 2 at the command line).
+        Invalid params file (exit status 2 at the command line); ``out_dir`` is not touched.
     BagError
-        The bag cannot be read at all, or a topic is missing / of the wrong type.
+        ``out_dir`` cannot be written, or the bag cannot be read at all, or a topic is
+        missing / of the wrong type (summary.json then holds the ``error``).
+    KeyboardInterrupt
+        Ctrl-C (or :class:`Terminated`, SIGTERM under :func:`sigterm_as_interrupt`): the
+        outputs stay ``.partial`` and summary.json says ``interrupted`` and how far it got.
 
     """
     config = load_config(params)
@@ -377,42 +422,73 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
                                            remap.get(f.wrench_topic, f.wrench_topic)))
                    for f in config.contacts)
     timings = {'read_decode': 0.0, 'compute': 0.0, 'write': 0.0}
-    progress = Progress(_bag_bytes(Path(bag)), not quiet)
-    windows = iter_wrench_windows(Path(bag), list(topics), start_s=start_s, end_s=end_s,
-                                  window_messages=window_messages, progress=progress.reader())
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    writer = _Outputs(out, config, format)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        clear_outputs(out)   # the run starts: nothing of an earlier one stays beside it
+    except OSError as err:
+        raise BagError(out, f'cannot write: {err.strerror or err}') from err
+    progress = Progress(_bag_bytes(Path(bag)), not quiet)
+    try:
+        windows = iter_wrench_windows(Path(bag), list(topics), start_s=start_s, end_s=end_s,
+                                      window_messages=window_messages,
+                                      progress=progress.reader())
+        writer = _Outputs(out, config, format)
+    except BaseException as err:  # noqa: B902 - also Ctrl-C: summary.json says what happened
+        progress.close()
+        interrupted = isinstance(err, KeyboardInterrupt)
+        text = interrupt_reason(err) if interrupted else str(err)
+        try:
+            write_summary(out, _failure_summary(config, topics, text, interrupted))
+        except OSError:   # DIR itself cannot be written: the error says so
+            pass
+        raise
     kept: list[BatchResult] = []
     tracker = AlertEvents()
     core = MonitorCore(config)
+    broke: list[BaseException] = []
+    done = False
     try:
-        source = _timed(windows, timings, 'read_decode')
+        source = _timed(_guarded(windows, broke), timings, 'read_decode')
         t1 = time.perf_counter()
         poses = read_finger_poses(Path(bag), config, remap, start_s=start_s, end_s=end_s)
         for result, core in iter_pipeline(config, source, topics, poses):
             t2 = time.perf_counter()
             timings['compute'] += t2 - t1
-            writer.write_window(result, tracker.add(result))
+            with deferred_signals():   # a window is written whole, or not at all
+                writer.write_window(result, tracker.add(result))
             if keep_result:
                 kept.append(result)
             t1 = time.perf_counter()
             timings['write'] += t1 - t2
         timings['compute'] += time.perf_counter() - t1
         timings['compute'] -= timings['read_decode']  # the reader ran inside the loop
+        cause = windows.error if windows.error is not None else (broke[0] if broke else None)
+        error = None if cause is None else str(cause)
+        stamps, index = writer.arrays()
+        analysis = Analysis(config, concatenate_results(kept) if keep_result else None, core,
+                            writer.events, error, timings, topics, stamps, index)
+        writer.files.close(summary_dict(analysis))
+        done = True
     except BaseException as err:  # noqa: B902 - Ctrl-C too: the files stay .partial
         windows.close()
-        stamps, index = writer.arrays()
-        analysis = Analysis(config, None, core, writer.events, f'interrupted: {err!r}',
-                            timings, topics, stamps, index)
-        writer.files.abort(summary_dict(analysis), error=f'interrupted: {type(err).__name__}')
         progress.close()
-        raise
-    error = None if windows.error is None else str(windows.error)
-    stamps, index = writer.arrays()
-    analysis = Analysis(config, concatenate_results(kept) if keep_result else None, core,
-                        writer.events, error, timings, topics, stamps, index)
-    writer.files.close(summary_dict(analysis))
+        if done:    # the outputs and summary.json are complete: nothing to undo
+            raise
+        interrupted = isinstance(err, KeyboardInterrupt)
+        text = interrupt_reason(err) if interrupted else f'{type(err).__name__}: {err}'
+        stamps, index = writer.arrays()
+        analysis = Analysis(config, concatenate_results(kept) if keep_result and kept else None,
+                            core, writer.events, text, timings, topics, stamps, index,
+                            complete=False)
+        try:
+            with deferred_signals():   # a second Ctrl-C waits for summary.json
+                writer.files.abort(summary_dict(analysis), interrupted=interrupted)
+        except Exception:  # noqa: B902 - e.g. a full disk: the .partial names still tell
+            pass
+        if interrupted or not isinstance(err, OSError):
+            raise
+        return analysis, 1   # writing failed part-way: what was written stays .partial
     timings.update(writer.files.timings, write=writer.seconds)
     progress.finish()
     return analysis, 0 if error is None else 1
@@ -458,21 +534,30 @@ def run_analyze(args: argparse.Namespace) -> int:
         old, new = item.split(':=', 1)
         remap[old] = new
     try:
-        analysis, status = analyze(args.bag, args.params, args.out, start_s=args.start,
-                                   end_s=args.end, remap=remap, quiet=args.quiet,
-                                   keep_result=False, format=args.format)
+        with sigterm_as_interrupt():
+            analysis, status = analyze(args.bag, args.params, args.out, start_s=args.start,
+                                       end_s=args.end, remap=remap, quiet=args.quiet,
+                                       keep_result=False, format=args.format)
+    except KeyboardInterrupt as err:   # Ctrl-C or SIGTERM: 130 / 143
+        print(f'{interrupt_reason(err)}: the outputs in {args.out} are left as *.partial '
+              '(summary.json says how far it got)', file=sys.stderr)
+        return interrupt_exit_status(err)
     except GraspConfigError as err:
         print(f'error: {args.params}: {err}', file=sys.stderr)
         return 2
-    except BagError as err:
+    except BagTruncatedError as err:    # broken before the first sample (summary.json says so)
+        print(f'error: {err}', file=sys.stderr)
+        return 1
+    except (BagError, ValueError) as err:
         print(f'error: {err}', file=sys.stderr)
         return 2
     except FileNotFoundError as err:
         print(f'error: {err}', file=sys.stderr)
         return 2
     if analysis.error:
-        print(f'error: {analysis.error} (results up to the break are written)',
-              file=sys.stderr)
+        where = ('results up to the break are written' if analysis.complete
+                 else f'the outputs in {args.out} are left as *.partial')
+        print(f'error: {analysis.error} ({where})', file=sys.stderr)
     if not args.quiet:
         s = summary_dict(analysis)
         idx = s['index']

@@ -27,7 +27,13 @@ directory's name or the ``.mcap``'s stem; a clash gets ``-2``, ``-3``, ... in in
 ``status`` is ``ok``, ``partial`` (the bag broke part-way: what came before is analysed) or
 ``failed`` (not a bag, bad params, ...), ``error`` the message (empty when ok), the other values
 those of the bag's ``summary.json``. Exit status: 0 every row ok, 1 some row partial or failed,
-2 bad arguments.
+2 bad arguments, 130 / 143 when stopped by Ctrl-C / SIGTERM.
+
+Stopped part-way (Ctrl-C or SIGTERM): the bags being analysed are stopped as ``analyze`` stops
+(their outputs stay ``.partial``, their summary.json says ``interrupted``), the others are not
+started, and ``fleet.csv`` is not written: ``fleet.csv.partial`` holds a row per bag, the
+finished ones as they are and the others with status ``interrupted``. A ``fleet.csv`` of an
+earlier run in DIR is removed when a run starts.
 
 Where the bags run:
 
@@ -62,9 +68,12 @@ import math
 import multiprocessing
 import os
 from pathlib import Path
+import signal
 import sys
 import time
 from typing import Any, Callable, Iterable, Sequence
+
+from .interrupt import interrupt_exit_status, interrupt_reason, sigterm_as_interrupt
 
 #: Columns of ``fleet.csv``, in order.
 FLEET_COLUMNS = ('bag', 'name', 'status', 'error', 'samples', 'duration_s', 'index_min',
@@ -225,7 +234,9 @@ def analyze_one(bag: str | Path, params: str | Path | None, out_dir: str | Path,
         if stale.exists():
             stale.unlink()
         analyze = _analyze_function()
-        _analysis, status = analyze(bag, params, out, quiet=True, keep_result=False, **kwargs)
+        with sigterm_as_interrupt():   # SIGTERM stops the bag as Ctrl-C does (main thread only)
+            _analysis, status = analyze(bag, params, out, quiet=True, keep_result=False,
+                                        **kwargs)
         if status not in (0, 1):
             return _failed(bag, name, f'analyze exited with status {status}')
         summary = json.loads(stale.read_text(encoding='utf-8'))
@@ -301,43 +312,80 @@ class _Reporter:
             self.bar.close()
 
 
-def _run_local(tasks: list[tuple], jobs: int, report: Callable) -> list[dict[str, Any]]:
-    rows: list[dict[str, Any] | None] = [None] * len(tasks)
+def _worker_init() -> None:
+    """Start a worker process: Ctrl-C goes to the parent, which stops the workers by SIGTERM."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _run_local(tasks: list[tuple], jobs: int, report: Callable,
+               rows: list[dict[str, Any] | None]) -> None:
+    """Run the tasks here (``jobs == 1``) or in worker processes; fill ``rows`` as they end."""
     if jobs == 1:
         for i, task in enumerate(tasks):
             rows[i] = analyze_one(*task)
             report(rows[i])
-        return rows  # type: ignore[return-value]
+        return
     from concurrent.futures import as_completed, ProcessPoolExecutor
     context = multiprocessing.get_context('spawn')
-    with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context) as pool:
+    with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context,
+                             initializer=_worker_init) as pool:
         futures = {pool.submit(analyze_one, *task): i for i, task in enumerate(tasks)}
-        for future in as_completed(futures):
-            i = futures[future]
-            try:
-                rows[i] = future.result()
-            except Exception as err:  # the worker process died (e.g. killed out of memory)
-                rows[i] = _failed(Path(tasks[i][0]), Path(tasks[i][2]).name,
-                                  f'worker process failed: {type(err).__name__}: {err}')
-            report(rows[i])
-    return rows  # type: ignore[return-value]
+        try:
+            for future in as_completed(futures):
+                i = futures[future]
+                try:
+                    rows[i] = future.result()
+                except KeyboardInterrupt:   # SIGTERM to that worker: the bag is interrupted
+                    rows[i] = _interrupted_row(Path(tasks[i][0]), Path(tasks[i][2]))
+                except Exception as err:  # the worker process died (e.g. killed out of memory)
+                    rows[i] = _failed(Path(tasks[i][0]), Path(tasks[i][2]).name,
+                                      f'worker process failed: {type(err).__name__}: {err}')
+                report(rows[i])
+        except KeyboardInterrupt:
+            # Stop: nothing new starts, the running bags end as analyze ends on SIGTERM.
+            for future in futures:
+                future.cancel()
+            for process in list(getattr(pool, '_processes', {}).values()):
+                process.terminate()
+            pool.shutdown(wait=True, cancel_futures=True)
+            for future, i in futures.items():
+                if future.done() and not future.cancelled() and future.exception() is None:
+                    rows[i] = future.result()
+            raise
 
 
-def _run_dask(tasks: list[tuple], address: str, report: Callable) -> list[dict[str, Any]]:
+def _run_dask(tasks: list[tuple], address: str, report: Callable,
+              rows: list[dict[str, Any] | None]) -> None:
     from dask.distributed import as_completed, Client
-    rows: list[dict[str, Any] | None] = [None] * len(tasks)
     with Client(address) as client:
         futures = [client.submit(analyze_one, *task, pure=False) for task in tasks]
         where = {f.key: i for i, f in enumerate(futures)}
-        for future in as_completed(futures):
-            i = where[future.key]
-            try:
-                rows[i] = future.result()
-            except Exception as err:  # the worker died or the task was lost
-                rows[i] = _failed(Path(tasks[i][0]), Path(tasks[i][2]).name,
-                                  f'dask task failed: {type(err).__name__}: {err}')
-            report(rows[i])
-    return rows  # type: ignore[return-value]
+        try:
+            for future in as_completed(futures):
+                i = where[future.key]
+                try:
+                    rows[i] = future.result()
+                except Exception as err:  # the worker died or the task was lost
+                    rows[i] = _failed(Path(tasks[i][0]), Path(tasks[i][2]).name,
+                                      f'dask task failed: {type(err).__name__}: {err}')
+                report(rows[i])
+        except KeyboardInterrupt:
+            client.cancel(futures)
+            raise
+
+
+def _interrupted_row(bag: Path, out: Path) -> dict[str, Any]:
+    """Return the fleet row of a bag a stopped run did not finish (status ``interrupted``)."""
+    summary_path = out / 'summary.json'
+    try:
+        summary = json.loads(summary_path.read_text(encoding='utf-8'))
+    except (OSError, ValueError):
+        summary = None
+    if summary is not None and summary.get('interrupted'):
+        return row_from_summary(bag, out.name, 'interrupted', summary)
+    row = _failed(bag, out.name, 'not analysed: the run was interrupted')
+    row['status'] = 'interrupted'
+    return row
 
 
 def analyze_many(inputs: Sequence[str | Path], out: str | Path, *,
@@ -369,18 +417,29 @@ def analyze_many(inputs: Sequence[str | Path], out: str | Path, *,
     names = unique_names(bags)
     par = None if params is None else str(Path(params).absolute())
     tasks = [(str(b), par, str(out / n), fmt) for b, n in zip(bags, names)]
+    for stale in (out / 'fleet.csv', out / 'fleet.csv.partial'):   # of an earlier run
+        if stale.is_file():
+            stale.unlink()
     report = _Reporter(len(tasks), quiet)
+    rows: list[dict[str, Any] | None] = [None] * len(tasks)
     try:
         if scheduler:
-            rows = _run_dask(tasks, scheduler, report)
+            _run_dask(tasks, scheduler, report, rows)
         else:
-            rows = _run_local(tasks, jobs, report)
+            _run_local(tasks, jobs, report, rows)
+    except KeyboardInterrupt:   # Ctrl-C or SIGTERM: what is known goes to fleet.csv.partial
+        done = [row if row is not None else _interrupted_row(Path(t[0]), Path(t[2]))
+                for row, t in zip(rows, tasks)]
+        for row, bag in zip(done, given):
+            row['bag'] = str(bag)
+        write_fleet_csv(out / 'fleet.csv.partial', done)
+        raise
     finally:
         report.close()
     for row, bag in zip(rows, given):
         row['bag'] = str(bag)  # as the user named it (the tasks get absolute paths)
     write_fleet_csv(out / 'fleet.csv', rows)
-    return rows
+    return rows  # type: ignore[return-value]
 
 
 def add_analyze_many_arguments(parser: argparse.ArgumentParser) -> None:
@@ -403,11 +462,16 @@ def add_analyze_many_arguments(parser: argparse.ArgumentParser) -> None:
 def run_analyze_many(args: argparse.Namespace) -> int:
     """Run ``analyze-many`` from parsed arguments; return the exit status."""
     try:
-        rows = analyze_many(args.bags, args.out, params=args.params, jobs=args.jobs,
-                            scheduler=args.scheduler, fmt=args.fmt, quiet=args.quiet)
+        with sigterm_as_interrupt():
+            rows = analyze_many(args.bags, args.out, params=args.params, jobs=args.jobs,
+                                scheduler=args.scheduler, fmt=args.fmt, quiet=args.quiet)
     except FleetArgumentError as err:
         print(f'error: {err}', file=sys.stderr)
         return 2
+    except KeyboardInterrupt as err:   # Ctrl-C or SIGTERM: 130 / 143
+        print(f'{interrupt_reason(err)}: {Path(args.out) / "fleet.csv.partial"} lists the bags '
+              'done so far', file=sys.stderr)
+        return interrupt_exit_status(err)
     bad = [r for r in rows if r['status'] != 'ok']
     if not args.quiet:
         print(f'{len(rows) - len(bad)}/{len(rows)} bags ok; wrote {Path(args.out) / "fleet.csv"}')

@@ -30,8 +30,11 @@ each to its file, never holding the whole recording:
 
 Every file is written as ``<name>.partial`` in the output directory and renamed into place only
 when complete; an interrupted run keeps its ``.partial`` files (valid files holding the windows
-written so far) and says so in summary.json (``complete: false``, ``analysed_until_ns``,
-``partial_files``). :class:`Progress` is the run's progress bar (tqdm, on a terminal only).
+written so far) and says so in summary.json (``complete: false``, ``interrupted``,
+``analysed_until_ns``, ``partial_files``). The outputs of an earlier run in the directory
+(:data:`OUTPUT_FILES` and their ``.partial`` forms) are removed when a run starts
+(:func:`clear_outputs`), so a directory never mixes two runs. :class:`Progress` is the run's
+progress bar (tqdm, on a terminal only).
 
 Value rules of samples.csv (the same values as the per-value writer it replaces): ``stamp_ns``
 and ``level`` integers, ``<f>.in_contact`` 0/1, floats in their shortest round-trip form
@@ -58,13 +61,42 @@ from ..core.config import GraspConfig
 from ..core.conventions import FINGER_STATUS_NAMES
 from ..core.state import BatchResult
 
-__all__ = ['AnalysisOutputs', 'Column', 'FORMATS', 'IndexPlot', 'Progress', 'ResultsMcap',
-           'SamplesCsv', 'SamplesParquet', 'sample_columns']
+__all__ = ['AnalysisOutputs', 'clear_outputs', 'Column', 'FORMATS', 'IndexPlot', 'OUTPUT_FILES',
+           'PARTIAL', 'Progress', 'ResultsMcap', 'SamplesCsv', 'SamplesParquet', 'sample_columns',
+           'write_summary']
 
 #: Formats of the samples table: ``--format`` of ``analyze`` and ``analyze-many``.
 FORMATS = ('csv', 'parquet')
 #: Samples encoded into results.mcap at a time (bounds the writer's memory).
 RESULTS_BLOCK = 8192
+#: Every file an analysis writes into its directory (summary.json last).
+OUTPUT_FILES = ('samples.csv', 'samples.parquet', 'results.mcap', 'index.png', 'summary.json')
+#: Suffix of a file being written, or left by a run that did not complete.
+PARTIAL = '.partial'
+
+
+def clear_outputs(out_dir: str | Path) -> list[str]:
+    """
+    Remove the outputs of an earlier run from ``out_dir``; return the names removed.
+
+    Only :data:`OUTPUT_FILES` and their ``.partial`` forms are touched (any other file stays).
+    """
+    removed = []
+    for name in OUTPUT_FILES:
+        for candidate in (name, name + PARTIAL):
+            path = Path(out_dir) / candidate
+            if path.is_file() or path.is_symlink():
+                path.unlink()
+                removed.append(candidate)
+    return removed
+
+
+def write_summary(out_dir: str | Path, summary: dict[str, Any]) -> None:
+    """Write ``summary.json`` via ``summary.json.partial`` and a rename (never half-written)."""
+    path = Path(out_dir) / 'summary.json'
+    tmp = path.with_name(path.name + PARTIAL)
+    tmp.write_text(json.dumps(summary, indent=2) + '\n')
+    os.replace(tmp, path)
 
 
 class Column(NamedTuple):
@@ -434,7 +466,11 @@ class AnalysisOutputs:
         from .errors import BagError
 
         self.dir = Path(out_dir)
-        self.dir.mkdir(parents=True, exist_ok=True)
+        try:
+            self.dir.mkdir(parents=True, exist_ok=True)
+            clear_outputs(self.dir)   # the run starts: nothing of an earlier one stays beside it
+        except OSError as err:
+            raise BagError(self.dir, f'cannot write: {err.strerror or err}') from err
         self.config = config
         self.format = format
         self.columns = sample_columns(config)
@@ -484,57 +520,64 @@ class AnalysisOutputs:
         if n:
             self.last_ns = int(result.stamp_ns[-1])
 
-    def _finish_files(self) -> None:
-        """Close the samples table and results.mcap, draw index.png (under .partial names)."""
-        t0 = time.perf_counter()
-        self._samples.close()
-        t1 = time.perf_counter()
-        self._results.close()
-        t2 = time.perf_counter()
+    def _finish_files(self, tolerant: bool = False) -> None:
+        """
+        Close the samples table and results.mcap, draw index.png (under .partial names).
+
+        ``tolerant``: a file that cannot be completed stays as it is and the others are still
+        completed (the end of a run that failed).
+        """
+        steps = [('write_samples', self._samples.close), ('write_results', self._results.close)]
         if self._plot is not None:
-            self._plot.draw(self._partial('index.png'))
-        self.timings['write_samples'] += t1 - t0
-        self.timings['write_results'] += t2 - t1
-        self.timings['write_plot'] += time.perf_counter() - t2
+            steps.append(('write_plot', lambda: self._plot.draw(self._partial('index.png'))))
+        for key, step in steps:
+            t0 = time.perf_counter()
+            try:
+                step()
+            except Exception:  # noqa: B902 - see tolerant
+                if not tolerant:
+                    raise
+            finally:
+                self.timings[key] += time.perf_counter() - t0
 
     def close(self, summary: dict[str, Any]) -> dict[str, Any]:
         """
         Complete every file, rename it into place, then write summary.json; return it.
 
         ``summary`` (:func:`bag.analyze.summary_dict`) gains ``complete: true``,
-        ``analysed_until_ns`` (last sample's stamp), ``partial_files: []`` and the writers'
-        timings under ``timings_s`` (``write_samples``, ``write_results``, ``write_plot`` and
-        their sum ``write``, in seconds).
+        ``interrupted: false``, ``analysed_until_ns`` (last sample's stamp), ``partial_files: []``
+        and the writers' timings under ``timings_s`` (``write_samples``, ``write_results``,
+        ``write_plot`` and their sum ``write``, in seconds).
         """
         self._finish_files()
         for name in self.names:
             os.replace(self._partial(name), self.dir / name)
-        return self._summary(summary, complete=True, partial=[])
+        return self._summary(summary, complete=True, partial=[], interrupted=False)
 
-    def abort(self, summary: dict[str, Any], error: str | None = None) -> dict[str, Any]:
+    def abort(self, summary: dict[str, Any], error: str | None = None, *,
+              interrupted: bool = True) -> dict[str, Any]:
         """
-        End an interrupted run: keep the files as ``.partial``, write summary.json; return it.
+        End a run that did not complete: keep its files as ``.partial``, write summary.json.
 
-        The ``.partial`` files are valid files holding the windows written so far; outputs of an
-        earlier run under the final names are removed (they do not belong to this summary).
-        ``summary`` gains ``complete: false``, ``analysed_until_ns``, ``partial_files`` and, when
-        given, ``error``.
+        The ``.partial`` files are valid files holding the windows written so far (a file that
+        cannot be completed stays as it is); a file this run had already renamed into place
+        (an interruption inside :meth:`close`) goes back to its ``.partial`` name, so no file
+        under a final name is left beside the summary. ``summary`` gains ``complete: false``,
+        ``interrupted`` (Ctrl-C or SIGTERM: true; an error: false), ``analysed_until_ns``,
+        ``partial_files`` and, when given and not already there, ``error``. Returns it.
         """
-        try:
-            self._finish_files()
-        except Exception:  # noqa: B902 - a file that cannot be completed stays as it is
-            pass
+        self._finish_files(tolerant=True)
         for name in self.names:
-            final = self.dir / name
-            if final.exists():
-                final.unlink()
-        if error is not None:
+            final, partial = self.dir / name, self._partial(name)
+            if final.exists() and not partial.exists():
+                os.replace(final, partial)   # completed by this run, but the run was not
+        if error is not None and error not in (summary.get('error') or ''):
             summary = dict(summary, error='; '.join(filter(None, [summary.get('error'), error])))
-        return self._summary(summary, complete=False,
+        return self._summary(summary, complete=False, interrupted=interrupted,
                              partial=[self._partial(n).name for n in self.names
                                       if self._partial(n).exists()])
 
-    def _summary(self, summary: dict[str, Any], *, complete: bool,
+    def _summary(self, summary: dict[str, Any], *, complete: bool, interrupted: bool,
                  partial: list[str]) -> dict[str, Any]:
         summary = dict(summary)
         timings = summary.get('timings_s')
@@ -542,10 +585,8 @@ class AnalysisOutputs:
             summary['timings_s'] = dict(timings) | self.timings | {
                 'write': sum(self.timings.values())}
         summary['complete'] = complete
+        summary['interrupted'] = interrupted
         summary['analysed_until_ns'] = self.last_ns
         summary['partial_files'] = partial
-        path = self.dir / 'summary.json'
-        tmp = self._partial('summary.json')
-        tmp.write_text(json.dumps(summary, indent=2) + '\n')
-        os.replace(tmp, path)
+        write_summary(self.dir, summary)
         return summary
