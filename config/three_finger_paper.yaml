@@ -52,6 +52,7 @@
     stale_timeout: 0.1                 # s; a finger this far behind the others is stale
     pose_timeout: 0.1                  # s; a live pose this old (or none): alert pose_stale
     sync_wait_timeout: 0.5             # s; longest wait (arrival time) for a lagging finger
+    max_stamp_lead: 1.0                # s; a stamp further ahead of the clock is stamp_ahead
     # a / R1 reaches 0.2 at about 4.5 N on this soft 10 mm tip (0.21 at 5 N, 0.26 at 10 N), so
     # the hertz_validity caveat shows in the upper half of the paper's 0-10 N range: Hertz is
     # only approximate there (docs/contact_mechanics.md §1.8).

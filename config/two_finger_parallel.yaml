@@ -50,6 +50,7 @@
     stale_timeout: 0.1                 # s; a finger this far behind the other is stale
     pose_timeout: 0.1                  # s; a live pose this old (or none): alert pose_stale
     sync_wait_timeout: 0.5             # s; longest wait (arrival time) for a lagging finger
+    max_stamp_lead: 1.0                # s; a stamp further ahead of the clock is stamp_ahead
     hertz_validity_ratio: 0.2          # a / min(R1, |R2|): 0.19 at 5 N, 0.24 at 10 N here
     hertz_validity_alert: false        # true: the hertz_validity caveat is also an alert (WARN)
     tare_samples: 100                  # samples averaged per finger by ~/tare

@@ -65,8 +65,9 @@ ALERT_CONDITIONS: dict[str, tuple[str, str, str]] = {
                   'or the parameter pose when there is none)',
         'a pose within `pose_timeout` at or before the sample stamp'),
     'bad_input': (
-        'finger', 'a message rejected (NaN/Inf/absurd, wrong frame, out of order; also a '
-                  'rejected pose) or an inconsistent reading since the last sample',
+        'finger', 'a message rejected (NaN/Inf/absurd, wrong frame, out of order, stamp ahead; '
+                  'also a rejected pose; raised at the rejection, also while no sample is '
+                  'computed) or an inconsistent reading since the last sample',
         'none since the last sample'),
     'sign_inverted': (
         'finger', 'the wrench fits the fingertip only with the opposite sign (check '
@@ -76,6 +77,16 @@ ALERT_CONDITIONS: dict[str, tuple[str, str, str]] = {
                   'contact semi-axis over the smallest principal radius, `a / min(R1, |R2|)`, '
                   '> `hertz_validity_ratio` (Hertz outside its range)',
         'below it (1 - h), or no contact'),
+    'not_monitored': (
+        'grasp', 'messages arrive but none has been accepted for > `stale_timeout` (every '
+                 "finger's input rejected; live also: no sample computed for that long although "
+                 'messages arrive); raised by the monitor between samples, on the reference clock',
+        '`alert_clear_samples` samples computed'),
+    'clock_jump': (
+        'grasp', 'every finger stamped > `stale_timeout` back together (an NTP step, a switch '
+                 'to sim time: the ordering state is reset, output resumes at once), or forward '
+                 'by that much more than the clock moved',
+        '`alert_clear_samples` samples computed after it'),
 }
 
 #: Meaning of each rejection reason.
@@ -95,6 +106,9 @@ REASON_MEANINGS: dict[str, str] = {
     'sign_inverted': 'the wrench fits the fingertip only with the opposite sign',
     'unmatched': 'a wrench that found no partner within `sync_slop` (its sample was '
                  'incomplete)',
+    'stamp_ahead': 'a stamp more than `max_stamp_lead` ahead of the reference clock (the '
+                   "node's clock at reception; offline the message's log time; without a "
+                   'clock the newest accepted stamp): dropped before the ordering state',
 }
 
 

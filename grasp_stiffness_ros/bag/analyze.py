@@ -103,8 +103,10 @@ def _window_inputs(config: GraspConfig, records: WrenchRecords, topics: Sequence
         topic_to_finger[records.topic_names.index(t)] = j
     order_finger = topic_to_finger[records.order_topic]
     keep = order_finger >= 0
+    # the log times are the arrivals and the stamp-plausibility clock (max_stamp_lead)
+    logs = [r.log_ns for r in per_topic]
     return ([r.stamp_ns for r in per_topic], frame_ok, [r.wrench for r in per_topic],
-            order_finger[keep], records.order_index[keep], [r.log_ns for r in per_topic])
+            order_finger[keep], records.order_index[keep], logs, logs)
 
 
 def _evaluate(core: MonitorCore, rec: Any) -> BatchResult:
@@ -393,7 +395,10 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
         for result, core in iter_pipeline(config, source, topics, poses):
             t2 = time.perf_counter()
             timings['compute'] += t2 - t1
-            writer.write_window(result, tracker.add(result))
+            # the sample alerts' events and the monitor's own (not_monitored, clock_jump)
+            events = tracker.add(result) + core.watch.take_events()
+            events.sort(key=lambda e: e['stamp_ns'])
+            writer.write_window(result, events)
             if keep_result:
                 kept.append(result)
             t1 = time.perf_counter()

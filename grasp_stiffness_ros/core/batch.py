@@ -36,7 +36,8 @@ from . import elliptic_stiffness as es
 from .alerts import AlertKey, track_many
 from .contact_frame import contact_frames, TANGENT_EPS
 from .contact_sensing import sense_contacts
-from .conventions import ALERT_KINDS, ALERT_LEVELS, STATUS_CODES, STATUS_MISSING, STATUS_STALE
+from .conventions import (
+    ALERT_LEVELS, SAMPLE_ALERT_KINDS, STATUS_CODES, STATUS_MISSING, STATUS_STALE)
 from .dynamics import signed_frequency
 from .eigen_worker import BATCH_CHUNK, eigen_worker, finish
 from .geometric_stiffness import geometric_stiffness
@@ -333,9 +334,9 @@ class BatchPath:
         return K if cfg.index == 'raw' else K * outer
 
     def _alert_keys(self) -> list[AlertKey]:
-        """Every alert key in canonical order (kind order of :data:`ALERT_KINDS`, then fingers)."""
+        """Every sample alert key in canonical order (kind order, then fingers)."""
         keys: list[AlertKey] = []
-        for kind in ALERT_KINDS:
+        for kind in SAMPLE_ALERT_KINDS:
             if kind in ('unstable', 'not_positive_definite'):
                 keys.append((kind, ''))
             else:
@@ -399,7 +400,7 @@ class BatchPath:
         if r.index_std is not None:  # alert_confidence (core/measures.py)
             index = alert_index(index, r.index_std[rows], self._measures.confidence)
         raised_rows, released_rows = [], []
-        for kind in ALERT_KINDS:
+        for kind in SAMPLE_ALERT_KINDS:
             if kind == 'unstable':
                 raised_rows.append((index < thr)[None])
                 released_rows.append((index > thr * (1.0 + h))[None])

@@ -160,6 +160,7 @@ class GraspConfig:
     stale_timeout: float
     pose_timeout: float
     sync_wait_timeout: float
+    max_stamp_lead: float
     hertz_validity_ratio: float
     hertz_validity_alert: bool
     tare_samples: int

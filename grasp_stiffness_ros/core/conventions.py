@@ -59,14 +59,23 @@ ALERT_LEVELS: Final[dict[str, Level]] = {
     'bad_input': Level.WARN,
     'sign_inverted': Level.ERROR,
     'hertz_validity': Level.WARN,
+    # Raised by the monitor itself, between samples (core/input_watch.py):
+    'not_monitored': Level.ERROR,
+    'clock_jump': Level.WARN,
 }
 ALERT_KINDS: Final[tuple[str, ...]] = tuple(ALERT_LEVELS)
+#: The kinds the monitor raises between samples (core/input_watch.py), never a sample's.
+MONITOR_ALERT_KINDS: Final[tuple[str, ...]] = ('not_monitored', 'clock_jump')
+#: The kinds a sample's alert conditions decide (core/pipeline.py, core/batch.py).
+SAMPLE_ALERT_KINDS: Final[tuple[str, ...]] = tuple(
+    k for k in ALERT_KINDS if k not in MONITOR_ALERT_KINDS)
 
 #: Reasons a message or a finger's reading is rejected (docs/design.md §5; `unmatched` and
-#: `incomplete` extend it: a message that found no partner within sync_slop).
+#: `incomplete` extend it: a message that found no partner within sync_slop; `stamp_ahead`: a
+#: stamp further ahead of the reference clock than max_stamp_lead).
 REJECT_REASONS: Final[tuple[str, ...]] = (
     'bad_input', 'wrong_frame', 'out_of_order', 'no_contact', 'inconsistent', 'sign_inverted',
-    'unmatched',
+    'unmatched', 'stamp_ahead',
 )
 
 #: Contact-sensing status codes, shared by the scalar and the batch path.

@@ -15,6 +15,8 @@
 Per-finger message gate: the checks and corrections a wrench gets before synchronisation.
 
 In order: finite and plausible (``bad_input``), expected ``frame_id`` (``wrong_frame``), stamp
+not further ahead of the reference clock than ``max_stamp_lead`` (``stamp_ahead``: the caller's
+clock, or the newest accepted stamp; such a stamp never becomes the finger's last stamp), stamp
 newer than the finger's previous one (``out_of_order``); then the correction
 ``w = wrench_sign * (w_raw - bias)`` (bias from ``~/tare``) and an optional first-order low-pass on
 the stamps (``wrench_filter_cutoff``). Rejected messages are counted and dropped; nothing here
@@ -31,6 +33,8 @@ import numpy as np
 from .conventions import NS_PER_S
 
 Wrench = tuple[float, float, float, float, float, float]
+#: A reference of ``admit_many`` that means "no check for this message".
+_NO_REF = np.iinfo(np.int64).min
 
 
 def wrench_problem(wrench: Sequence[float], max_force: float, max_torque: float) -> str | None:
@@ -73,6 +77,8 @@ class FingerGate:
     max_force: float = 2000.0
     max_torque: float = 200.0
     filter_cutoff_hz: float = 0.0
+    #: ``max_stamp_lead`` [ns]: a stamp further ahead of the reference is ``stamp_ahead``
+    max_lead_ns: int = NS_PER_S
     bias: Wrench = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     last_stamp_ns: int | None = None
     rejected: dict[str, int] = field(default_factory=dict)
@@ -83,16 +89,24 @@ class FingerGate:
     _tare_sum: list[float] = field(default_factory=lambda: [0.0] * 6)
     _tare_count: int = 0
     last_batch_rejections: dict[str, int] = field(default_factory=dict)
+    #: the ``stamp_ahead`` rows of the last :meth:`admit_many`
+    last_batch_ahead: np.ndarray | None = None
 
-    def admit(self, stamp_ns: int, frame_id: str, wrench: Sequence[float]) -> str | None:
+    def admit(self, stamp_ns: int, frame_id: str, wrench: Sequence[float],
+              reference_ns: int | None = None) -> str | None:
         """
         Check one raw message; return the rejection reason, or None when it is accepted.
 
-        An accepted message advances the finger's last stamp (and feeds a running tare).
+        ``reference_ns``: the stamp-plausibility reference (the receive clock, or the newest
+        accepted stamp; None = no check). An accepted message advances the finger's last stamp
+        (and feeds a running tare).
         """
         reason = wrench_problem(wrench, self.max_force, self.max_torque)
         if reason is None and self.expected_frame and frame_id != self.expected_frame:
             reason = 'wrong_frame'
+        if reason is None and reference_ns is not None \
+                and stamp_ns - reference_ns > self.max_lead_ns:
+            reason = 'stamp_ahead'
         if reason is None and self.last_stamp_ns is not None and stamp_ns <= self.last_stamp_ns:
             reason = 'out_of_order'
         if reason is not None:
@@ -104,8 +118,8 @@ class FingerGate:
             self._collect_tare(wrench)
         return None
 
-    def admit_many(self, stamps: np.ndarray, frame_ok: np.ndarray, wrenches: np.ndarray
-                   ) -> tuple[np.ndarray, np.ndarray]:
+    def admit_many(self, stamps: np.ndarray, frame_ok: np.ndarray, wrenches: np.ndarray,
+                   references: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """
         :meth:`admit` then :meth:`correct` for many messages of this finger, in arrival order.
 
@@ -117,6 +131,9 @@ class FingerGate:
             The message's frame_id is the expected one (ignored when none is expected).
         wrenches : ndarray (n, 6)
             Raw wrenches.
+        references : ndarray int64 (n,), optional
+            Each message's stamp-plausibility reference [ns] (as ``reference_ns`` of
+            :meth:`admit`; the minimum int64 = no check for that message).
 
         Returns
         -------
@@ -137,6 +154,13 @@ class FingerGate:
         wrong = fine & ~np.asarray(frame_ok, dtype=bool) if self.expected_frame else \
             np.zeros(n, dtype=bool)
         candidate = fine & ~wrong
+        if references is not None:
+            lead = np.asarray(stamps, dtype=np.int64) - np.asarray(references, dtype=np.int64)
+            # a reference of int64 min (no check) makes the difference wrap negative: accepted
+            ahead = candidate & (lead > self.max_lead_ns) & (np.asarray(references) != _NO_REF)
+            candidate = candidate & ~ahead
+        else:
+            ahead = np.zeros(n, dtype=bool)
         # Accepted iff newer than every earlier candidate (equivalently: than the last accepted).
         floor = np.iinfo(np.int64).min if self.last_stamp_ns is None else self.last_stamp_ns
         cand_stamps = np.where(candidate, stamps, np.iinfo(np.int64).min)
@@ -144,8 +168,9 @@ class FingerGate:
         before = np.maximum(before, floor)
         accepted = candidate & (stamps > before)
         ooo = candidate & ~accepted
+        self.last_batch_ahead = ahead
         counts = {'bad_input': int(bad.sum()), 'wrong_frame': int(wrong.sum()),
-                  'out_of_order': int(ooo.sum())}
+                  'stamp_ahead': int(ahead.sum()), 'out_of_order': int(ooo.sum())}
         self.last_batch_rejections = counts
         for reason, count in counts.items():
             if count:
@@ -233,3 +258,55 @@ class FingerGate:
                 y[i] += alpha * (w[i] - y[i])
         self._filter_stamp = stamp_ns
         return list(self._filtered)
+
+
+def newest_references(gates: Sequence[FingerGate], stamps: Sequence[np.ndarray],
+                      frame_ok: Sequence[np.ndarray], wrenches: Sequence[np.ndarray],
+                      order_finger: np.ndarray, order_index: np.ndarray,
+                      clocks: Sequence[np.ndarray] | None, newest: int | None
+                      ) -> list[np.ndarray]:
+    """
+    Return each message's stamp-plausibility reference, as per-message ingestion takes it.
+
+    The message's clock where it has one (non-zero), else the newest stamp accepted before it
+    (any finger; ``newest`` = the newest before these messages, None for none: no check).
+    The second needs the messages one after the other in arrival order (the acceptance of
+    each depends on the newest before it), so it runs in Python: offline the clocks (a bag's
+    log times) are always there, this is the fallback of callers that give none.
+
+    Returns per finger an int64 array (n_j,) for :meth:`FingerGate.admit_many`; ``_NO_REF``
+    where there is no reference.
+    """
+    F = len(gates)
+    if clocks is not None and all(np.all(np.asarray(c) != 0) for c in clocks):
+        return [np.asarray(c, dtype=np.int64) for c in clocks]
+    refs = [np.full(len(s), _NO_REF, dtype=np.int64) for s in stamps]
+    st = [np.asarray(s, dtype=np.int64).tolist() for s in stamps]
+    ck = [None if clocks is None else np.asarray(c, dtype=np.int64).tolist() for c in
+          (clocks if clocks is not None else [None] * F)]
+    fine = []
+    for g, w, ok in zip(gates, wrenches, frame_ok):
+        w = np.asarray(w, dtype=float).reshape(-1, 6)
+        f2 = np.einsum('ij,ij->i', w[:, :3], w[:, :3])
+        m2 = np.einsum('ij,ij->i', w[:, 3:], w[:, 3:])
+        with np.errstate(invalid='ignore'):
+            good = (f2 <= g.max_force ** 2) & (m2 <= g.max_torque ** 2)
+        if g.expected_frame:
+            good &= np.asarray(ok, dtype=bool)
+        fine.append(good.tolist())
+    last = [g.last_stamp_ns for g in gates]
+    lead = [g.max_lead_ns for g in gates]
+    for j, k in zip(np.asarray(order_finger).tolist(), np.asarray(order_index).tolist()):
+        t = st[j][k]
+        clock = ck[j][k] if ck[j] is not None else 0
+        ref = clock if clock else newest
+        if ref is not None:
+            refs[j][k] = ref
+        if not fine[j][k] or (ref is not None and t - ref > lead[j]):
+            continue
+        if last[j] is not None and t <= last[j]:
+            continue
+        last[j] = t
+        if newest is None or t > newest:
+            newest = t
+    return refs

@@ -14,8 +14,22 @@
 """
 MonitorCore: the whole online logic without ROS (gate -> sync -> pipeline -> alerts).
 
+(Over 500 lines: the per-message, whole-recording and windowed entry points share the gate,
+synchronizer, rejection and stamp-plausibility state held here; the pieces that stand alone
+live in :mod:`.windowed`, :mod:`.input_watch` and :mod:`.sync`.)
+
 The node feeds it each received message; the offline analysis feeds it the bag's messages in
 recorded order. Both therefore produce the same samples, numbers and alerts.
+
+Stamp plausibility and clock jumps (one rule for both): a message stamped further ahead than
+``max_stamp_lead`` of the reference clock (``clock_ns``: the node's clock at reception, a bag's
+log time; without one, the newest accepted stamp) is rejected as ``stamp_ahead`` and never
+reaches the gate's or the synchronizer's ordering state. When every finger's latest message is
+behind its previous stamp by more than ``stale_timeout`` (the whole stream went back: an NTP
+step, a switch to sim time; without a clock also: every finger ahead of the newest accepted
+stamp), the ordering state is reset and ``clock_jump`` raised; a forward jump of every finger
+(stamps advancing ``stale_timeout`` more than the clock) raises it too (forward stamps need no
+reset). The alerts raised between samples are :mod:`.input_watch`'s.
 """
 from __future__ import annotations
 
@@ -26,7 +40,8 @@ import numpy as np
 
 from .config import GraspConfig, QUATERNION_TOLERANCE
 from .conventions import MISSING, NS_PER_S, STALE
-from .ingest import FingerGate
+from .ingest import FingerGate, newest_references
+from .input_watch import CLOCK_JUMP, InputWatch, watch_recording
 from .pipeline import GraspPipeline
 from .poses import (
     check_pose, PoseHistory, recorded_poses, RecordedPoses, sample_pose_index, SamplePoses)
@@ -40,6 +55,11 @@ __all__ = ['MonitorCore', 'RecordingSamples']
 
 def _seconds_to_ns(seconds: float) -> int:
     return int(round(seconds * NS_PER_S))
+
+
+#: The pending stamp of a rejection whose stamp means nothing (``stamp_ahead``, or from before
+#: a clock jump): the next sample evaluated takes it.
+_FIRST = -(1 << 63)
 
 
 class MonitorCore:
@@ -58,9 +78,7 @@ class MonitorCore:
         self.names = tuple(config.fingers)
         self._index = {name: j for j, name in enumerate(self.names)}
         self.gates = [self._make_gate(f, config) for f in config.contacts]
-        self.sync = StampSynchronizer(len(self.names), _seconds_to_ns(config.sync_slop),
-                                      _seconds_to_ns(config.stale_timeout),
-                                      _seconds_to_ns(config.sync_wait_timeout))
+        self.sync = self._make_sync(config)
         self.pipeline = GraspPipeline(config)
         self.rejected: Counter[str] = Counter()
         self.finger_rejected: list[Counter[str]] = [Counter() for _ in self.names]
@@ -76,6 +94,22 @@ class MonitorCore:
         self._pose_timeout_ns = _seconds_to_ns(config.pose_timeout)
         self._recorded_poses: list[RecordedPoses | None] = [None] * len(self.names)
         self._window: WindowState | None = None
+        F = len(self.names)
+        self._stale_ns = _seconds_to_ns(config.stale_timeout)
+        #: the monitor's own alerts (bad_input while rejections happen, not_monitored,
+        #: clock_jump) on the reference clock
+        self.watch = InputWatch(self.names, self._stale_ns, config.alert_clear_samples)
+        self._bad_keys = tuple(('bad_input', name) for name in self.names)
+        #: per finger: -1 its latest message is behind its previous stamp by > stale_timeout,
+        #: +1 (no clock) ahead of the newest accepted stamp, 0 neither
+        self._jumped = [0] * F
+        #: per finger: clock of its last accepted message, and of its last forward jump
+        self._accept_clock: list[int | None] = [None] * F
+        self._forward_at: list[int | None] = [None] * F
+        #: the reference clock of the message being ingested (None: none given)
+        self._clock_now: int | None = None
+        #: clock resets so far
+        self.clock_resets = 0
         if config.tare_at_start:
             self.tare()
 
@@ -83,7 +117,13 @@ class MonitorCore:
     def _make_gate(finger, config: GraspConfig) -> FingerGate:
         return FingerGate(expected_frame=finger.frame_id, wrench_sign=finger.wrench_sign,
                           max_force=config.max_force, max_torque=config.max_torque,
-                          filter_cutoff_hz=config.wrench_filter_cutoff)
+                          filter_cutoff_hz=config.wrench_filter_cutoff,
+                          max_lead_ns=_seconds_to_ns(config.max_stamp_lead))
+
+    def _make_sync(self, config: GraspConfig) -> StampSynchronizer:
+        return StampSynchronizer(len(self.names), _seconds_to_ns(config.sync_slop),
+                                 _seconds_to_ns(config.stale_timeout),
+                                 _seconds_to_ns(config.sync_wait_timeout))
 
     def finger_index(self, finger: int | str) -> int:
         """Index of a finger given by name or index."""
@@ -91,25 +131,117 @@ class MonitorCore:
 
     # -------------------------------------------------------------- streaming interface
     def ingest(self, finger: int | str, stamp_ns: int, frame_id: str,
-               wrench: Sequence[float], arrival_ns: int | None = None) -> list[Sample]:
+               wrench: Sequence[float], arrival_ns: int | None = None,
+               clock_ns: int | None = None) -> list[Sample]:
         """
         Gate one raw message and return the samples it completes (no evaluation).
 
         ``arrival_ns``: when it arrived (the node's steady clock; a bag's log time), see
-        :meth:`StampSynchronizer.push`.
+        :meth:`StampSynchronizer.push`. ``clock_ns``: the reference clock at reception, in the
+        stamps' time base (the node's clock, sim time aware; a bag's log time); None or 0 (sim
+        time not started) = none, the newest accepted stamp is the reference then.
         """
         j = self.finger_index(finger)
         gate = self.gates[j]
-        reason = gate.admit(stamp_ns, frame_id, wrench)
+        previous = gate.last_stamp_ns
+        if clock_ns:
+            self._clock_now = clock_ns
+            reason = gate.admit(stamp_ns, frame_id, wrench, clock_ns)
+        else:
+            clock_ns = self._clock_now = None
+            reason = gate.admit(stamp_ns, frame_id, wrench, self.sync._newest)
         if reason is not None:
-            self._reject(j, reason, stamp_ns)
-            return []
+            return self._rejected_message(j, reason, stamp_ns, previous, clock_ns)
         samples = self.sync.push(j, stamp_ns, gate.correct(stamp_ns, wrench), arrival_ns)
         if samples is None:  # older than a sample already emitted
-            self._reject(j, 'out_of_order', stamp_ns)
-            return []
+            return self._rejected_message(j, 'out_of_order', stamp_ns, previous, clock_ns)
+        if self._jumped[j]:
+            self._jumped[j] = 0
+        if clock_ns is not None:
+            watch = self.watch
+            last = watch.last_clock
+            if last is None or clock_ns - last > self._stale_ns:
+                watch.since = clock_ns  # a new run of messages after a pause
+            watch.last_clock = watch.last_accept = clock_ns
+            if previous is not None and stamp_ns - previous > self._stale_ns:
+                self._forward(j, stamp_ns - previous, clock_ns)
+            self._accept_clock[j] = clock_ns
         self._collect_sync_counts()
         return samples
+
+    def _rejected_message(self, j: int, reason: str, stamp_ns: int, previous: int | None,
+                          clock_ns: int | None) -> list[Sample]:
+        """Count a rejected message, raise bad_input now, detect a backward clock jump."""
+        self._reject(j, reason, _FIRST if reason == 'stamp_ahead' else stamp_ns)
+        watch = self.watch
+        watch.raise_key(self._bad_keys[j], clock_ns)
+        if clock_ns is not None:
+            watch.on_message(clock_ns, False)
+            watch.check_rejected(clock_ns)
+        jumped = self._jumped
+        if reason == 'out_of_order' and previous is not None \
+                and previous - stamp_ns > self._stale_ns:
+            jumped[j] = -1
+        elif reason == 'stamp_ahead' and clock_ns is None:
+            jumped[j] = 1
+        else:
+            return []
+        if all(v == jumped[j] for v in jumped):
+            return self._clock_reset(clock_ns)
+        return []
+
+    def _forward(self, j: int, stamp_gap: int, clock_ns: int) -> None:
+        """Note a forward stamp jump of finger j; raise clock_jump when every finger made one."""
+        before = self._accept_clock[j]
+        if before is not None and stamp_gap - (clock_ns - before) <= self._stale_ns:
+            return  # the clock moved as much: a pause, not a jump
+        self._forward_at[j] = clock_ns
+        times = self._forward_at
+        if all(t is not None and clock_ns - t <= self._stale_ns for t in times):
+            self._forward_at = [None] * len(times)
+            self.clock_resets += 1
+            self.watch.raise_key(CLOCK_JUMP, clock_ns)
+
+    def _clock_reset(self, clock_ns: int | None) -> list[Sample]:
+        """
+        Reset the ordering state after a whole-stream clock jump; return the flushed samples.
+
+        The samples still queued (the old time line) are decided as at the end of a recording;
+        the gates and the synchronizer start afresh (biases, tare and counters kept); pending
+        rejections go to the next sample; ``clock_jump`` is raised.
+        """
+        samples = self.sync.flush()
+        self._collect_sync_counts()
+        old = self.sync
+        self.sync = StampSynchronizer(len(self.names), old.sync_slop_ns, old.stale_timeout_ns,
+                                      old.wait_timeout_ns)
+        self._unmatched_seen = [0] * len(self.names)
+        for gate in self.gates:
+            gate.last_stamp_ns = None
+            gate._filtered = gate._filter_stamp = None
+        for pending in self._pending:
+            if pending:
+                pending[:] = [_FIRST]
+        self.pose_histories = [None if h is None else PoseHistory()
+                               for h in self.pose_histories]
+        F = len(self.names)
+        self._jumped = [0] * F
+        self._forward_at = [None] * F
+        self._accept_clock = [None] * F
+        self.clock_resets += 1
+        self.watch.raise_key(CLOCK_JUMP, clock_ns)
+        return samples
+
+    def tick(self, now_ns: int) -> bool:
+        """
+        Give the reference clock between messages (the node's timer); return True on a change.
+
+        Raises ``not_monitored`` when messages arrive but nothing has been computed for
+        ``stale_timeout`` (:meth:`.input_watch.InputWatch.check_clock`).
+        """
+        if not now_ns:
+            return False
+        return self.watch.check_clock(now_ns)
 
     def take_rejected(self, sample: Sample) -> list[bool]:
         """
@@ -125,10 +257,12 @@ class MonitorCore:
         """
         flags = []
         ref = sample.reference_ns
-        for pending in self._pending:
+        for j, pending in enumerate(self._pending):
             if pending and min(pending) < ref:
                 pending[:] = [t for t in pending if t >= ref]
                 flags.append(True)
+                if not pending:  # the sample's own bad_input holds it from here
+                    self.watch.release_key(self._bad_keys[j], self._clock_now)
             else:
                 flags.append(False)
         return flags
@@ -144,13 +278,18 @@ class MonitorCore:
                 self._count(j, f.status)
         self.samples += 1
         self.last_state = state
+        watch = self.watch
+        watch.last_sample = self._clock_now
+        if watch.counting:
+            watch.on_sample(self._clock_now)
         return state
 
     def on_wrench(self, finger: int | str, stamp_ns: int, frame_id: str,
-                  wrench: Sequence[float], arrival_ns: int | None = None) -> list[GraspState]:
-        """Gate, synchronise and evaluate one raw message."""
+                  wrench: Sequence[float], arrival_ns: int | None = None,
+                  clock_ns: int | None = None) -> list[GraspState]:
+        """Gate, synchronise and evaluate one raw message (arguments as :meth:`ingest`)."""
         return [self.evaluate(s)
-                for s in self.ingest(finger, stamp_ns, frame_id, wrench, arrival_ns)]
+                for s in self.ingest(finger, stamp_ns, frame_id, wrench, arrival_ns, clock_ns)]
 
     def flush(self) -> list[GraspState]:
         """Evaluate every sample still waiting (end of a recording)."""
@@ -280,7 +419,8 @@ class MonitorCore:
     def ingest_recording(self, stamps: Sequence[np.ndarray], frame_ok: Sequence[np.ndarray],
                          wrenches: Sequence[np.ndarray], order_finger: np.ndarray,
                          order_index: np.ndarray,
-                         arrivals: Sequence[np.ndarray] | None = None) -> RecordingSamples:
+                         arrivals: Sequence[np.ndarray] | None = None,
+                         clocks: Sequence[np.ndarray] | None = None) -> RecordingSamples:
         """
         Gate and synchronise a whole recording; same samples as :meth:`ingest` per message.
 
@@ -297,6 +437,8 @@ class MonitorCore:
             ``order_finger[k]`` is the k-th message of the recording.
         arrivals : per finger ndarray int64 (n_j,), optional
             Arrival times (a bag's log times), as ``arrival_ns`` of :meth:`ingest`.
+        clocks : per finger ndarray int64 (n_j,), optional
+            Reference clocks (a bag's log times), as ``clock_ns`` of :meth:`ingest`.
 
         Notes
         -----
@@ -313,19 +455,25 @@ class MonitorCore:
         order_finger = np.asarray(order_finger)
         order_index = np.asarray(order_index)
         position = []
+        refs = newest_references(self.gates, stamps, frame_ok, wrenches, order_finger,
+                                 order_index, clocks, self.sync._newest)
+        event_stamps = []
         for j in range(F):
             pos = np.empty(len(stamps[j]), dtype=np.int64)
             sel = order_finger == j
             pos[order_index[sel]] = np.flatnonzero(sel)
             position.append(pos)
-            ok, w = self.gates[j].admit_many(np.asarray(stamps[j], dtype=np.int64),
-                                             np.asarray(frame_ok[j], dtype=bool),
-                                             np.asarray(wrenches[j], dtype=float))
-            for reason, count in self.gates[j].last_batch_rejections.items():
+            gate = self.gates[j]
+            ok, w = gate.admit_many(np.asarray(stamps[j], dtype=np.int64),
+                                    np.asarray(frame_ok[j], dtype=bool),
+                                    np.asarray(wrenches[j], dtype=float), refs[j])
+            for reason, count in gate.last_batch_rejections.items():
                 if count:
                     self._count(j, reason, count)
             corrected.append(w)
             accepted.append(ok)
+            event_stamps.append(np.where(gate.last_batch_ahead, _FIRST,
+                                         np.asarray(stamps[j], dtype=np.int64)))
         samples, emitted_at, late = self._group(stamps, accepted, position, order_finger,
                                                 order_index, arrivals)
         self._collect_sync_counts()
@@ -334,7 +482,7 @@ class MonitorCore:
         refs = samples.reference_ns  # strictly increasing
         for j in range(F):
             rejected = ~accepted[j]
-            events = list(zip(np.asarray(stamps[j])[rejected].tolist(),
+            events = list(zip(event_stamps[j][rejected].tolist(),
                               position[j][rejected].tolist())) + late[j]
             for t, q in events:
                 # the first sample evaluated after the rejection whose reference is > t
@@ -344,13 +492,25 @@ class MonitorCore:
                     flags[s1, j] = True
                 else:
                     self._pending[j].append(int(t))
+        self._watch_offline(position, accepted, clocks, emitted, len(order_finger))
         return RecordingSamples(samples, corrected, flags)
+
+    def _watch_offline(self, position, accepted, clocks, emitted, M: int) -> None:
+        """Advance the monitor's own alerts over messages gated in a batch (arrival order)."""
+        order_clock = np.zeros(M, dtype=np.int64)
+        order_ok = np.zeros(M, dtype=bool)
+        for j in range(len(self.names)):
+            if clocks is not None:
+                order_clock[position[j]] = np.asarray(clocks[j], dtype=np.int64)
+            order_ok[position[j]] = accepted[j]
+        watch_recording(self.watch, order_clock, order_ok, emitted)
 
     # -------------------------------------------------------------- offline, window by window
     def ingest_window(self, stamps: Sequence[np.ndarray], frame_ok: Sequence[np.ndarray],
                       wrenches: Sequence[np.ndarray], order_finger: np.ndarray,
                       order_index: np.ndarray,
-                      arrivals: Sequence[np.ndarray] | None = None) -> RecordingSamples:
+                      arrivals: Sequence[np.ndarray] | None = None,
+                      clocks: Sequence[np.ndarray] | None = None) -> RecordingSamples:
         """
         Gate and synchronise the next window of a recording; return the samples decided.
 
@@ -363,7 +523,7 @@ class MonitorCore:
         carried is listed in :mod:`.windowed`.
         """
         return ingest_window(self, stamps, frame_ok, wrenches, order_finger, order_index,
-                             arrivals)
+                             arrivals, clocks)
 
     def finish(self) -> RecordingSamples:
         """Return the samples still queued after the last :meth:`ingest_window` (the end)."""
@@ -461,7 +621,10 @@ class MonitorCore:
     def reconfigure(self, config: GraspConfig) -> None:
         """Apply a new configuration with the same fingers, keeping biases and state."""
         self.pipeline.reconfigure(config)
+        self._stale_ns = _seconds_to_ns(config.stale_timeout)
+        self.watch.set_timing(self._stale_ns, config.alert_clear_samples)
         for gate, finger in zip(self.gates, config.contacts):
+            gate.max_lead_ns = _seconds_to_ns(config.max_stamp_lead)
             gate.wrench_sign = finger.wrench_sign
             gate.max_force = config.max_force
             gate.max_torque = config.max_torque
@@ -475,7 +638,10 @@ class MonitorCore:
     # -------------------------------------------------------------- counters
     def reject_undecodable(self, finger: int | str) -> None:
         """Count a message of ``finger`` that could not be decoded at all (``bad_input``)."""
-        self._count(self.finger_index(finger), 'bad_input')
+        j = self.finger_index(finger)
+        self._count(j, 'bad_input')
+        self._pending[j].append(_FIRST)  # the next sample takes it
+        self.watch.raise_key(self._bad_keys[j], self._clock_now)
 
     def _count(self, j: int, reason: str, n: int = 1) -> None:
         self.rejected[reason] += n

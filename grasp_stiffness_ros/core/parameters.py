@@ -291,6 +291,11 @@ GLOBAL_PARAMETERS: Final[tuple[ParamSpec, ...]] = (
        'bounds the wait (a busy executor or a DDS resend delays one topic); 0.0 = stamps '
        'only (for streams published faster than real time)', unit='s',
        minimum=0.0),
+    _P('max_stamp_lead', 'double', 1.0,
+       'a message stamped further ahead than this of the reference clock (the node: its '
+       'clock at reception; analyze: the log time of the message) is rejected as stamp_ahead '
+       '(bad_input for the finger) and never enters the synchronisation', unit='s',
+       minimum=0.0, exclusive_minimum=True, maximum=3600.0),
     _P('hertz_validity_ratio', 'double', 0.2,
        'a / min(R1, |R2|) (largest contact semi-axis over the smallest principal radius) '
        'above this marks the Hertz caveat hertz_validity', minimum=0.0),

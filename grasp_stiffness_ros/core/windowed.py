@@ -42,9 +42,12 @@ from typing import Any, NamedTuple, Sequence
 
 import numpy as np
 
+from .ingest import newest_references
 from .sync import Sample, SampleArrays
 
 _MIN = np.iinfo(np.int64).min
+#: The pending stamp of a rejection whose stamp means nothing: the next sample takes it.
+FIRST_SAMPLE = _MIN
 
 
 class RecordingSamples(NamedTuple):
@@ -91,8 +94,8 @@ class WindowState:
 
 def ingest_window(core: Any, stamps: Sequence[np.ndarray], frame_ok: Sequence[np.ndarray],
                   wrenches: Sequence[np.ndarray], order_finger: np.ndarray,
-                  order_index: np.ndarray, arrivals: Sequence[np.ndarray] | None
-                  ) -> RecordingSamples:
+                  order_index: np.ndarray, arrivals: Sequence[np.ndarray] | None,
+                  clocks: Sequence[np.ndarray] | None = None) -> RecordingSamples:
     """
     Gate and group the next window of ``core``'s recording; return the samples decided.
 
@@ -108,18 +111,26 @@ def ingest_window(core: Any, stamps: Sequence[np.ndarray], frame_ok: Sequence[np
     M = len(order_finger)
     start = st.position
     corrected, acc_stamp, acc_gid, acc_pos, acc_arrival = [], [], [], [], []
+    refs = newest_references(core.gates, stamps, frame_ok, wrenches, order_finger, order_index,
+                             clocks, core.sync._newest)
+    positions, accepted = [], []
     for j in range(F):
         s = np.asarray(stamps[j], dtype=np.int64)
         pos = np.empty(len(s), dtype=np.int64)
         sel = order_finger == j
         pos[order_index[sel]] = start + np.flatnonzero(sel)
-        ok, w = core.gates[j].admit_many(s, np.asarray(frame_ok[j], dtype=bool),
-                                         np.asarray(wrenches[j], dtype=float))
-        for reason, count in core.gates[j].last_batch_rejections.items():
+        gate = core.gates[j]
+        ok, w = gate.admit_many(s, np.asarray(frame_ok[j], dtype=bool),
+                                np.asarray(wrenches[j], dtype=float), refs[j])
+        for reason, count in gate.last_batch_rejections.items():
             if count:
                 core._count(j, reason, count)
         rejected = ~ok
-        st.events[j].extend(zip(s[rejected].tolist(), pos[rejected].tolist()))
+        # a stamp_ahead rejection goes to the next sample (its stamp means nothing)
+        event_stamp = np.where(gate.last_batch_ahead, FIRST_SAMPLE, s)
+        st.events[j].extend(zip(event_stamp[rejected].tolist(), pos[rejected].tolist()))
+        positions.append(pos - start)
+        accepted.append(ok)
         corrected.append(np.concatenate([st.carry[j], w]))
         gid = st.seen[j] + np.arange(len(s), dtype=np.int64)
         acc_stamp.append(s[ok])
@@ -143,6 +154,7 @@ def ingest_window(core: Any, stamps: Sequence[np.ndarray], frame_ok: Sequence[np
         st.seen[j] += len(stamps[j])
     st.position += M
     flags = _attribute(st, grouped.reference_ns, emitted)
+    core._watch_offline(positions, accepted, clocks, emitted - start, M)
     index = _localise(st, grouped.index)
     _keep_queued(core, st, corrected)
     _prune(core, st)
@@ -169,6 +181,8 @@ def finish_windows(core: Any) -> RecordingSamples:
     else:
         emitted = _modelled_emission(st, grouped, st.position)
     flags = _attribute(st, grouped.reference_ns, emitted)
+    core._watch_offline([np.zeros(0, np.int64)] * F, [np.zeros(0, bool)] * F, None,
+                        np.zeros(len(grouped), dtype=np.int64), 0)
     index = _localise(st, grouped.index)
     for j in range(F):
         core._pending[j].extend(t for t, _ in st.events[j])

@@ -48,10 +48,16 @@ at ``ferrari_canny_rate`` on the latest sample, on a worker thread.
 
 Service ``~/tare`` (std_srvs/Trigger) starts :meth:`MonitorCore.tare`. A watchdog on the node's
 clock (sim time aware) raises ``stale`` for every finger when all of them have been silent for
-``stale_timeout``, and clears it on the next message. The outputs' history, depth and
-reliability can be overridden too (``qos_overrides./grasp_monitor/alert.publisher.depth``), e.g.
-by a test that must see every alert transition. Bad input never stops the node: the core
-counts and drops it, the node reports the counts in ``/diagnostics`` and in throttled warnings.
+``stale_timeout``, and clears it on the next message. Each message is given to the core with the
+node's clock at reception (the reference of ``max_stamp_lead``), and the watchdog's timer gives
+the core the clock between messages (:meth:`MonitorCore.tick`): the monitor's own alerts
+(``bad_input`` while rejections happen, ``not_monitored`` while messages arrive but nothing is
+computed, ``clock_jump``; core/input_watch.py) join the samples' alerts in ``~/alert`` and
+``/diagnostics`` as they change, so neither reads OK while the node is blind. The outputs'
+history, depth and reliability can be overridden too
+(``qos_overrides./grasp_monitor/alert.publisher.depth``), e.g. by a test that must see every
+alert transition. Bad input never stops the node: the core counts and drops it, the node
+reports the counts in ``/diagnostics`` and in throttled warnings.
 """
 from __future__ import annotations
 
@@ -191,6 +197,9 @@ class GraspMonitorNode(Node):
         self._flushed = False
         self._wd_counts: list[int] | None = None
         self._wd_last_ns = self.get_clock().now().nanoseconds
+        # The reference clock of each message: the wall clock (cheap) unless sim time is on.
+        self._sim_time = bool(self.get_clock().ros_time_is_active)
+        self._watch_version = self.monitor.watch.version
         self._tare_pending = False
         self._marker_period_ns = _period_ns(1.0 / config.marker_rate)
         self._next_marker_ns: int | None = None
@@ -283,28 +292,41 @@ class GraspMonitorNode(Node):
     def _on_wrench(self, j: int, data: bytes) -> None:
         self._rate.counts[j] += 1
         self._flushed = False
-        if self._watchdog:
+        resumed = self._watchdog
+        if resumed:
+            # Cleared in the alert published after the core has seen this message: a first
+            # message after silence that is rejected never shows a moment of OK.
             self._watchdog = False
             self._wd_counts = None
             self.get_logger().info(f'{self._names[j]}: data resumed')
-            self._update_alerts('watchdog')
+        monitor = self.monitor
         try:
             stamp_ns, frame_id, wrench = wrench_from_cdr(data)
         except Exception as err:  # a payload not even rclpy can deserialise
-            self.monitor.reject_undecodable(j)
+            monitor.reject_undecodable(j)
             if self._throttle('undecodable'):
                 self.get_logger().warning(
                     f'{self._names[j]}: undecodable message dropped: {err!r}')
+            if resumed or monitor.watch.version != self._watch_version:
+                self._update_alerts('watchdog' if resumed else 'input')
             return
+        # The node's clock at reception, the reference of max_stamp_lead (0 = sim time not
+        # started: no clock, the core then compares with the newest accepted stamp).
+        clock_ns = self.get_clock().now().nanoseconds if self._sim_time else time.time_ns()
         try:
-            states = self.monitor.on_wrench(j, stamp_ns, frame_id, wrench, time.monotonic_ns())
+            states = monitor.on_wrench(j, stamp_ns, frame_id, wrench, time.monotonic_ns(),
+                                       clock_ns)
         except Exception as err:  # the node never dies of its input
             self.internal_errors += 1
             if self._throttle('internal'):
                 self.get_logger().error(f'{self._names[j]}: message dropped: {err!r}')
-            return
+            states = []
+        if resumed:
+            self._update_alerts('watchdog')
         for state in states:
             self._publish_state(state)
+        if monitor.watch.version != self._watch_version:  # the monitor's own alerts changed
+            self._update_alerts('input', states[-1] if states else None)
         total = sum(self.monitor.rejected.values())
         if total != self._rejected_total:
             self._rejected_total = total
@@ -364,18 +386,25 @@ class GraspMonitorNode(Node):
             if self._markers_pub.get_subscription_count():
                 self._markers_pub.publish(markers_message(state, self._frame))
         if state.alerts_changed:
-            self._update_alerts('sample', state)
+            # published even when the monitor's own alerts already showed the change (a
+            # rejection's bad_input): every change of the samples' alerts is a 'sample' alert
+            self._update_alerts('sample', state, force=True)
 
     def _effective_alerts(self) -> tuple[AlertKey, ...]:
         last = self.monitor.last_state
         core = last.alerts if last is not None else ()
-        if not self._watchdog:
+        extra = list(self.monitor.watch.keys())
+        if self._watchdog:
+            extra += [('stale', n) for n in self._names]
+        if not extra:
             return core
-        return merge_alerts(core, [('stale', n) for n in self._names], self._names)
+        return merge_alerts(core, extra, self._names)
 
-    def _update_alerts(self, source: str, state: GraspState | None = None) -> None:
+    def _update_alerts(self, source: str, state: GraspState | None = None,
+                       force: bool = False) -> None:
+        self._watch_version = self.monitor.watch.version
         alerts = self._effective_alerts()
-        if alerts == self._alerts:
+        if alerts == self._alerts and not force:
             return
         self._alerts = alerts
         self._publish_alert(source, state)
@@ -407,7 +436,14 @@ class GraspMonitorNode(Node):
         self._publish_diagnostics()
 
     def _on_watchdog(self) -> None:
-        now = self.get_clock().now().nanoseconds
+        clock = self.get_clock()
+        now = clock.now().nanoseconds
+        self._sim_time = bool(clock.ros_time_is_active)
+        # The clock between messages: not_monitored while messages arrive but nothing is
+        # computed (the core's rule, core/input_watch.py).
+        self.monitor.tick(now)
+        if self.monitor.watch.version != self._watch_version:
+            self._update_alerts('monitor')
         counts = self._rate.counts
         if self._wd_counts != counts or now < self._wd_last_ns:
             self._wd_counts = list(counts)
