@@ -79,13 +79,14 @@ ALERT_CONDITIONS: dict[str, tuple[str, str, str]] = {
         'below it (1 - h), or no contact'),
     'not_monitored': (
         'grasp', 'messages arrive but none has been accepted for > `stale_timeout` (every '
-                 "finger's input rejected; live also: no sample computed for that long although "
-                 'messages arrive); raised by the monitor between samples, on the reference clock',
+                 "finger's input rejected; live also: no sample computed for that long, plus "
+                 '`sync_wait_timeout`, although messages arrive); raised by the monitor between '
+                 'samples, on the reference clock',
         '`alert_clear_samples` samples computed'),
     'clock_jump': (
         'grasp', 'every finger stamped > `stale_timeout` back together (an NTP step, a switch '
-                 'to sim time: the ordering state is reset, output resumes at once), or forward '
-                 'by that much more than the clock moved',
+                 'to sim time: the ordering state is reset, output resumes at once); live also '
+                 'forward by that much more than the clock moved',
         '`alert_clear_samples` samples computed after it'),
 }
 

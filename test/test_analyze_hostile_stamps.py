@@ -60,8 +60,12 @@ def good_wrenches(config):
     return out
 
 
-def write_bag(path, ticks=3000, far=(), nan_ticks=range(0)):
-    """Write a bag of three fingers at 1 kHz; ``far``: ticks where f1 also sends a 2038 stamp."""
+def write_bag(path, ticks=3000, far=(), nan_ticks=range(0), jump_at=None):
+    """
+    Write a bag of three fingers at 1 kHz; ``far``: ticks where f1 also sends a 2038 stamp.
+
+    ``jump_at``: from this tick on every stamp is 20 s earlier (the log times go on).
+    """
     config = load_config(CONFIG)
     good = good_wrenches(config)
     writer = rosbag2.Writer(path, version=9, storage_plugin=rosbag2.StoragePlugin.MCAP)
@@ -69,9 +73,11 @@ def write_bag(path, ticks=3000, far=(), nan_ticks=range(0)):
         conns = [writer.add_connection(f'/f{j + 1}/wrench', WS, typestore=TS) for j in range(3)]
         for k in range(ticks):
             for j in range(3):
-                stamp = T0 + k * DT + j * 7000
+                stamp = log = T0 + k * DT + j * 7000
+                if jump_at is not None and k >= jump_at:
+                    stamp -= 20_000_000_000
                 values = [float('nan')] * 6 if k in nan_ticks else good[j]
-                writer.write(conns[j], stamp + 150_000, wrench_raw(stamp, values))
+                writer.write(conns[j], log + 150_000, wrench_raw(stamp, values))
                 if j == 0 and k in far:
                     writer.write(conns[0], stamp + 160_000,
                                  wrench_raw(FAR_SEC * 1_000_000_000 + k, good[0]))
@@ -122,3 +128,18 @@ def test_every_finger_nan_raises_not_monitored_offline(tmp_path):
     assert summary['rejected']['bad_input'] == 1500
     kinds = {(e['kind'], e['finger']) for e in summary['alerts'] if e['event'] == 'raised'}
     assert {('bad_input', 'f1'), ('bad_input', 'f2'), ('bad_input', 'f3')} <= kinds
+
+
+def test_a_whole_stream_clock_jump_resets_and_raises_clock_jump(tmp_path):
+    bag = write_bag(tmp_path / 'jump', ticks=3000, jump_at=1500)
+    analysis, status = analyze(bag, CONFIG, tmp_path / 'out', window_messages=1000)
+    assert status == 0
+    stamps = analysis.result.stamp_ns
+    after = stamps[stamps < T0]
+    assert len(after) >= 1495 and len(stamps) >= 2990  # both time lines, nothing lost
+    assert after[0] - (T0 - 20_000_000_000 + 1500 * DT) <= 100_000_000
+    summary = json.loads((tmp_path / 'out' / 'summary.json').read_text())
+    jumps = [e for e in summary['alerts'] if e['kind'] == 'clock_jump']
+    assert [e['event'] for e in jumps] == ['raised', 'cleared']
+    assert jumps[0]['level'] == 1
+    assert summary['rejected']['out_of_order'] <= 3

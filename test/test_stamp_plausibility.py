@@ -214,7 +214,7 @@ def test_all_finger_nan_raises_bad_input_at_once_and_not_monitored_after_stale_t
 
 
 def test_the_node_timer_rule_raises_not_monitored_while_messages_arrive():
-    """tick(): no sample for stale_timeout although messages arrive (the sync waits for f3)."""
+    """tick(): nothing computed although messages arrive and are accepted (all unmatched)."""
     config = make_config()
     core = MonitorCore(config)
     good = good_wrenches(config)
@@ -222,25 +222,29 @@ def test_the_node_timer_rule_raises_not_monitored_while_messages_arrive():
         for j in range(3):
             core.on_wrench(j, T0 + k * DT, '', good[j], T0 + k * DT, T0 + k * DT)
     assert not core.tick(T0 + 55 * DT)
-    # f3 falls silent: the others wait sync_wait_timeout (0.5 s of arrivals) for it
+    last = core.samples
+    # 100 Hz with f2 and f3 3 and 6 ms after f1: no sample completes within sync_slop
     raised_at = None
-    for k in range(50, 400):
-        for j in range(2):
-            core.on_wrench(j, T0 + k * DT, '', good[j], T0 + k * DT, T0 + k * DT)
-        if core.tick(T0 + k * DT + 500_000) and raised_at is None:
-            raised_at = k
-    assert raised_at is not None and STALE / DT - 2 <= raised_at - 49 <= STALE / DT + 3
-    assert ('not_monitored', '') in core.watch.keys()
+    for k in range(1, 120):
+        t = T0 + 50 * DT + k * 10 * DT
+        for j in range(3):
+            core.on_wrench(j, t + j * 3 * DT, '', good[j], t + j * 3 * DT, t + j * 3 * DT)
+        if core.tick(t + 7 * DT) and raised_at is None:
+            raised_at = t + 7 * DT
+    assert core.samples == last and core.rejected['unmatched'] > 200
     assert core.rejected['bad_input'] == 0
+    # after stale_timeout + sync_wait_timeout (the synchronizer's designed wait) of no sample
+    wait = STALE + int(config.sync_wait_timeout * 1e9)
+    assert raised_at is not None and wait < raised_at - (T0 + 49 * DT) <= wait + 20 * DT
+    assert ('not_monitored', '') in core.watch.keys()
     # without any message for stale_timeout the watchdog's stale speaks, not this rule
     quiet = MonitorCore(config)
     for j in range(3):
         quiet.on_wrench(j, T0, '', good[j], None, T0)
-    assert quiet.samples >= 0
     assert not quiet.tick(T0 + 10 * STALE)
 
 
-def _recording(config, hostile=True):
+def _recording(config, hostile=True, jump=False):
     """Make a recording (per finger arrays, arrival order) with far-future stamps, a NaN gap."""
     rng = np.random.default_rng(3)
     good = good_wrenches(config)
@@ -248,10 +252,13 @@ def _recording(config, hostile=True):
     for k in range(3000):
         for j in range(3):
             t = T0 + k * DT + int(rng.integers(0, 200_000))
+            log = t + int(rng.integers(100_000, 300_000))
+            if jump and k >= 2000:  # every finger 20 s back; the log times go on
+                t -= 20_000_000_000
             w = NAN6 if hostile and 1200 <= k < 1500 else good[j]
-            rows.append((j, t, w, t + int(rng.integers(100_000, 300_000))))
+            rows.append((j, t, w, log))
             if hostile and j == 0 and k % 250 == 7:
-                rows.append((0, FAR + k, good[0], t + 300_000))
+                rows.append((0, FAR + k, good[0], log + 100_000))
     rows.sort(key=lambda r: r[3])
     stamps = [np.array([r[1] for r in rows if r[0] == j], np.int64) for j in range(3)]
     wrenches = [np.array([r[2] for r in rows if r[0] == j], float) for j in range(3)]
@@ -266,29 +273,39 @@ def _recording(config, hostile=True):
 
 
 def _nm_events(core):
-    return [(e['stamp_ns'], e['event']) for e in core.watch.events
-            if e['kind'] == 'not_monitored']
+    return [(e['stamp_ns'], e['kind'], e['event']) for e in core.watch.events
+            if e['kind'] in ('not_monitored', 'clock_jump')]
 
 
-def test_per_message_whole_and_windowed_paths_apply_the_same_rule():
+@pytest.mark.parametrize('jump', [False, True], ids=['no_jump', 'jump_back'])
+@pytest.mark.parametrize('clock', [True, False], ids=['clock', 'no_clock'])
+def test_per_message_whole_and_windowed_paths_apply_the_same_rule(jump, clock):
     config = make_config()
-    rows, stamps, frame_ok, wrenches, order, logs = _recording(config)
+    rows, stamps, frame_ok, wrenches, order, logs = _recording(config, jump=jump)
+    clocks = logs if clock else None
     live = MonitorCore(config)
     states = []
     for j, t, w, log in rows:
-        states += live.on_wrench(j, t, '', w, log, log)
+        states += live.on_wrench(j, t, '', w, log, log if clock else None)
     states += live.flush()
     whole = MonitorCore(config)
     rec = whole.ingest_recording(stamps, frame_ok, wrenches, order[:, 0], order[:, 1], logs,
-                                 logs)
+                                 clocks)
     result = whole.pipeline.update_many(rec.samples.stamp_ns, np.full(
         (len(rec.samples), 3, 6), np.nan), rec.samples.stale, rec.rejected)
     assert rec.samples.stamp_ns.tolist() == [s.stamp_ns for s in states]
     assert len(result.stamp_ns) == len(states)
-    assert whole.rejected['stamp_ahead'] == live.rejected['stamp_ahead'] == 12
-    assert whole.rejected['out_of_order'] == live.rejected['out_of_order'] == 0
+    assert whole.rejected == live.rejected
+    assert whole.rejected['stamp_ahead'] == 12 if clock else whole.rejected['stamp_ahead'] >= 12
+    assert whole.clock_resets == live.clock_resets == (1 if jump else 0)
+    if not jump:
+        assert whole.rejected['out_of_order'] == 0
     assert _nm_events(whole) == _nm_events(live)
-    assert [e for e in _nm_events(live) if e[1] == 'raised']
+    if clock:
+        assert ('not_monitored', 'raised') in [e[1:] for e in _nm_events(live)]
+    if jump:
+        assert [e[2] for e in _nm_events(live) if e[1] == 'clock_jump'] == ['raised', 'cleared']
+        assert len(states) >= 2690  # 3000 ticks but the 300 of NaN, the jump costs one
     # windowed, several window sizes: the same samples and the same events
     M = len(order)
     for size in (997, 4000, M):
@@ -305,6 +322,7 @@ def test_per_message_whole_and_windowed_paths_apply_the_same_rule():
                                    [frame_ok[j][per[j]] for j in range(3)],
                                    [wrenches[j][per[j]] for j in range(3)], local[:, 0],
                                    local[:, 1], [logs[j][per[j]] for j in range(3)],
+                                   None if clocks is None else
                                    [logs[j][per[j]] for j in range(3)])
             got += r.samples.stamp_ns.tolist()
         got += core.finish().samples.stamp_ns.tolist()

@@ -26,10 +26,12 @@ bad_input (finger)     WARN    a message of the finger is rejected / the next sa
                                ``alert_clear_samples`` good samples)
 not_monitored          ERROR   messages arrive but none has been accepted for longer than
                                ``stale_timeout`` (every finger's input rejected); live also
-                               when no sample has been computed for that long although
-                               messages arrive / ``alert_clear_samples`` samples computed
-clock_jump             WARN    every finger's stamps moved back (or forward) together by more
-                               than ``stale_timeout``: the ordering state was reset /
+                               when no sample has been computed for that long (plus
+                               ``sync_wait_timeout``, the synchronizer's designed wait for a
+                               lagging finger) although messages arrive /
+                               ``alert_clear_samples`` samples computed
+clock_jump             WARN    every finger's stamps moved back (live also: forward) together
+                               by more than ``stale_timeout``: the ordering state was reset /
                                ``alert_clear_samples`` samples computed after it
 =====================  ======  ==============================================================
 
@@ -69,6 +71,9 @@ class InputWatch:
     def __init__(self, fingers, stale_timeout_ns: int, clear_samples: int) -> None:
         self.names = tuple(fingers)
         self.stale_ns = int(stale_timeout_ns)
+        #: longest the synchronizer may hold output by design (waiting for a lagging finger,
+        #: ``sync_wait_timeout``): the clock rule allows it on top of ``stale_timeout``
+        self.wait_ns = 0
         self.clear_samples = max(1, int(clear_samples))
         #: active key -> samples computed towards its clearing
         self.active: dict[AlertKey, int] = {}
@@ -139,15 +144,16 @@ class InputWatch:
         Raise ``not_monitored`` on the node's timer when it is blind at ``now_ns``.
 
         Blind: messages arrive (the last one within ``stale_timeout``) but no sample has been
-        computed for longer than ``stale_timeout`` since the last one (counted from the start of
-        the current run of messages; before the first sample, only :meth:`check_rejected`
-        applies). Returns True when raised.
+        computed for longer than ``stale_timeout`` since the last one, plus :attr:`wait_ns`
+        (the synchronizer holds the samples of a finger's dropout that long by design and
+        then computes them; counted from the start of the current run of messages; before the
+        first sample, only :meth:`check_rejected` applies). Returns True when raised.
         """
         last = self.last_clock
         if last is None or self.last_sample is None or NOT_MONITORED in self.active \
                 or now_ns - last > self.stale_ns or now_ns < last:
             return False  # before the first sample the status says 'no sample yet'
-        if now_ns - max(self.since, self.last_sample) > self.stale_ns:
+        if now_ns - max(self.since, self.last_sample) > self.stale_ns + self.wait_ns:
             self.raise_key(NOT_MONITORED, now_ns)
             return True
         return False
@@ -218,6 +224,19 @@ def watch_recording(watch: InputWatch, clocks: np.ndarray, accepted: np.ndarray,
         # the last accepted clock before each message (a rejected one does not move it)
         last_acc = np.maximum.accumulate(np.r_[last0, np.where(acc, c, low)[:-1]])
         candidates = pos[~acc & (c - np.maximum(since, last_acc) > stale)]
+    n_samples = len(emitted)
+
+    def clock_at(k: int) -> int | None:
+        stop = int(emitted[k])
+        clock = int(clocks[min(stop, len(clocks) - 1)]) if len(clocks) else 0
+        return clock or watch.last_clock
+
+    if CLOCK_JUMP in watch.active:  # raised before these samples: cleared by their count
+        need = watch.clear_samples - watch.active[CLOCK_JUMP]
+        if need <= n_samples:
+            watch.release_key(CLOCK_JUMP, clock_at(need - 1))
+        else:
+            watch.active[CLOCK_JUMP] += n_samples
     done = 0  # samples of this window already counted
     at = 0    # first position not yet processed
     while True:
@@ -232,10 +251,7 @@ def watch_recording(watch: InputWatch, clocks: np.ndarray, accepted: np.ndarray,
                 watch.active[NOT_MONITORED] = n_before + (len(emitted) - first)
                 break
             stop = int(emitted[k])
-            clock = (int(clocks[min(stop, len(clocks) - 1)]) if len(clocks)
-                     else watch.last_clock or 0)
-            watch.active[NOT_MONITORED] = watch.clear_samples - 1
-            watch.on_sample(clock or None)
+            watch.release_key(NOT_MONITORED, clock_at(k))
             done = k + 1
             at = stop + 1
             continue

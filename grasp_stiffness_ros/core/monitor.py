@@ -47,8 +47,8 @@ from .poses import (
     check_pose, PoseHistory, recorded_poses, RecordedPoses, sample_pose_index, SamplePoses)
 from .state import GraspState
 from .sync import Sample, SampleArrays, StampSynchronizer
-from .windowed import (emission_of, finish_windows, ingest_window, RecordingSamples,
-                       WindowState)
+from .windowed import (emission_of, finish_windows, ingest_window, join_samples,
+                       jump_position, RecordingSamples, WindowState)
 
 __all__ = ['MonitorCore', 'RecordingSamples']
 
@@ -99,6 +99,7 @@ class MonitorCore:
         #: the monitor's own alerts (bad_input while rejections happen, not_monitored,
         #: clock_jump) on the reference clock
         self.watch = InputWatch(self.names, self._stale_ns, config.alert_clear_samples)
+        self.watch.wait_ns = self.sync.wait_timeout_ns
         self._bad_keys = tuple(('bad_input', name) for name in self.names)
         #: per finger: -1 its latest message is behind its previous stamp by > stale_timeout,
         #: +1 (no clock) ahead of the newest accepted stamp, 0 neither
@@ -212,6 +213,14 @@ class MonitorCore:
         """
         samples = self.sync.flush()
         self._collect_sync_counts()
+        for pending in self._pending:
+            if pending:
+                pending[:] = [_FIRST]
+        self.reset_ordering(clock_ns)
+        return samples
+
+    def reset_ordering(self, clock_ns: int | None) -> None:
+        """Start the gates' and the synchronizer's ordering afresh; raise ``clock_jump``."""
         old = self.sync
         self.sync = StampSynchronizer(len(self.names), old.sync_slop_ns, old.stale_timeout_ns,
                                       old.wait_timeout_ns)
@@ -219,9 +228,6 @@ class MonitorCore:
         for gate in self.gates:
             gate.last_stamp_ns = None
             gate._filtered = gate._filter_stamp = None
-        for pending in self._pending:
-            if pending:
-                pending[:] = [_FIRST]
         self.pose_histories = [None if h is None else PoseHistory()
                                for h in self.pose_histories]
         F = len(self.names)
@@ -230,7 +236,6 @@ class MonitorCore:
         self._accept_clock = [None] * F
         self.clock_resets += 1
         self.watch.raise_key(CLOCK_JUMP, clock_ns)
-        return samples
 
     def tick(self, now_ns: int) -> bool:
         """
@@ -457,6 +462,14 @@ class MonitorCore:
         position = []
         refs = newest_references(self.gates, stamps, frame_ok, wrenches, order_finger,
                                  order_index, clocks, self.sync._newest)
+        if self._window is None and jump_position(self, stamps, frame_ok, wrenches,
+                                                  order_finger, order_index, refs,
+                                                  clocks) is not None:
+            # A whole-stream clock jump: the windowed path resets between the two time
+            # lines as per-message ingestion does; one window is the whole recording.
+            return join_samples([
+                self.ingest_window(stamps, frame_ok, wrenches, order_finger, order_index,
+                                   arrivals, clocks), self.finish()], F)
         event_stamps = []
         for j in range(F):
             pos = np.empty(len(stamps[j]), dtype=np.int64)
@@ -633,6 +646,7 @@ class MonitorCore:
         self.sync.set_timing(_seconds_to_ns(config.sync_slop),
                              _seconds_to_ns(config.stale_timeout),
                              _seconds_to_ns(config.sync_wait_timeout))
+        self.watch.wait_ns = self.sync.wait_timeout_ns
         self.config = config
 
     # -------------------------------------------------------------- counters

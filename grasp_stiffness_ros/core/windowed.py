@@ -14,6 +14,9 @@
 """
 A recording gated and synchronised window by window, with every piece of state carried.
 
+(Over 500 lines: the window's gating, grouping, emission model and clock-jump split share the
+carried :class:`WindowState`; keeping them together keeps that state in one place.)
+
 :meth:`MonitorCore.ingest_window <.monitor.MonitorCore.ingest_window>` and
 :meth:`MonitorCore.finish <.monitor.MonitorCore.finish>` run this: the same samples, corrected
 wrenches, ``bad_input`` flags and counters as :meth:`MonitorCore.ingest_recording
@@ -103,16 +106,44 @@ def ingest_window(core: Any, stamps: Sequence[np.ndarray], frame_ok: Sequence[np
     for this window's messages (``order_index`` indexes the window's per-finger arrays).
     Returns :class:`RecordingSamples` whose ``index`` refers to its own
     ``corrected`` arrays (the queued rows carried from earlier windows, then this window's).
+    A whole-stream clock jump in the window (:func:`jump_position`) splits it: the messages up
+    to the one that completes the jump, the reset (:func:`_reset_window`), then the rest.
     """
     F = len(core.names)
-    st: WindowState = core.window_state()
     order_finger = np.asarray(order_finger, dtype=np.int64)
     order_index = np.asarray(order_index, dtype=np.int64)
+    refs = newest_references(core.gates, stamps, frame_ok, wrenches, order_finger, order_index,
+                             clocks, core.sync._newest)
+    p = jump_position(core, stamps, frame_ok, wrenches, order_finger, order_index, refs, clocks)
+    if p is None:
+        return _ingest_part(core, stamps, frame_ok, wrenches, order_finger, order_index,
+                            arrivals, clocks, refs)
+    n = [int(np.count_nonzero(order_finger[:p + 1] == j)) for j in range(F)]
+
+    def part(arrays, head):
+        if arrays is None:
+            return None
+        return [a[:k] if head else a[k:] for a, k in zip(arrays, n)]
+    shift = np.array(n, dtype=np.int64)[order_finger[p + 1:]]
+    first = _ingest_part(core, part(stamps, True), part(frame_ok, True), part(wrenches, True),
+                         order_finger[:p + 1], order_index[:p + 1], part(arrivals, True),
+                         part(clocks, True), part(refs, True))
+    clock = None if clocks is None else int(np.asarray(clocks[order_finger[p]])[order_index[p]])
+    flushed = _reset_window(core, clock or None)
+    rest = ingest_window(core, part(stamps, False), part(frame_ok, False), part(wrenches, False),
+                         order_finger[p + 1:], order_index[p + 1:] - shift,
+                         part(arrivals, False), part(clocks, False))
+    return join_samples([first, flushed, rest], F)
+
+
+def _ingest_part(core: Any, stamps, frame_ok, wrenches, order_finger: np.ndarray,
+                 order_index: np.ndarray, arrivals, clocks, refs) -> RecordingSamples:
+    """:func:`ingest_window` of messages without a clock jump (``refs``: their references)."""
+    F = len(core.names)
+    st: WindowState = core.window_state()
     M = len(order_finger)
     start = st.position
     corrected, acc_stamp, acc_gid, acc_pos, acc_arrival = [], [], [], [], []
-    refs = newest_references(core.gates, stamps, frame_ok, wrenches, order_finger, order_index,
-                             clocks, core.sync._newest)
     positions, accepted = [], []
     for j in range(F):
         s = np.asarray(stamps[j], dtype=np.int64)
@@ -160,6 +191,129 @@ def ingest_window(core: Any, stamps: Sequence[np.ndarray], frame_ok: Sequence[np
     _prune(core, st)
     return RecordingSamples(SampleArrays(grouped.stamp_ns, grouped.reference_ns, index,
                                          grouped.stale), corrected, flags)
+
+
+def jump_position(core: Any, stamps, frame_ok, wrenches, order_finger: np.ndarray,
+                  order_index: np.ndarray, refs: list[np.ndarray], clocks) -> int | None:
+    """
+    Return the arrival position of the message that completes a whole-stream clock jump.
+
+    The per-message rule of :meth:`MonitorCore._rejected_message
+    <.monitor.MonitorCore._rejected_message>`, vectorised: a finger's state is -1 from a
+    message stamped more than ``stale_timeout`` behind its last accepted stamp, +1 from a
+    message without a clock ahead of the newest accepted stamp, 0 from an accepted one (other
+    rejections keep it); the jump is complete at the first message after which every finger
+    has the same non-zero state. None when there is none in these messages (the fingers'
+    states are then left in ``core._jumped`` for the next ones).
+    """
+    F = len(core.names)
+    stale = core._stale_ns
+    codes, where = [], []
+    any_jump = False
+    for j, gate in enumerate(core.gates):
+        s = np.asarray(stamps[j], dtype=np.int64)
+        w = np.asarray(wrenches[j], dtype=float).reshape(-1, 6)
+        with np.errstate(invalid='ignore'):
+            fine = ((np.einsum('ij,ij->i', w[:, :3], w[:, :3]) <= gate.max_force ** 2)
+                    & (np.einsum('ij,ij->i', w[:, 3:], w[:, 3:]) <= gate.max_torque ** 2))
+        if gate.expected_frame:
+            fine &= np.asarray(frame_ok[j], dtype=bool)
+        ref = np.asarray(refs[j], dtype=np.int64)
+        has_ref = ref != _MIN
+        ahead = fine & has_ref & (s - np.where(has_ref, ref, 0) > gate.max_lead_ns)
+        cand = fine & ~ahead
+        floor = _MIN if gate.last_stamp_ns is None else gate.last_stamp_ns
+        cs = np.where(cand, s, _MIN)
+        before = np.maximum(np.maximum.accumulate(np.r_[floor, cs[:-1]]) if len(s) else cs,
+                            floor)
+        acc = cand & (s > before)
+        back = cand & ~acc & (before != _MIN) & (before - s > stale)
+        no_clock = np.ones(len(s), bool) if clocks is None else \
+            np.asarray(clocks[j], dtype=np.int64) == 0
+        fwd = ahead & no_clock
+        code = np.full(len(s), 2, dtype=np.int8)  # 2: no change
+        code[acc] = 0
+        code[back] = -1
+        code[fwd] = 1
+        any_jump |= bool(back.any() or fwd.any() or core._jumped[j])
+        codes.append(code)
+        where.append(np.asarray(order_index)[np.asarray(order_finger) == j])
+    M = len(order_finger)
+    states = np.empty((F, M), dtype=np.int8)
+    for j in range(F):
+        sel = np.flatnonzero(np.asarray(order_finger) == j)
+        change = np.full(M, -1, dtype=np.int64)
+        c = codes[j][where[j]]
+        changed = c != 2
+        change[sel[changed]] = sel[changed]
+        last = np.maximum.accumulate(change) if M else change
+        value = np.full(M, core._jumped[j], dtype=np.int8)
+        full = np.full(M, 2, dtype=np.int8)
+        full[sel] = c
+        value[last >= 0] = full[last[last >= 0]]
+        states[j] = value
+    if not any_jump:
+        return None
+    same = (states == states[0]).all(axis=0) & (states[0] != 0)
+    hits = np.flatnonzero(same)
+    if hits.size:
+        return int(hits[0])
+    core._jumped = [int(v) for v in states[:, -1]] if M else core._jumped
+    return None
+
+
+def _reset_window(core: Any, clock_ns: int | None) -> RecordingSamples:
+    """
+    Decide the queued samples and reset the ordering state at a clock jump (windowed).
+
+    As :meth:`MonitorCore._clock_reset <.monitor.MonitorCore._clock_reset>` per message: the
+    queued samples are flushed, the rejections not yet attributed go to the next sample
+    evaluated (these first), then the gates and the synchronizer start afresh.
+    """
+    F = len(core.names)
+    st: WindowState = core.window_state()
+    corrected = list(st.carry)
+    samples = core.sync.flush()
+    core._collect_sync_counts()
+    grouped = SampleArrays.from_samples(samples, F)
+    for j in range(F):
+        st.events[j] = [(FIRST_SAMPLE, q) for _, q in st.events[j]]
+    core.reset_ordering(clock_ns)
+    # evaluated right after the message that completed the jump (position st.position - 1)
+    flags = _attribute(st, grouped.reference_ns, np.full(len(grouped), st.position, np.int64))
+    core._watch_offline([np.zeros(0, np.int64)] * F, [np.zeros(0, bool)] * F, None,
+                        np.zeros(len(grouped), dtype=np.int64), 0)
+    index = _localise(st, grouped.index)
+    for j in range(F):
+        st.carry[j] = np.zeros((0, 6))
+        st.carry_start[j] = st.seen[j]
+        st.recent_stamp[j] = np.zeros(0, np.int64)
+        st.recent_position[j] = np.zeros(0, np.int64)
+        st.recent_gid[j] = np.zeros(0, np.int64)
+    return RecordingSamples(SampleArrays(grouped.stamp_ns, grouped.reference_ns, index,
+                                         grouped.stale), corrected, flags)
+
+
+def join_samples(parts: Sequence[RecordingSamples], finger_count: int) -> RecordingSamples:
+    """Join consecutive :class:`RecordingSamples` (each ``index`` into its own ``corrected``)."""
+    F = finger_count
+    index, corrected = [], [[] for _ in range(F)]
+    offset = np.zeros(F, dtype=np.int64)
+    for part in parts:
+        idx = np.array(part.samples.index, dtype=np.int64, copy=True).reshape(-1, F)
+        for j in range(F):
+            have = idx[:, j] >= 0
+            idx[have, j] += offset[j]
+            rows = np.asarray(part.corrected[j]).reshape(-1, 6)
+            corrected[j].append(rows)
+            offset[j] += len(rows)
+        index.append(idx)
+    samples = SampleArrays.concatenate(
+        [SampleArrays(p.samples.stamp_ns, p.samples.reference_ns, i, p.samples.stale)
+         for p, i in zip(parts, index)], F)
+    flags = np.concatenate([np.asarray(p.rejected, bool).reshape(-1, F) for p in parts])
+    return RecordingSamples(samples, [np.concatenate(c) if c else np.zeros((0, 6))
+                                      for c in corrected], flags)
 
 
 def finish_windows(core: Any) -> RecordingSamples:
