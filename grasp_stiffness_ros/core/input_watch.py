@@ -40,6 +40,7 @@ raise/clear events (for ``analyze``); :class:`~.monitor.MonitorCore` drives it.
 """
 from __future__ import annotations
 
+from collections import deque
 from typing import Any
 
 import numpy as np
@@ -51,6 +52,9 @@ NOT_MONITORED: AlertKey = ('not_monitored', '')
 CLOCK_JUMP: AlertKey = ('clock_jump', '')
 #: The kinds cleared by computed samples (the others by the core's rejection bookkeeping).
 _BY_SAMPLES = ('not_monitored', 'clock_jump')
+#: Most events kept until :meth:`InputWatch.take_events` (a node that never takes them keeps
+#: the latest only: memory stays bounded whatever the input).
+EVENTS_KEPT = 10_000
 
 
 class InputWatch:
@@ -78,7 +82,7 @@ class InputWatch:
         #: active key -> samples computed towards its clearing
         self.active: dict[AlertKey, int] = {}
         #: raise/clear events: dicts with stamp_ns (reference clock), kind, finger, level, event
-        self.events: list[dict[str, Any]] = []
+        self.events: deque[dict[str, Any]] = deque(maxlen=EVENTS_KEPT)
         #: incremented on every change of the active set (the node republishes then)
         self.version = 0
         #: True while a key waits for samples to clear (the per-sample path checks only this)
@@ -172,7 +176,8 @@ class InputWatch:
 
     def take_events(self) -> list[dict[str, Any]]:
         """Return the events so far and forget them."""
-        events, self.events = self.events, []
+        events = list(self.events)
+        self.events.clear()
         return events
 
     def _event(self, key: AlertKey, clock_ns: int | None, event: str) -> None:
