@@ -22,6 +22,7 @@ an error, chunk CRCs are verified on every path. The bags are built by hand
 from __future__ import annotations
 
 from pathlib import Path
+import json
 import shutil
 import struct
 import subprocess
@@ -253,14 +254,17 @@ def test_an_empty_wrench_topic_is_an_error(tmp_path):
 @pytest.mark.parametrize('cut', [100, 50_000])
 def test_damage_before_the_first_chunk_is_reported_where_it_is(tmp_path, cut):
     bag, mcap = _bundled_copy(tmp_path)
-    mcap.write_bytes(mcap.read_bytes()[:cut])
+    data = mcap.read_bytes()
+    # The first record after the magic (8 bytes) and the Header record (opcode, u64 length).
+    first = 8 + 9 + int.from_bytes(data[9:17], 'little')
+    mcap.write_bytes(data[:cut])
     with pytest.raises(BagTruncatedError) as info:
         read_wrenches(bag, TOPICS)
     err = info.value
-    assert not isinstance(err, BagTopicError) and err.offset == 43 and err.file == mcap
-    assert 'record at byte offset 43' in str(err) and 'truncated' in str(err)
+    assert not isinstance(err, BagTopicError) and err.offset == first and err.file == mcap
+    assert f'record at byte offset {first}' in str(err) and 'truncated' in str(err)
     windows = iter_wrench_windows(bag, TOPICS)     # no exception: the iteration's error
-    assert list(windows) == [] and windows.error.offset == 43
+    assert list(windows) == [] and windows.error.offset == first
 
 
 # -- item 10: CRCs verified on every path ---------------------------------------------------
@@ -358,15 +362,17 @@ def test_analyze_cli_on_hostile_bags(tmp_path, hostile):
     assert (tmp_path / 'out' / 'summary.json').exists()
 
 
-@pytest.mark.xfail(reason='index.png of 0 samples fails in bag/plot.py (the outputs side of '
-                          '#14): the reader reports the break, the plot then raises',
-                   strict=False)
 def test_analyze_cli_on_damage_before_the_first_chunk(tmp_path):
     bag, mcap = _bundled_copy(tmp_path)
-    mcap.write_bytes(mcap.read_bytes()[:100])
+    data = mcap.read_bytes()
+    first = 8 + 9 + int.from_bytes(data[9:17], 'little')   # the record after the Header
+    mcap.write_bytes(data[:100])
     proc = _analyze(bag, tmp_path / 'out')
     assert 'Traceback' not in proc.stderr
-    assert proc.returncode == 1 and 'byte offset 43' in proc.stderr
+    assert proc.returncode == 1 and f'byte offset {first}' in proc.stderr
+    summary = json.loads((tmp_path / 'out' / 'summary.json').read_text())
+    assert summary['samples'] == 0 and f'byte offset {first}' in summary['error']
+    assert sorted(p.name for p in (tmp_path / 'out').iterdir()) == ['summary.json']
 
 
 @pytest.mark.parametrize('opcode', [0x07, 0x16, 0x86])

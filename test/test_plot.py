@@ -152,3 +152,11 @@ def test_one_hour_ten_million_samples(tmp_path):
     took = time.perf_counter() - t0
     assert took < 90.0, took
     assert (tmp_path / 'index.png').read_bytes().startswith(PNG_MAGIC)
+
+
+def test_a_recording_without_samples_gives_an_empty_plot(tmp_path):
+    """No sample (a bag that broke before its first): a valid PNG, no reshape error."""
+    path = tmp_path / 'index.png'
+    plot_index_samples(path, np.zeros(0, np.int64), np.zeros(0), np.zeros((0, 3)), [],
+                       fingers=['f1', 'f2', 'f3'])
+    assert path.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'

@@ -471,6 +471,13 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
         cause = windows.error if windows.error is not None else (broke[0] if broke else None)
         error = None if cause is None else str(cause)
         stamps, index = writer.arrays()
+        if cause is not None and not len(stamps):
+            # Broke before its first sample: as a bag that cannot be opened.
+            writer.files.discard(summary_dict(Analysis(
+                config, None, core, writer.events, error, timings, topics, stamps, index,
+                complete=False)))
+            done = True
+            raise cause
         analysis = Analysis(config, concatenate_results(kept) if keep_result else None, core,
                             writer.events, error, timings, topics, stamps, index)
         writer.files.close(summary_dict(analysis))
@@ -481,7 +488,10 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
         if done:    # the outputs and summary.json are complete: nothing to undo
             raise
         interrupted = isinstance(err, KeyboardInterrupt)
-        text = interrupt_reason(err) if interrupted else f'{type(err).__name__}: {err}'
+        if interrupted:
+            text = interrupt_reason(err)
+        else:   # the reader's errors name file and offset themselves
+            text = str(err) if isinstance(err, BagError) else f'{type(err).__name__}: {err}'
         stamps, index = writer.arrays()
         analysis = Analysis(config, concatenate_results(kept) if keep_result and kept else None,
                             core, writer.events, text, timings, topics, stamps, index,

@@ -577,6 +577,19 @@ class AnalysisOutputs:
                              partial=[self._partial(n).name for n in self.names
                                       if self._partial(n).exists()])
 
+    def discard(self, summary: dict[str, Any]) -> dict[str, Any]:
+        """
+        End a run that broke before its first sample: remove its (empty) files.
+
+        As a bag that cannot be opened: nothing is left but summary.json, which gains
+        ``complete: false``, ``interrupted: false`` and ``partial_files: []``. Returns it.
+        """
+        self._plot = None   # nothing to draw
+        self._finish_files(tolerant=True)
+        for name in self.names:
+            self._partial(name).unlink(missing_ok=True)
+        return self._summary(summary, complete=False, interrupted=False, partial=[])
+
     def _summary(self, summary: dict[str, Any], *, complete: bool, interrupted: bool,
                  partial: list[str]) -> dict[str, Any]:
         summary = dict(summary)

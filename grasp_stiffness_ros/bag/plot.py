@@ -314,8 +314,9 @@ def plot_index(path: str | Path, index: EnvelopeArrays, force: EnvelopeArrays,
         ax1.axhline(threshold, color='black', ls='--', lw=0.9,
                     label=f'stability_threshold = {threshold:g}')
     t_f = np.asarray(force.t_ns, np.int64)
-    lo_f = np.asarray(force.lo, float).reshape(len(t_f), -1)
-    hi_f = np.asarray(force.hi, float).reshape(len(t_f), -1)
+    columns = max(1, len(fingers))   # (0, F) when there is no sample: an empty plot
+    lo_f = np.asarray(force.lo, float).reshape(len(t_f), -1 if len(t_f) else columns)
+    hi_f = np.asarray(force.hi, float).reshape(len(t_f), -1 if len(t_f) else columns)
     colours = ['tab:blue', 'tab:green', 'tab:purple', 'black', 'tab:cyan', 'tab:pink']
     for j, name in enumerate(fingers):
         if j < lo_f.shape[1] and len(t_f):
