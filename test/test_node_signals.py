@@ -87,9 +87,9 @@ def probe():
     p.close()
 
 
-@pytest.fixture(scope='module')
+@pytest.fixture
 def flood():
-    """3 x 1 kHz valid squeezes at sensor QoS, for the whole module."""
+    """3 x 1 kHz valid squeezes at sensor QoS, for one test (not beside the replays)."""
     config = load_config(CONFIG)
     topics = ['/' + f.wrench_topic.lstrip('/') for f in config.contacts]
     wrenches = [forward_wrench(f, 3.0, 0.3, 1e-3) for f in config.contacts]

@@ -340,7 +340,11 @@ def test_descriptors_from_the_spec():
     assert d.floating_point_range[0].to_value == 1.0
     assert d.dynamic_typing
     d = descriptor_for(parameter_spec('stability_threshold'), 'stability_threshold')
-    assert d.floating_point_range[0].to_value == math.inf
+    assert d.floating_point_range[0].to_value == parameter_spec('stability_threshold').maximum
+    assert d.floating_point_range[0].to_value == 1e12  # issue #14: every number is bounded
+    # a double that accepts +-inf beyond its bounds has no ROS range (rclpy would refuse .inf)
+    d = descriptor_for(parameter_spec('contacts.f1.object_radius'), 'contacts.f1.object_radius')
+    assert not d.floating_point_range
     d = descriptor_for(parameter_spec('tare_samples'), 'tare_samples')
     assert d.integer_range[0].from_value == 1
     d = descriptor_for(parameter_spec('fingers'), 'fingers')
