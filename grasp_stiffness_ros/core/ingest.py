@@ -268,8 +268,9 @@ def newest_references(gates: Sequence[FingerGate], stamps: Sequence[np.ndarray],
     """
     Return each message's stamp-plausibility reference, as per-message ingestion takes it.
 
-    The message's clock where it has one (non-zero), else the newest stamp accepted before it
-    (any finger; ``newest`` = the newest before these messages, None for none: no check).
+    The later of the message's clock (where it has one, non-zero) and the newest stamp
+    accepted before it (any finger; ``newest`` = the newest before these messages, None for
+    none), as :meth:`MonitorCore.ingest <.monitor.MonitorCore.ingest>` takes it.
     The second needs the messages one after the other in arrival order (the acceptance of
     each depends on the newest before it), so it runs in Python: offline the clocks (a bag's
     log times) are always there, this is the fallback of callers that give none.
@@ -278,7 +279,11 @@ def newest_references(gates: Sequence[FingerGate], stamps: Sequence[np.ndarray],
     where there is no reference.
     """
     F = len(gates)
-    if clocks is not None and all(np.all(np.asarray(c) != 0) for c in clocks):
+    if clocks is not None and all(
+            np.all(np.asarray(c) != 0)
+            and np.all(np.asarray(t, dtype=np.int64) - np.asarray(c, dtype=np.int64)
+                       <= g.max_lead_ns) for c, t, g in zip(clocks, stamps, gates)):
+        # no stamp leads its clock: max(clock, newest) decides as the clock alone
         return [np.asarray(c, dtype=np.int64) for c in clocks]
     refs = [np.full(len(s), _NO_REF, dtype=np.int64) for s in stamps]
     st = [np.asarray(s, dtype=np.int64).tolist() for s in stamps]
@@ -299,7 +304,7 @@ def newest_references(gates: Sequence[FingerGate], stamps: Sequence[np.ndarray],
     for j, k in zip(np.asarray(order_finger).tolist(), np.asarray(order_index).tolist()):
         t = st[j][k]
         clock = ck[j][k] if ck[j] is not None else 0
-        ref = clock if clock else newest
+        ref = (clock or None) if newest is None else (max(clock, newest) if clock else newest)
         if ref is not None:
             refs[j][k] = ref
         if not fine[j][k] or (ref is not None and t - ref > lead[j]):

@@ -140,14 +140,17 @@ class MonitorCore:
         ``arrival_ns``: when it arrived (the node's steady clock; a bag's log time), see
         :meth:`StampSynchronizer.push`. ``clock_ns``: the reference clock at reception, in the
         stamps' time base (the node's clock, sim time aware; a bag's log time); None or 0 (sim
-        time not started) = none, the newest accepted stamp is the reference then.
+        time not started) = none. The reference is the later of the clock and the newest accepted
+        stamp (a log time that lags the stamps does not reject a steady stream).
         """
         j = self.finger_index(finger)
         gate = self.gates[j]
         previous = gate.last_stamp_ns
         if clock_ns:
             self._clock_now = clock_ns
-            reason = gate.admit(stamp_ns, frame_id, wrench, clock_ns)
+            newest = self.sync._newest  # a clock behind the stream's own stamps: those
+            reason = gate.admit(stamp_ns, frame_id, wrench,
+                                clock_ns if newest is None or newest < clock_ns else newest)
         else:
             clock_ns = self._clock_now = None
             reason = gate.admit(stamp_ns, frame_id, wrench, self.sync._newest)
