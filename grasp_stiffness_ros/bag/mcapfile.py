@@ -57,6 +57,7 @@ OP_CHUNK_INDEX = 0x08
 OP_STATISTICS = 0x0B
 OP_DATA_END = 0x0F
 
+_DONTNEED = getattr(mmap, 'MADV_DONTNEED', None)   # Linux, macOS; None elsewhere
 _U16 = struct.Struct('<H')
 _U32 = struct.Struct('<I')
 _U64 = struct.Struct('<Q')
@@ -403,7 +404,26 @@ class McapFile:
             If the chunk cannot be decompressed or fails its size or CRC check.
 
         """
-        return _decompress(chunk, self._mm[chunk.data_start:chunk.data_start + chunk.data_length])
+        start, length = chunk.data_start, chunk.data_length
+        data = self._mm[start:start + length]
+        self._release(start, length)
+        return _decompress(chunk, data)
+
+    def _release(self, start: int, length: int) -> None:
+        """
+        Drop a byte range already copied out of the map from this process's resident set.
+
+        The file is mapped whole: without this, the RSS of a long analyze grows by the size of
+        the bag read so far. The pages stay in the page cache (a re-read faults them back in).
+        """
+        mm = self._mm
+        if _DONTNEED is None or mm is None:
+            return
+        lo = start - start % mmap.PAGESIZE
+        try:
+            mm.madvise(_DONTNEED, lo, start + length - lo)
+        except (OSError, ValueError):   # not supported here: only the RSS figure differs
+            pass
 
     def locate(self, chunk: McapChunk, raw: bytes) -> ChunkMessages:
         """
