@@ -21,8 +21,8 @@ an error, chunk CRCs are verified on every path. The bags are built by hand
 """
 from __future__ import annotations
 
-from pathlib import Path
 import json
+from pathlib import Path
 import shutil
 import struct
 import subprocess

@@ -186,7 +186,9 @@ def test_live_node_matches_offline_analysis(bag, listener, tmp_path):
     compare_contact_points(listener.poses, tmp_path / 'offline' / 'results.mcap', r)
     check_finite(bag, listener, r)
 
-    live = [(int(values(a)['stamp_ns']), a.message) for a in listener.alerts
+    # The samples' own alert sets (the node merges the monitor's rejection-time bad_input
+    # into `alerts` as the messages arrive, which analyze has no arrival order for).
+    live = [(int(values(a)['stamp_ns']), values(a)['sample_alerts']) for a in listener.alerts
             if values(a).get('source') == 'sample']
     offline = [(int(r.stamp_ns[i]), alert_message(r.alerts[i]))
                for i in np.flatnonzero(r.alerts_changed)]

@@ -67,8 +67,9 @@ __all__ = ['AnalysisOutputs', 'clear_outputs', 'Column', 'FORMATS', 'IndexPlot',
 
 #: Formats of the samples table: ``--format`` of ``analyze`` and ``analyze-many``.
 FORMATS = ('csv', 'parquet')
-#: Samples encoded into results.mcap at a time (bounds the writer's memory).
-RESULTS_BLOCK = 8192
+#: Samples encoded into results.mcap at a time: bounds the writer's transient memory (~4 kB a
+#: sample; 8192 peaked 25 MB above 2048, which is also ~15 % faster: it stays in cache).
+RESULTS_BLOCK = 2048
 #: Every file an analysis writes into its directory (summary.json last).
 OUTPUT_FILES = ('samples.csv', 'samples.parquet', 'results.mcap', 'index.png', 'summary.json')
 #: Suffix of a file being written, or left by a run that did not complete.

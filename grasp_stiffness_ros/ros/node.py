@@ -418,7 +418,10 @@ class GraspMonitorNode(Node):
         values: list[tuple[str, object]] = [('alerts', message), ('level', Level(level).name),
                                             ('source', source)]
         if state is not None:
-            values += [('stamp_ns', state.stamp_ns), ('index', state.index)]
+            # sample_alerts: the sample's own active set (what analyze records), without the
+            # monitor's alerts merged into `alerts` (a rejection's bad_input, not_monitored)
+            values += [('stamp_ns', state.stamp_ns), ('index', state.index),
+                       ('sample_alerts', alert_message(state.alerts))]
         self._alert_pub.publish(
             diagnostic_status(self._status_name, self._frame, level, message, values))
         self.alerts_published += 1
