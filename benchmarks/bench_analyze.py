@@ -127,6 +127,23 @@ def run_baseline(bag: Path) -> int:
     return bench_read.run_baseline(bag)
 
 
+def run_baseline_process(bag: Path) -> tuple[float, int]:
+    """
+    Run :func:`run_baseline` in a child process; return its time [s] and message count.
+
+    A child's peak RSS (``ru_maxrss``) starts at its parent's high-water mark (Linux records
+    the old memory map's at exec), so the baseline, which holds the whole bag in Python lists,
+    must not grow this process before the analyze runs whose peak is measured.
+    """
+    code = ('import sys, time; from pathlib import Path; sys.path[:0] = sys.argv[2:]; '
+            'import bench_analyze as b; t0 = time.perf_counter(); '
+            'n = b.run_baseline(Path(sys.argv[1])); print(time.perf_counter() - t0, n)')
+    out = subprocess.run([sys.executable, '-c', code, str(bag), str(ROOT / 'benchmarks'),
+                          str(ROOT)], check=True, capture_output=True, text=True).stdout
+    seconds, n = out.split()
+    return float(seconds), int(n)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
     parser.add_argument('--minutes', type=float, default=10.0)
@@ -175,9 +192,8 @@ def main() -> int:
               f"{med - analysis - phase('write'):.2f} s")
         base_times = []
         for _ in range(args.baseline_runs):
-            t0 = time.perf_counter()
-            n = run_baseline(bag)
-            base_times.append(time.perf_counter() - t0)
+            seconds, n = run_baseline_process(bag)
+            base_times.append(seconds)
         base = statistics.median(base_times)
         print(f'baseline rosbags deserialize-and-loop: median {base:.2f} s -> '
               f'{n / base:,.0f} messages/s')
