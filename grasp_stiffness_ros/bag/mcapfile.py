@@ -209,6 +209,9 @@ class McapFile:
             self.close()
             raise BagError(self.path, 'not an MCAP file (bad magic)', where='byte offset 0')
         self._scan()
+        # The scan touched a record header every few kB (and the kernel maps the pages around
+        # each): without this, a long bag's RSS starts about half its size high.
+        self._release(0, self.size)
 
     # -- life cycle -------------------------------------------------------------------------
     def close(self) -> None:
@@ -456,6 +459,7 @@ class McapFile:
             if nbytes % 16 or 6 + nbytes > length:
                 return None
             entries = np.frombuffer(mm[pos + 15:pos + 15 + nbytes], dtype='<u8').reshape(-1, 2)
+            self._release(pos, length + 9)   # copied out (16 bytes a message)
             parts_t.append(entries[:, 0])
             parts_o.append(entries[:, 1])
             parts_c.append(np.full(entries.shape[0], channel, dtype=np.int64))
