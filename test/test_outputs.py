@@ -24,8 +24,10 @@ import dataclasses
 import io
 import json
 import math
+import os
 from pathlib import Path
 import shutil
+import signal
 import subprocess
 import sys
 
@@ -37,6 +39,7 @@ from grasp_stiffness_ros.cdr import float64_cdr_many, pose_array_cdr_many, stiff
 from grasp_stiffness_ros.core.alerts import alert_message
 from grasp_stiffness_ros.core.conventions import FINGER_STATUS_NAMES
 import numpy as np
+import pyarrow.csv as pacsv
 import pytest
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import get_typestore, Stores
@@ -298,13 +301,15 @@ def test_interruption_leaves_partial_files_and_says_how_far(analysed, tmp_path):
 
 
 def test_ctrl_c_while_writing_keeps_partial_files(tmp_path, monkeypatch):
+    # Ctrl-C (a real SIGINT: it reaches the main thread) while results.mcap's writer thread
+    # writes the second window. The windows already handed to the writers are written whole.
     bag = ROOT / 'bags' / 'two_finger_pinch'
     written = []
     original = outputs.ResultsMcap.write
 
     def interrupted(self, result):
-        if written:  # the second window: Ctrl-C while writing it
-            raise KeyboardInterrupt
+        if len(written) == 1:
+            os.kill(os.getpid(), signal.SIGINT)
         original(self, result)
         written.append(int(result.stamp_ns[-1]))
     monkeypatch.setattr(outputs.ResultsMcap, 'write', interrupted)
@@ -314,8 +319,10 @@ def test_ctrl_c_while_writing_keeps_partial_files(tmp_path, monkeypatch):
     assert summary['complete'] is False and 'KeyboardInterrupt' in summary['error']
     assert summary['error'] == 'interrupted: KeyboardInterrupt'   # said once
     assert summary['interrupted'] is True
-    assert summary['samples'] > 0 and summary['analysed_until_ns'] == written[0]
-    assert (tmp_path / 'samples.csv.partial').exists()
+    assert len(written) >= 2 and summary['analysed_until_ns'] == written[-1]
+    rows = pacsv.read_csv(tmp_path / 'samples.csv.partial')
+    assert summary['samples'] == rows.num_rows > 0
+    assert rows['stamp_ns'][-1].as_py() == written[-1]   # the same windows in every file
     assert not (tmp_path / 'samples.csv').exists()
 
 

@@ -48,6 +48,7 @@ each other, since summary.json must describe each of them.)
 from __future__ import annotations
 
 import argparse
+from collections import deque
 from dataclasses import dataclass, field
 import math
 from pathlib import Path
@@ -58,6 +59,7 @@ from typing import Any, Iterable, Iterator, Sequence
 import numpy as np
 
 from .errors import BagError, BagTruncatedError
+from .index_stats import IndexStats
 from .interrupt import (deferred_signals, interrupt_exit_status, interrupt_reason,
                         sigterm_as_interrupt)
 from .outputs import AnalysisOutputs, clear_outputs, FORMATS, Progress, write_summary
@@ -66,7 +68,7 @@ from .reader import DEFAULT_WINDOW_MESSAGES, iter_wrench_windows, WrenchRecords
 from ..core.alerts import alert_message
 from ..core.batch import concatenate_results
 from ..core.config import GraspConfig
-from ..core.conventions import ALERT_LEVELS, FINGER_STATUS_NAMES, NS_PER_S
+from ..core.conventions import ALERT_LEVELS, FINGER_STATUS_NAMES
 from ..core.errors import GraspConfigError
 from ..core.monitor import MonitorCore
 from ..core.param_file import load_config
@@ -89,16 +91,17 @@ class Analysis:
     error: str | None = None
     timings: dict[str, float] = field(default_factory=dict)
     topics: tuple[str, ...] = ()
-    #: (N,) stamps and index of every sample (what summary.json needs; default: ``result``'s)
-    stamp_ns: np.ndarray | None = None
-    index: np.ndarray | None = None
+    #: count, duration and index statistics of every sample (what summary.json needs;
+    #: default: ``result``'s)
+    stats: IndexStats | None = None
     #: False when the outputs stayed ``.partial`` (the run stopped before completing them)
     complete: bool = True
 
     def __post_init__(self) -> None:
-        if self.stamp_ns is None and self.result is not None:
-            self.stamp_ns = self.result.stamp_ns
-            self.index = self.result.index
+        if self.stats is None:
+            self.stats = IndexStats()
+            if self.result is not None:
+                self.stats.add(self.result.stamp_ns, self.result.index)
 
 
 def _window_inputs(config: GraspConfig, records: WrenchRecords, topics: Sequence[str]
@@ -244,20 +247,11 @@ def _json_safe(value: Any) -> Any:
 
 def summary_dict(analysis: Analysis) -> dict[str, Any]:
     """summary.json content (docs/design.md §6 keys first)."""
-    stamps, values = analysis.stamp_ns, analysis.index
-    if stamps is None or values is None:
-        stamps, values = np.zeros(0, np.int64), np.zeros(0)
-    n = len(stamps)
-    index = values[np.isfinite(values)]
-    duration = float((stamps[-1] - stamps[0]) / NS_PER_S) if n > 1 else 0.0
+    stats = analysis.stats
     summary = {
-        'samples': n,
-        'duration_s': duration,
-        'index': {
-            'min': float(index.min()) if index.size else None,
-            'median': float(np.median(index)) if index.size else None,
-            'max': float(index.max()) if index.size else None,
-        },
+        'samples': stats.samples,
+        'duration_s': stats.duration_s,
+        'index': {'min': stats.min, 'median': stats.median(), 'max': stats.max},
         'alerts': analysis.events,
         'rejected': analysis.core.rejected_summary() | {
             k: int(v) for k, v in analysis.core.rejected.items()},
@@ -312,35 +306,45 @@ class _Outputs:
     """
     :class:`bag.outputs.AnalysisOutputs` fed window by window, plus what the summary needs.
 
-    Only the stamps and the index of every sample are kept (16 bytes a sample: the summary's
-    exact median needs them); every output file is appended per window.
+    Every output file is appended per window; the summary's statistics
+    (:class:`bag.index_stats.IndexStats`, bounded memory, its exact median included) and alert
+    events count a window once it is written to every file (the writers run behind the
+    evaluation, bag/lanes.py), so that after :meth:`finish` they describe the files.
     """
 
     def __init__(self, out: Path, config: GraspConfig, fmt: str) -> None:
         self.files = AnalysisOutputs(out, config, format=fmt)
-        self.stamp_ns: list[np.ndarray] = []
-        self.index: list[np.ndarray] = []
+        self.stats = IndexStats(spill_dir=out)
         self.events: list[dict[str, Any]] = []
+        self._pending: deque[tuple[np.ndarray, np.ndarray, list]] = deque()
+        self._counted = 0
 
     def write_window(self, result: BatchResult, events: list[dict[str, Any]]) -> None:
-        """Append one window's samples (and its alert events) to every output."""
+        """Hand one window's samples (and its alert events) to every output."""
         self.files.write_window(result, events)
-        self.stamp_ns.append(result.stamp_ns.copy())
-        self.index.append(result.index.copy())
-        self.events += events
+        self._pending.append((result.stamp_ns, result.index, events))
+        self._count()
 
-    def arrays(self) -> tuple[np.ndarray, np.ndarray]:
-        """Every sample's stamp and index so far."""
-        if not self.stamp_ns:
-            return np.zeros(0, np.int64), np.zeros(0)
-        self.stamp_ns = [np.concatenate(self.stamp_ns)]
-        self.index = [np.concatenate(self.index)]
-        return self.stamp_ns[0], self.index[0]
+    def _count(self) -> None:
+        while self._pending and self._counted < self.files.windows_written:
+            stamps, index, events = self._pending.popleft()
+            self.stats.add(stamps, index)
+            self.events += events
+            self._counted += 1
+
+    def finish(self, tolerant: bool = False) -> None:
+        """Wait for the writers and complete the files (:meth:`AnalysisOutputs.finish`)."""
+        try:
+            self.files.finish(tolerant)
+        finally:
+            self._count()
+            self._pending.clear()   # never written (a write failed)
 
     @property
     def seconds(self) -> float:
-        """Time spent writing so far [s]."""
-        return sum(self.files.timings.values())
+        """Time the run spent on writing so far, besides what overlapped the evaluation [s]."""
+        timings = self.files.timings
+        return timings['write_wait'] + timings['write_plot']
 
 
 def _guarded(windows: Iterable[Any], broke: list[BaseException]) -> Iterator[Any]:
@@ -361,8 +365,7 @@ def _failure_summary(config: GraspConfig, topics: Sequence[str], error: str,
                      interrupted: bool) -> dict[str, Any]:
     """Return the summary.json of a run that stopped before its outputs were opened."""
     analysis = Analysis(config, None, MonitorCore(config), [], error,
-                        {'read_decode': 0.0, 'compute': 0.0, 'write': 0.0}, tuple(topics),
-                        np.zeros(0, np.int64), np.zeros(0))
+                        {'read_decode': 0.0, 'compute': 0.0, 'write': 0.0}, tuple(topics))
     return summary_dict(analysis) | {'complete': False, 'interrupted': interrupted,
                                      'analysed_until_ns': None, 'partial_files': []}
 
@@ -470,41 +473,45 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
         timings['compute'] -= timings['read_decode']  # the reader ran inside the loop
         cause = windows.error if windows.error is not None else (broke[0] if broke else None)
         error = None if cause is None else str(cause)
-        stamps, index = writer.arrays()
-        if cause is not None and not len(stamps):
+        writer.finish()   # every window handed over is written; a write error raises here
+        if cause is not None and not writer.stats.samples:
             # Broke before its first sample: as a bag that cannot be opened.
             writer.files.discard(summary_dict(Analysis(
-                config, None, core, writer.events, error, timings, topics, stamps, index,
+                config, None, core, writer.events, error, timings, topics, writer.stats,
                 complete=False)))
             done = True
             raise cause
         analysis = Analysis(config, concatenate_results(kept) if keep_result else None, core,
-                            writer.events, error, timings, topics, stamps, index)
+                            writer.events, error, timings, topics, writer.stats)
         writer.files.close(summary_dict(analysis))
         done = True
     except BaseException as err:  # noqa: B902 - Ctrl-C too: the files stay .partial
         windows.close()
         progress.close()
         if done:    # the outputs and summary.json are complete: nothing to undo
+            writer.stats.close()
             raise
         interrupted = isinstance(err, KeyboardInterrupt)
         if interrupted:
             text = interrupt_reason(err)
         else:   # the reader's errors name file and offset themselves
             text = str(err) if isinstance(err, BagError) else f'{type(err).__name__}: {err}'
-        stamps, index = writer.arrays()
+        with deferred_signals():   # the windows handed over are written whole
+            writer.finish(tolerant=True)
         analysis = Analysis(config, concatenate_results(kept) if keep_result and kept else None,
-                            core, writer.events, text, timings, topics, stamps, index,
+                            core, writer.events, text, timings, topics, writer.stats,
                             complete=False)
         try:
             with deferred_signals():   # a second Ctrl-C waits for summary.json
                 writer.files.abort(summary_dict(analysis), interrupted=interrupted)
         except Exception:  # noqa: B902 - e.g. a full disk: the .partial names still tell
             pass
+        writer.stats.close()
         if interrupted or not isinstance(err, OSError):
             raise
         return analysis, 1   # writing failed part-way: what was written stays .partial
     timings.update(writer.files.timings, write=writer.seconds)
+    writer.stats.close()
     progress.finish()
     return analysis, 0 if error is None else 1
 

@@ -56,6 +56,7 @@ from typing import Any, Callable, Iterable, NamedTuple, Sequence
 
 import numpy as np
 
+from .lanes import WriterLane
 from ..core.alerts import alert_message
 from ..core.config import GraspConfig
 from ..core.conventions import FINGER_STATUS_NAMES
@@ -476,9 +477,9 @@ class AnalysisOutputs:
         self.format = format
         self.columns = sample_columns(config)
         self.names = [_samples_name(format), 'results.mcap'] + (['index.png'] if plot else [])
-        self.samples = 0
-        self.last_ns: int | None = None
-        self.timings = {'write_samples': 0.0, 'write_results': 0.0, 'write_plot': 0.0}
+        self._marks: list[tuple[int, int | None]] = []   # (samples, last stamp) per window
+        self._waited = 0.0
+        self._plot_seconds = 0.0
         writer = SamplesCsv if format == 'csv' else SamplesParquet
         try:
             self._samples = writer(self._partial(self.names[0]), self.columns)
@@ -486,6 +487,36 @@ class AnalysisOutputs:
             raise BagError(self.dir, f'cannot write: {err.strerror or err}') from err
         self._results = ResultsMcap(self._partial('results.mcap'), config.grasp_frame)
         self._plot = IndexPlot(config, span_ns=span_ns) if plot else None
+        # samples.csv and results.mcap are written on threads of their own (bag/lanes.py)
+        self._lanes = {'write_samples': WriterLane('samples'),
+                       'write_results': WriterLane('results')}
+        self._finished = False
+
+    @property
+    def samples(self) -> int:
+        """Return the number of samples written to every file so far."""
+        return self._written()[0]
+
+    @property
+    def last_ns(self) -> int | None:
+        """Return the stamp of the last sample written to every file (None before the first)."""
+        return self._written()[1]
+
+    def _written(self) -> tuple[int, int | None]:
+        done = self.windows_written
+        return self._marks[done - 1] if done else (0, None)
+
+    @property
+    def timings(self) -> dict[str, float]:
+        """
+        Return the writing times [s].
+
+        Each file's own (``write_samples`` and ``write_results`` on their threads, overlapping
+        the evaluation; ``write_plot``) and ``write_wait``, the time the caller waited for the
+        writers.
+        """
+        return {key: lane.seconds for key, lane in self._lanes.items()} | {
+            'write_plot': self._plot_seconds, 'write_wait': self._waited}
 
     def _partial(self, name: str) -> Path:
         return self.dir / f'{name}.partial'
@@ -507,39 +538,73 @@ class AnalysisOutputs:
         if events is None:
             events = getattr(result, 'events', None) or ()
         t0 = time.perf_counter()
-        self._samples.write(result)
+        self._lanes['write_samples'].submit(self._samples.write, result)
+        self._lanes['write_results'].submit(self._results.write, result)
         t1 = time.perf_counter()
-        self._results.write(result)
-        t2 = time.perf_counter()
         if self._plot is not None:
             self._plot.add(result, events)
-        self.timings['write_samples'] += t1 - t0
-        self.timings['write_results'] += t2 - t1
-        self.timings['write_plot'] += time.perf_counter() - t2
+        self._waited += t1 - t0
+        self._plot_seconds += time.perf_counter() - t1
         n = len(result.stamp_ns)
-        self.samples += n
-        if n:
-            self.last_ns = int(result.stamp_ns[-1])
+        before, last = self._marks[-1] if self._marks else (0, None)
+        self._marks.append((before + n, int(result.stamp_ns[-1]) if n else last))
 
-    def _finish_files(self, tolerant: bool = False) -> None:
-        """
-        Close the samples table and results.mcap, draw index.png (under .partial names).
+    @property
+    def windows_written(self) -> int:
+        """Return how many of the windows handed over are written to every file."""
+        return min(min(lane.completed for lane in self._lanes.values()), len(self._marks))
 
-        ``tolerant``: a file that cannot be completed stays as it is and the others are still
-        completed (the end of a run that failed).
+    def finish(self, tolerant: bool = False) -> None:
         """
-        steps = [('write_samples', self._samples.close), ('write_results', self._results.close)]
-        if self._plot is not None:
-            steps.append(('write_plot', lambda: self._plot.draw(self._partial('index.png'))))
-        for key, step in steps:
-            t0 = time.perf_counter()
+        Write what was handed over, close the samples table and results.mcap, draw index.png.
+
+        The files keep their ``.partial`` names (:meth:`close` renames them). Runs once: later
+        calls (from :meth:`close`, :meth:`abort`, :meth:`discard`) do nothing.
+
+        ``tolerant``: errors are swallowed (the end of a run that failed). Otherwise the first
+        error is raised after every file was completed that could be: a file whose writer
+        failed stays as it is, and is still closed.
+        """
+        if self._finished:
+            return
+        self._finished = True
+        errors: list[Exception] = []
+
+        def attempt(step: Callable[[], Any]) -> None:
             try:
                 step()
-            except Exception:  # noqa: B902 - see tolerant
-                if not tolerant:
-                    raise
-            finally:
-                self.timings[key] += time.perf_counter() - t0
+            except Exception as err:  # noqa: B902 - see tolerant
+                errors.append(err)
+
+        closed = set()
+
+        def closer(key: str, close: Callable[[], None]) -> Callable[[], None]:
+            def step() -> None:
+                close()
+                closed.add(key)
+            return step
+
+        files = {'write_samples': self._samples.close, 'write_results': self._results.close}
+        t0 = time.perf_counter()
+        try:
+            for key, close in files.items():   # on their lanes: closed while the plot is drawn
+                attempt(lambda key=key, close=close: self._lanes[key].submit(closer(key, close)))
+            if self._plot is not None:
+                t1 = time.perf_counter()
+                attempt(lambda: self._plot.draw(self._partial('index.png')))
+                self._plot_seconds += time.perf_counter() - t1
+                t0 += time.perf_counter() - t1
+            for lane in self._lanes.values():
+                attempt(lane.drain)
+        finally:
+            for lane in self._lanes.values():
+                lane.close()
+            for key, close in files.items():
+                if key not in closed:   # its writer failed: close what it holds
+                    attempt(close)
+            self._waited += time.perf_counter() - t0
+        if errors and not tolerant:
+            raise errors[0]
 
     def close(self, summary: dict[str, Any]) -> dict[str, Any]:
         """
@@ -550,7 +615,7 @@ class AnalysisOutputs:
         and the writers' timings under ``timings_s`` (``write_samples``, ``write_results``,
         ``write_plot`` and their sum ``write``, in seconds).
         """
-        self._finish_files()
+        self.finish()
         for name in self.names:
             os.replace(self._partial(name), self.dir / name)
         return self._summary(summary, complete=True, partial=[], interrupted=False)
@@ -567,7 +632,7 @@ class AnalysisOutputs:
         ``interrupted`` (Ctrl-C or SIGTERM: true; an error: false), ``analysed_until_ns``,
         ``partial_files`` and, when given and not already there, ``error``. Returns it.
         """
-        self._finish_files(tolerant=True)
+        self.finish(tolerant=True)
         for name in self.names:
             final, partial = self.dir / name, self._partial(name)
             if final.exists() and not partial.exists():
@@ -586,7 +651,7 @@ class AnalysisOutputs:
         ``complete: false``, ``interrupted: false`` and ``partial_files: []``. Returns it.
         """
         self._plot = None   # nothing to draw
-        self._finish_files(tolerant=True)
+        self.finish(tolerant=True)
         for name in self.names:
             self._partial(name).unlink(missing_ok=True)
         return self._summary(summary, complete=False, interrupted=False, partial=[])
@@ -596,8 +661,9 @@ class AnalysisOutputs:
         summary = dict(summary)
         timings = summary.get('timings_s')
         if isinstance(timings, dict):
-            summary['timings_s'] = dict(timings) | self.timings | {
-                'write': sum(self.timings.values())}
+            mine = self.timings
+            summary['timings_s'] = dict(timings) | mine | {
+                'write': mine['write_wait'] + mine['write_plot']}
         summary['complete'] = complete
         summary['interrupted'] = interrupted
         summary['analysed_until_ns'] = self.last_ns
