@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 import mmap
+import os
 from pathlib import Path
 import struct
 import zlib
@@ -197,29 +198,36 @@ class McapFile:
         #: True when the footer's summary CRC (if not 0) does not match: the summary is ignored.
         self.summary_damaged = False
         self.summary_start = 0
+        self._fd: int | None = None
         try:
-            with self.path.open('rb') as fobj:
-                self.size = self.path.stat().st_size
-                if self.size < len(MAGIC):
-                    raise BagError(self.path, 'file is too short to be MCAP')
-                self._mm = mmap.mmap(fobj.fileno(), 0, access=mmap.ACCESS_READ)
+            self._fd = os.open(self.path, os.O_RDONLY)
+            self.size = os.fstat(self._fd).st_size
+            if self.size < len(MAGIC):
+                self.close()
+                raise BagError(self.path, 'file is too short to be MCAP')
+            self._mm = mmap.mmap(self._fd, 0, access=mmap.ACCESS_READ)
         except OSError as err:
+            self.close()
             raise BagError(self.path, f'cannot open: {err.strerror or err}') from err
         if self._mm[:len(MAGIC)] != MAGIC:
             self.close()
             raise BagError(self.path, 'not an MCAP file (bad magic)', where='byte offset 0')
         self._scan()
         # The scan touched a record header every few kB (and the kernel maps the pages around
-        # each): without this, a long bag's RSS starts about half its size high.
+        # each): without this, a long bag's RSS would start about half its size high.
         self._release(0, self.size)
 
     # -- life cycle -------------------------------------------------------------------------
     def close(self) -> None:
-        """Release the file mapping."""
+        """Release the file mapping and the file."""
         mm = getattr(self, '_mm', None)
         if mm is not None:
             mm.close()
             self._mm = None
+        fd = getattr(self, '_fd', None)
+        if fd is not None:
+            os.close(fd)
+            self._fd = None
 
     def __enter__(self) -> McapFile:
         return self
@@ -407,17 +415,33 @@ class McapFile:
             If the chunk cannot be decompressed or fails its size or CRC check.
 
         """
-        start, length = chunk.data_start, chunk.data_length
-        data = self._mm[start:start + length]
-        self._release(start, length)
-        return _decompress(chunk, data)
+        return _decompress(chunk, self._pread(chunk.data_start, chunk.data_length))
+
+    def _pread(self, start: int, length: int) -> bytes:
+        """
+        Return ``length`` bytes at ``start``, read from the file, not through the map.
+
+        Pages touched through the map stay in the resident set, and the kernel maps the
+        neighbours of each one touched as well (fault-around), so reading a long bag's chunks
+        through it grows the RSS with the bag however often they are dropped (``madvise``).
+        ``os.pread`` needs no position: safe on the decompressing thread.
+        """
+        parts = []
+        while length > 0:
+            part = os.pread(self._fd, length, start)
+            if not part:
+                raise ChunkError(start, 'the file ends inside the record (truncated file)')
+            parts.append(part)
+            start += len(part)
+            length -= len(part)
+        return parts[0] if len(parts) == 1 else b''.join(parts)   # b'' for length 0
 
     def _release(self, start: int, length: int) -> None:
         """
-        Drop a byte range already copied out of the map from this process's resident set.
+        Drop a byte range of the map from this process's resident set.
 
-        The file is mapped whole: without this, the RSS of a long analyze grows by the size of
-        the bag read so far. The pages stay in the page cache (a re-read faults them back in).
+        Used once the scan is done: the chunks and their indexes are then read with
+        :meth:`_pread`, so the map's pages never come back. The pages stay in the page cache.
         """
         mm = self._mm
         if _DONTNEED is None or mm is None:
@@ -452,14 +476,14 @@ class McapFile:
 
     def _from_index(self, chunk: McapChunk, raw: bytes) -> ChunkMessages | None:
         """Locate messages through the MessageIndex records; None when they do not fit."""
-        mm = self._mm
         parts_t, parts_o, parts_c = [], [], []
         for channel, (pos, length) in chunk.indexes.items():
-            (nbytes,) = _U32.unpack_from(mm, pos + 11)
+            record = self._pread(pos, 9 + length)
+            (nbytes,) = _U32.unpack_from(record, 11)
             if nbytes % 16 or 6 + nbytes > length:
                 return None
-            entries = np.frombuffer(mm[pos + 15:pos + 15 + nbytes], dtype='<u8').reshape(-1, 2)
-            self._release(pos, length + 9)   # copied out (16 bytes a message)
+            entries = np.frombuffer(record, dtype='<u8', count=2 * (nbytes // 16),
+                                    offset=15).reshape(-1, 2)
             parts_t.append(entries[:, 0])
             parts_o.append(entries[:, 1])
             parts_c.append(np.full(entries.shape[0], channel, dtype=np.int64))
