@@ -125,9 +125,14 @@ def _masked(field: str, j: int, axis: int | None = None) -> Callable[[BatchResul
 
 def _alert_texts(r: BatchResult) -> tuple[np.ndarray, list[str]]:
     """Return codes and messages of the samples' active alert sets (the ``~/alert`` message)."""
+    n = len(r.alerts)
+    if not n:
+        return np.zeros(0, np.int32), []
+    # The set changes only where alerts_changed says so: look it up there, repeat in between.
+    starts = np.flatnonzero(np.r_[True, r.alerts_changed[1:n]])
     table: dict[tuple, int] = {}
-    codes = np.fromiter((table.setdefault(a, len(table)) for a in r.alerts), np.int32,
-                        len(r.alerts))
+    at = [table.setdefault(r.alerts[i], len(table)) for i in starts.tolist()]
+    codes = np.repeat(np.asarray(at, np.int32), np.diff(np.r_[starts, n]))
     return codes, [alert_message(a) for a in table]
 
 
@@ -279,9 +284,8 @@ class ResultsMcap:
             self._write_block(r, slice(lo, min(n, lo + RESULTS_BLOCK)))
 
     def _write_block(self, r: BatchResult, rows: slice) -> None:
-        from scipy.spatial.transform import Rotation
-
         from ..cdr import float64_cdr_many, pose_array_cdr_many, stiffness_cdr_many
+        from ..core.spatial import quaternion_from_rotation
 
         stamps = r.stamp_ns[rows]
         point, frame = r.point_grasp[rows], r.frame_grasp[rows]
@@ -291,8 +295,8 @@ class ResultsMcap:
         quat = np.zeros((n, F, 4))
         quat[..., 3] = 1.0
         if shown.any():
-            quat[shown] = Rotation.from_matrix(frame[shown]).as_quat()
-            quat[quat[..., 3] < 0.0] *= -1.0  # the node's sign (quaternion_from_matrix)
+            # Shepperd, w >= 0: the node's ros.conversions.quaternion_from_matrix, vectorised
+            quat[shown] = quaternion_from_rotation(frame[shown])
         # Each message's poses first, in fingers order (contact_slots).
         poses = np.zeros((n, F, 7))
         i, j = np.nonzero(shown)
