@@ -24,6 +24,9 @@ Measured in the same run, median of ``--runs`` runs each:
   samples.csv, results.mcap, index.png, summary.json), wall time;
 * its phases, from the summary.json it writes (``timings_s``: ``read_decode``, ``compute``,
   ``write`` and the writers' ``write_samples``, ``write_results``, ``write_plot``);
+* read + decode + compute alone: the same windowed pipeline (:func:`bag.analyze.iter_pipeline`
+  over :func:`bag.reader.iter_wrench_windows`) in a child process with nothing written, since
+  inside the end-to-end run the writer threads share the cores with it;
 * baseline: a plain rosbags ``AnyReader`` deserialize-and-loop over the same messages (no
   computation, nothing written);
 * peak RSS of the analyze process (``os.wait4``'s rusage of that child) at two bag lengths
@@ -32,11 +35,15 @@ Measured in the same run, median of ``--runs`` runs each:
 Targets: end to end >= 3x the baseline, read + decode + compute >= 5x the baseline, peak RSS
 <= 500 MB at both lengths and within 15 % of each other.
 
+The package is byte-compiled first (``compileall``), as ``pip install`` and ``colcon build``
+leave it: under ``PYTHONDONTWRITEBYTECODE`` every run would otherwise compile it again.
+
     .venv/bin/python benchmarks/bench_analyze.py [--minutes 10] [--runs 3] [--rss-minutes 3 30]
 """
 from __future__ import annotations
 
 import argparse
+import compileall
 import json
 import os
 from pathlib import Path
@@ -144,6 +151,23 @@ def run_baseline_process(bag: Path) -> tuple[float, int]:
     return float(seconds), int(n)
 
 
+def run_compute_process(bag: Path) -> float:
+    """Read, decode and evaluate ``bag`` window by window in a child, writing nothing; [s]."""
+    code = ('import sys, time; from pathlib import Path; sys.path[:0] = sys.argv[3:]; '
+            'from grasp_stiffness_ros.bag import analyze as a; '
+            'from grasp_stiffness_ros.bag.reader import iter_wrench_windows; '
+            'from grasp_stiffness_ros.core.param_file import load_config; '
+            'cfg = load_config(sys.argv[2]); '
+            'topics = [a.resolve_topic(c.wrench_topic) for c in cfg.contacts]; '
+            't0 = time.perf_counter(); '
+            'n = sum(len(r.stamp_ns) for r, _ in a.iter_pipeline('
+            'cfg, iter_wrench_windows(Path(sys.argv[1]), topics), topics)); '
+            'print(time.perf_counter() - t0, n)')
+    out = subprocess.run([sys.executable, '-c', code, str(bag), str(PARAMS), str(ROOT)],
+                         check=True, capture_output=True, text=True).stdout
+    return float(out.split()[0])
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
     parser.add_argument('--minutes', type=float, default=10.0)
@@ -166,6 +190,7 @@ def main() -> int:
         size = sum(p.stat().st_size for p in bag.iterdir())
         return bag, size
 
+    compileall.compile_dir(str(ROOT / 'grasp_stiffness_ros'), quiet=1)
     try:
         bag, size = bag_of(args.minutes)
         print('command: ' + ' '.join(analyze_command(bag, tmp / 'out')))
@@ -181,15 +206,19 @@ def main() -> int:
         def phase(key: str) -> float:
             return statistics.median(p.get(key, float('nan')) for p in phases)
 
-        analysis = statistics.median(p['read_decode'] + p['compute'] for p in phases)
+        inside = statistics.median(p['read_decode'] + p['compute'] for p in phases)
         print(f'{args.minutes:g} min bag: {size / 1e6:.0f} MB, {samples:,} samples')
         print(f'end to end (analyze --quiet, all outputs): median {med:.2f} s; runs '
               + ', '.join(f'{w:.2f}' for w in walls))
         print(f"  summary.json phases (median): read+decode {phase('read_decode'):.2f} s, "
-              f"compute {phase('compute'):.2f} s, write {phase('write'):.2f} s (samples.csv "
-              f"{phase('write_samples'):.2f}, results.mcap {phase('write_results'):.2f}, "
-              f"index.png {phase('write_plot'):.2f}); startup and the rest "
-              f"{med - analysis - phase('write'):.2f} s")
+              f"compute {phase('compute'):.2f} s, waiting for the writers and drawing "
+              f"{phase('write'):.2f} s; startup and the rest "
+              f"{med - inside - phase('write'):.2f} s")
+        print(f"  writer threads, overlapping the above: samples.csv "
+              f"{phase('write_samples'):.2f} s, results.mcap {phase('write_results'):.2f} s; "
+              f"index.png {phase('write_plot'):.2f} s")
+        analysis = statistics.median(run_compute_process(bag) for _ in range(args.runs))
+        print(f'read+decode+compute alone (nothing written): median {analysis:.2f} s')
         base_times = []
         for _ in range(args.baseline_runs):
             seconds, n = run_baseline_process(bag)
