@@ -231,7 +231,7 @@ def test_a_stopped_fleet_writes_only_fleet_csv_partial(tmp_path, sig, jobs):
 
     bags = tmp_path / 'bags'
     (bags / 'long').mkdir(parents=True)
-    long_bag(bags / 'long' / 'long.mcap', 15)
+    long_bag(bags / 'long' / 'long.mcap', 24)
     shutil.copy(BAGS / 'three_finger_hold' / 'grasp_monitor.yaml', bags / 'long')
     shutil.copytree(BAGS / 'three_finger_hold', bags / 'zz_hold')
     out = tmp_path / 'out'

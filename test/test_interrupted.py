@@ -37,7 +37,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 BAGS = ROOT / 'bags'
 OUTPUT_NAMES = {'samples.csv', 'samples.parquet', 'results.mcap', 'index.png', 'summary.json'}
-TILES = 15   # long enough that a signal after the first windows lands mid-run
+TILES = 24   # long enough that a signal after the first windows lands mid-run
 
 
 def command(*args):
