@@ -214,7 +214,7 @@ def main() -> int:
               f"compute {phase('compute'):.2f} s, waiting for the writers and drawing "
               f"{phase('write'):.2f} s; startup and the rest "
               f"{med - inside - phase('write'):.2f} s")
-        print(f"  writer threads, overlapping the above: samples.csv "
+        print('  writer threads, overlapping the above: samples.csv '
               f"{phase('write_samples'):.2f} s, results.mcap {phase('write_results'):.2f} s; "
               f"index.png {phase('write_plot'):.2f} s")
         analysis = statistics.median(run_compute_process(bag) for _ in range(args.runs))

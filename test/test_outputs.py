@@ -108,17 +108,20 @@ def legacy_samples_csv(path, analysis):
 
 
 def legacy_results_mcap(path, analysis):
-    """results.mcap written message by message (the writer outputs.ResultsMcap replaced)."""
-    from scipy.spatial.transform import Rotation
+    """
+    results.mcap written message by message (the writer outputs.ResultsMcap replaced).
+
+    The quaternions are the node's: ros.conversions.quaternion_from_matrix, finger by finger.
+    """
+    from grasp_stiffness_ros.ros.conversions import quaternion_from_matrix
     r = analysis.result
     n, F = r.in_contact.shape
     shown = (r.in_contact & np.isfinite(r.point_grasp).all(axis=-1)
              & np.isfinite(r.frame_grasp).all(axis=(-2, -1)))
     quat = np.zeros((n, F, 4))
     quat[..., 3] = 1.0
-    if shown.any():
-        quat[shown] = Rotation.from_matrix(r.frame_grasp[shown]).as_quat()
-        quat[quat[..., 3] < 0.0] *= -1.0
+    for i, j in zip(*np.nonzero(shown)):
+        quat[i, j] = quaternion_from_matrix(r.frame_grasp[i, j].tolist())
     stamps, index = r.stamp_ns.tolist(), r.index.tolist()
     with ResultsWriter(path) as writer:
         writer.add_result_topics()
