@@ -17,7 +17,9 @@ Offline analysis speed, end to end: ``analyze`` as a user runs it (docs/design.m
 
 The bag is the bundled ``three_finger_hold`` grasp (squeeze, hold, disturbance, noise) repeated
 to the requested length with shifted stamps, written as a rosbag2 MCAP bag with zstd chunks.
-Measured in the same run, median of ``--runs`` runs each:
+Measured in the same invocation, in ``--runs`` rounds that alternate the three timed commands
+(the machine's speed drifts: each ratio is taken within its round, the figure is their
+median):
 
 * end to end: the command ``grasp-stiffness analyze BAG --params P --out DIR --quiet`` as a
   subprocess (a fresh interpreter: imports, reading, computing and writing every default output,
@@ -172,7 +174,6 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
     parser.add_argument('--minutes', type=float, default=10.0)
     parser.add_argument('--runs', type=int, default=3)
-    parser.add_argument('--baseline-runs', type=int, default=1)
     parser.add_argument('--rss-minutes', type=float, nargs=2, default=(3.0, 30.0),
                         metavar=('SHORT', 'LONG'))
     parser.add_argument('--keep', type=Path, help='keep the generated bags in this folder')
@@ -194,22 +195,31 @@ def main() -> int:
     try:
         bag, size = bag_of(args.minutes)
         print('command: ' + ' '.join(analyze_command(bag, tmp / 'out')))
-        walls, rss, phases = [], [], []
+        # Rounds of analyze, the baseline and compute alone, alternated: the machine's speed
+        # drifts (plain Python, which the baseline is, more than numpy), so each round's
+        # ratios are taken within the round and their median is the figure.
+        walls, rss, phases, bases, alone = [], [], [], [], []
         for _ in range(args.runs):
             wall, peak, summary = run_analyze(bag, tmp / 'out')
             walls.append(wall)
             rss.append(peak)
             phases.append(summary['timings_s'])
+            seconds, n = run_baseline_process(bag)
+            bases.append(seconds)
+            alone.append(run_compute_process(bag))
         samples = summary['samples']
         med = statistics.median(walls)
 
         def phase(key: str) -> float:
             return statistics.median(p.get(key, float('nan')) for p in phases)
 
+        def runs(values: list[float]) -> str:
+            return ', '.join(f'{v:.2f}' for v in values)
+
         inside = statistics.median(p['read_decode'] + p['compute'] for p in phases)
         print(f'{args.minutes:g} min bag: {size / 1e6:.0f} MB, {samples:,} samples')
         print(f'end to end (analyze --quiet, all outputs): median {med:.2f} s; runs '
-              + ', '.join(f'{w:.2f}' for w in walls))
+              f'{runs(walls)}')
         print(f"  summary.json phases (median): read+decode {phase('read_decode'):.2f} s, "
               f"compute {phase('compute'):.2f} s, waiting for the writers and drawing "
               f"{phase('write'):.2f} s; startup and the rest "
@@ -217,18 +227,18 @@ def main() -> int:
         print('  writer threads, overlapping the above: samples.csv '
               f"{phase('write_samples'):.2f} s, results.mcap {phase('write_results'):.2f} s; "
               f"index.png {phase('write_plot'):.2f} s")
-        analysis = statistics.median(run_compute_process(bag) for _ in range(args.runs))
-        print(f'read+decode+compute alone (nothing written): median {analysis:.2f} s')
-        base_times = []
-        for _ in range(args.baseline_runs):
-            seconds, n = run_baseline_process(bag)
-            base_times.append(seconds)
-        base = statistics.median(base_times)
-        print(f'baseline rosbags deserialize-and-loop: median {base:.2f} s -> '
-              f'{n / base:,.0f} messages/s')
-        e2e_ratio, analysis_ratio = base / med, base / analysis
-        print(f'end to end / baseline: {e2e_ratio:.1f}x (target >= 3x); read+decode+compute '
-              f'/ baseline: {analysis_ratio:.1f}x (target >= 5x)')
+        analysis = statistics.median(alone)
+        print(f'read+decode+compute alone (nothing written): median {analysis:.2f} s; runs '
+              f'{runs(alone)} -> {n / analysis:,.0f} messages/s')
+        base = statistics.median(bases)
+        print(f'baseline rosbags deserialize-and-loop: median {base:.2f} s; runs {runs(bases)} '
+              f'-> {n / base:,.0f} messages/s')
+        e2e = [b / w for b, w in zip(bases, walls)]
+        comp = [b / c for b, c in zip(bases, alone)]
+        e2e_ratio, analysis_ratio = statistics.median(e2e), statistics.median(comp)
+        print(f'end to end / baseline, per round: {runs(e2e)}: median {e2e_ratio:.2f}x (target '
+              f'>= 3x); read+decode+compute / baseline: {runs(comp)}: median '
+              f'{analysis_ratio:.2f}x (target >= 5x)')
         peaks = {}
         for minutes in args.rss_minutes:
             if minutes == args.minutes:
