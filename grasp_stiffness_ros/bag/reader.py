@@ -314,39 +314,9 @@ class WrenchWindows:
     def _rosbags_windows(self, bag: BagSource, out: WrenchCollector
                          ) -> Iterator[WrenchRecords]:
         """Read through rosbags window by window (its messages come in order: cut by count)."""
-        total = sum(bag.message_count(t) for t in out.topics)
-        done = 0
-        topic_index = {t: i for i, t in enumerate(out.topics)}
-        rows: list[tuple[int, int, int, str, tuple[float, ...]]] = []
-        stream = bag.iter_raw(out.topics, self._lo, self._hi)
-        while True:
-            try:
-                item = next(stream, None)
-            except BagTruncatedError as err:
-                out.add_rows(rows)
-                raise BagTruncatedError(err.path, err.problem, where=err.where,
-                                        partial=out.finish()) from err
-            if item is None:
-                break
-            topic, log_ns, raw = item
-            try:
-                msg = bag.typestore.deserialize_cdr(raw, WRENCH_STAMPED)
-            except Exception as err:  # noqa: BLE001 - SerdeError and friends
-                out.add_rows(rows)
-                where = f'message {done} of the bag ({topic})'
-                raise BagTruncatedError(bag.path, f'cannot decode ({err})', topic=topic,
-                                        where=where, partial=out.finish()) from err
-            rows.append((topic_index[topic], log_ns) + wrench_fields(msg))
-            done += 1
-            if len(rows) >= self.window_messages:
-                out.add_rows(rows)
-                rows = []
-                if self._progress is not None:
-                    self._progress(done, total)
-                yield out.take_before(MAX_NS)
-        out.add_rows(rows)
-        if self._progress is not None:
-            self._progress(done, total)
+        for _ in _rosbags_batches(bag, out, self._lo, self._hi, self.window_messages,
+                                  self._progress, windowed=True):
+            yield out.take_before(MAX_NS)
 
 
 def iter_wrench_windows(path: str | Path, topics: Sequence[str], *,
@@ -376,6 +346,20 @@ def iter_wrench_windows(path: str | Path, topics: Sequence[str], *,
 
 def _read_rosbags(bag: BagSource, out: WrenchCollector, lo: int, hi: int,
                   progress: Progress | None) -> None:
+    """Read the whole bag through rosbags into ``out``."""
+    for _ in _rosbags_batches(bag, out, lo, hi, 65536, progress, windowed=False):
+        pass
+
+
+def _rosbags_batches(bag: BagSource, out: WrenchCollector, lo: int, hi: int, batch: int,
+                     progress: Progress | None, *, windowed: bool) -> Iterator[None]:
+    """
+    Deserialize the topics' messages through rosbags into ``out``; yield after each ``batch``.
+
+    A break (a damaged bag, a message that does not decode) is a :class:`BagTruncatedError`
+    whose ``partial`` holds every message before it. Its ``where`` counts the message in the
+    whole bag (``windowed``: ``out`` holds only the current window) or in its topic.
+    """
     total = sum(bag.message_count(t) for t in out.topics)
     done = 0
     topic_index = {t: i for i, t in enumerate(out.topics)}
@@ -395,16 +379,18 @@ def _read_rosbags(bag: BagSource, out: WrenchCollector, lo: int, hi: int,
             msg = bag.typestore.deserialize_cdr(raw, WRENCH_STAMPED)
         except Exception as err:  # noqa: BLE001 - SerdeError and friends
             out.add_rows(rows)
-            where = f'message {out.count(topic)} of {topic}'
+            where = (f'message {done} of the bag ({topic})' if windowed
+                     else f'message {out.count(topic)} of {topic}')
             raise BagTruncatedError(bag.path, f'cannot decode ({err})', topic=topic,
                                     where=where, partial=out.finish()) from err
         rows.append((topic_index[topic], log_ns) + wrench_fields(msg))
         done += 1
-        if len(rows) >= 65536:
+        if len(rows) >= batch:
             out.add_rows(rows)
             rows = []
             if progress is not None:
                 progress(done, total)
+            yield
     out.add_rows(rows)
     if progress is not None:
         progress(done, total)
