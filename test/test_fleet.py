@@ -20,6 +20,7 @@ fleet.csv.
 """
 import csv
 import json
+import os
 from pathlib import Path
 import shutil
 import signal
@@ -240,7 +241,8 @@ def test_a_stopped_fleet_writes_only_fleet_csv_partial(tmp_path, sig, jobs):
     proc = subprocess.Popen([sys.executable, '-m', 'grasp_stiffness_ros', 'analyze-many',
                              str(bags / 'long' / 'long.mcap'), str(bags / 'zz_hold'),
                              '--out', str(out), '--jobs', jobs, '--quiet'],
-                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
     partial = out / 'long' / 'samples.csv.partial'
     deadline = time.monotonic() + 180
     while proc.poll() is None and time.monotonic() < deadline:
@@ -248,8 +250,13 @@ def test_a_stopped_fleet_writes_only_fleet_csv_partial(tmp_path, sig, jobs):
             break
         time.sleep(0.005)
     assert proc.poll() is None, 'analyze-many ended before it could be stopped'
-    proc.send_signal(sig)
-    _, stderr = proc.communicate(timeout=120)
+    proc.send_signal(sig)   # to analyze-many only, not its workers (as a kill PID does)
+    try:
+        _, stderr = proc.communicate(timeout=120)
+    except subprocess.TimeoutExpired:   # hung (once: a worker died holding the queue's lock)
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        raise
     assert proc.returncode == (143 if sig == signal.SIGTERM else 130), stderr
     assert 'Traceback' not in stderr
     assert not (out / 'fleet.csv').exists()

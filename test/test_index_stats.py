@@ -77,3 +77,16 @@ def test_keys_keep_the_order_of_the_doubles():
     keys = index_stats._keys(values)
     assert np.all(np.diff(keys.astype(object)) > 0)
     assert [index_stats._value(int(k)) for k in keys] == values.tolist()
+
+
+def test_a_temporary_file_that_cannot_be_written_leaves_the_median_none_and_says_why(
+        monkeypatch):
+    def full(*args, **kwargs):
+        raise OSError(28, 'No space left on device')
+    monkeypatch.setattr(index_stats, 'BLOCK_VALUES', 4)
+    monkeypatch.setattr(index_stats.tempfile, 'TemporaryFile', full)
+    values = np.arange(20.0)
+    stats, _ = _feed(values)
+    assert stats.median() is None and 'No space left' in stats.error
+    assert (stats.samples, stats.min, stats.max) == (20, 0.0, 19.0)   # these need no file
+    stats.close()

@@ -329,6 +329,32 @@ def test_ctrl_c_while_writing_keeps_partial_files(tmp_path, monkeypatch):
     assert not (tmp_path / 'samples.csv').exists()
 
 
+def test_a_second_ctrl_c_during_the_clean_up_still_leaves_summary_json(tmp_path, monkeypatch):
+    # The first Ctrl-C while writing; the second while index.png is drawn in the clean-up.
+    bag = ROOT / 'bags' / 'two_finger_pinch'
+    original_write, original_draw = outputs.ResultsMcap.write, outputs.IndexPlot.draw
+    calls = []
+
+    def write(self, result):
+        calls.append('write')
+        if len(calls) == 2:
+            os.kill(os.getpid(), signal.SIGINT)
+        original_write(self, result)
+
+    def draw(self, path):
+        os.kill(os.getpid(), signal.SIGINT)
+        original_draw(self, path)
+    monkeypatch.setattr(outputs.ResultsMcap, 'write', write)
+    monkeypatch.setattr(outputs.IndexPlot, 'draw', draw)
+    with pytest.raises(KeyboardInterrupt):
+        analyze(bag, bag / 'grasp_monitor.yaml', tmp_path, window_messages=600)
+    summary = json.loads((tmp_path / 'summary.json').read_text())
+    assert summary['interrupted'] is True and summary['complete'] is False
+    assert sorted(summary['partial_files']) == [
+        'index.png.partial', 'results.mcap.partial', 'samples.csv.partial']
+    assert summary['samples'] == pacsv.read_csv(tmp_path / 'samples.csv.partial').num_rows
+
+
 def test_exit_codes_and_formats_at_the_command_line(tmp_path):
     bag = ROOT / 'bags' / 'two_finger_pinch'
     params = bag / 'grasp_monitor.yaml'

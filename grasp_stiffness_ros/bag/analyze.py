@@ -262,7 +262,7 @@ def summary_dict(analysis: Analysis) -> dict[str, Any]:
         'rejected_per_finger': {
             name: dict(c) for name, c in zip(analysis.config.fingers,
                                              analysis.core.finger_rejected)},
-        'error': analysis.error,
+        'error': '; '.join(filter(None, [analysis.error, stats.error])) or None,
         'timings_s': analysis.timings,
     }
     return _json_safe(summary)
@@ -314,7 +314,7 @@ class _Outputs:
 
     def __init__(self, out: Path, config: GraspConfig, fmt: str) -> None:
         self.files = AnalysisOutputs(out, config, format=fmt)
-        self.stats = IndexStats(spill_dir=out)
+        self.stats = IndexStats()
         self.events: list[dict[str, Any]] = []
         self._pending: deque[tuple[np.ndarray, np.ndarray, list]] = deque()
         self._counted = 0
@@ -327,9 +327,10 @@ class _Outputs:
 
     def _count(self) -> None:
         while self._pending and self._counted < self.files.windows_written:
-            stamps, index, events = self._pending.popleft()
+            stamps, index, events = self._pending[0]
             self.stats.add(stamps, index)
             self.events += events
+            self._pending.popleft()
             self._counted += 1
 
     def finish(self, tolerant: bool = False) -> None:
@@ -473,7 +474,8 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
         timings['compute'] -= timings['read_decode']  # the reader ran inside the loop
         cause = windows.error if windows.error is not None else (broke[0] if broke else None)
         error = None if cause is None else str(cause)
-        writer.finish()   # every window handed over is written; a write error raises here
+        with deferred_signals():   # the files are completed whole (a Ctrl-C waits for it)
+            writer.finish()   # every window handed over is written; a write error raises here
         if cause is not None and not writer.stats.samples:
             # Broke before its first sample: as a bag that cannot be opened.
             writer.files.discard(summary_dict(Analysis(
@@ -486,29 +488,27 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
         writer.files.close(summary_dict(analysis))
         done = True
     except BaseException as err:  # noqa: B902 - Ctrl-C too: the files stay .partial
-        windows.close()
-        progress.close()
-        if done:    # the outputs and summary.json are complete: nothing to undo
-            writer.stats.close()
-            raise
         interrupted = isinstance(err, KeyboardInterrupt)
-        if interrupted:
-            text = interrupt_reason(err)
-        else:   # the reader's errors name file and offset themselves
-            text = str(err) if isinstance(err, BagError) else f'{type(err).__name__}: {err}'
-        with deferred_signals():   # the windows handed over are written whole
-            writer.finish(tolerant=True)
-        analysis = Analysis(config, concatenate_results(kept) if keep_result and kept else None,
-                            core, writer.events, text, timings, topics, writer.stats,
-                            complete=False)
-        try:
-            with deferred_signals():   # a second Ctrl-C waits for summary.json
-                writer.files.abort(summary_dict(analysis), interrupted=interrupted)
-        except Exception:  # noqa: B902 - e.g. a full disk: the .partial names still tell
-            pass
-        writer.stats.close()
-        if interrupted or not isinstance(err, OSError):
-            raise
+        with deferred_signals():   # a second Ctrl-C waits until summary.json is written
+            windows.close()
+            progress.close()
+            if not done:
+                if interrupted:
+                    text = interrupt_reason(err)
+                else:   # the reader's errors name file and offset themselves
+                    text = (str(err) if isinstance(err, BagError)
+                            else f'{type(err).__name__}: {err}')
+                writer.finish(tolerant=True)   # the windows handed over are written whole
+                analysis = Analysis(
+                    config, concatenate_results(kept) if keep_result and kept else None,
+                    core, writer.events, text, timings, topics, writer.stats, complete=False)
+                try:
+                    writer.files.abort(summary_dict(analysis), interrupted=interrupted)
+                except Exception:  # noqa: B902 - e.g. a full disk: the .partial names tell
+                    pass
+            writer.stats.close()
+        if done or interrupted or not isinstance(err, OSError):
+            raise   # done: the outputs and summary.json are complete, nothing to undo
         return analysis, 1   # writing failed part-way: what was written stays .partial
     timings.update(writer.files.timings, write=writer.seconds)
     writer.stats.close()

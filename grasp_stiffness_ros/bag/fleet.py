@@ -312,9 +312,21 @@ class _Reporter:
             self.bar.close()
 
 
+def _between_bags(signum: int, frame: Any) -> None:
+    """
+    SIGTERM to a worker waiting for its next bag: nothing to stop, so nothing happens.
+
+    A waiting worker holds the task queue's lock: had it died of the signal (the default), the
+    worker whose bag the same signal stopped would wait for that lock forever after returning
+    its row, and the pool's shutdown with it (seen as a hung ``analyze-many`` after Ctrl-C).
+    While a bag runs, :func:`analyze_one` turns SIGTERM into an interruption instead.
+    """
+
+
 def _worker_init() -> None:
     """Start a worker process: Ctrl-C goes to the parent, which stops the workers by SIGTERM."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, _between_bags)
 
 
 def _run_local(tasks: list[tuple], jobs: int, report: Callable,

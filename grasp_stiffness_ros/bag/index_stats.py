@@ -15,10 +15,13 @@
 summary.json's sample statistics in bounded memory: count, duration, index min / median / max.
 
 The median is exact (``numpy.median`` of the finite values) without holding the recording's
-index in memory: the finite values are appended, 8 bytes each, to an anonymous temporary file,
-and the median is found by radix selection over it: four passes, each a histogram of the next
-16 bits of an order-preserving integer key of the doubles, read back a block at a time. Memory
-stays at one block and a 65 536-bin histogram, whatever the recording's length.
+index in memory: the finite values are appended, 8 bytes each, to an anonymous temporary file
+(in the system's temporary directory, ``TMPDIR``, unless told otherwise), and the median is
+found by radix selection over it: four passes, each a histogram of the next 16 bits of an
+order-preserving integer key of the doubles, read back a block at a time. Memory stays at one
+block and a 65 536-bin histogram, whatever the recording's length. If the temporary file
+cannot be written (a full disk), the median is None and :attr:`IndexStats.error` says why; the
+other statistics do not need it.
 """
 from __future__ import annotations
 
@@ -74,6 +77,8 @@ class IndexStats:
         self._buffered = 0
         self._median: tuple[int, float] | None = None   # (finite, median) once found
         self._closed = False
+        #: Why the median could not be kept (the temporary file failed), else None.
+        self.error: str | None = None
 
     def add(self, stamp_ns: np.ndarray, index: np.ndarray) -> None:
         """
@@ -104,6 +109,8 @@ class IndexStats:
         self.min = lo if self.min is None else min(self.min, lo)
         self.max = hi if self.max is None else max(self.max, hi)
         self.finite += values.size
+        if self.error is not None:
+            return
         self._buffer.append(values.copy())
         self._buffered += values.size
         if self._buffered >= BLOCK_VALUES:
@@ -117,15 +124,28 @@ class IndexStats:
         return (self.last_ns - self.first_ns) / NS_PER_S
 
     def _flush(self) -> None:
-        if not self._buffer:
+        if not self._buffer or self.error is not None:
             return
-        if self._file is None:
-            self._file = tempfile.TemporaryFile(dir=self._spill_dir)
-        self._file.seek(0, 2)
-        for values in self._buffer:
-            self._file.write(_keys(values).tobytes())
+        try:
+            if self._file is None:
+                self._file = tempfile.TemporaryFile(dir=self._spill_dir)
+            self._file.seek(0, 2)
+            for values in self._buffer:
+                self._file.write(_keys(values).tobytes())
+            self._file.flush()
+        except OSError as err:
+            self._fail(err)
         self._buffer = []
         self._buffered = 0
+
+    def _fail(self, err: OSError) -> None:
+        self.error = f'index median not computed: temporary file: {err.strerror or err}'
+        if self._file is not None:
+            try:
+                self._file.close()
+            except OSError:
+                pass
+            self._file = None
 
     def _blocks(self):
         self._file.seek(0)
@@ -159,18 +179,29 @@ class IndexStats:
         if self._median is not None and self._median[0] == m:
             return self._median[1]
         self._flush()
+        if self.error is not None:
+            return None
         lo, hi = (m - 1) // 2, m // 2
-        a = self._select(lo)
-        median = a if hi == lo else float(np.mean(np.array([a, self._select(hi)])))
+        try:
+            a = self._select(lo)
+            median = a if hi == lo else float(np.mean(np.array([a, self._select(hi)])))
+        except OSError as err:
+            self._fail(err)
+            return None
         self._median = (m, median)
         return median
 
     def close(self) -> None:
         """Remove the temporary file (the statistics stay; no :meth:`add` after this)."""
-        if self.finite and not self._closed:
-            self.median()   # kept for a summary asked for after this
-        self._closed = True
-        if self._file is not None:
-            self._file.close()
-            self._file = None
-        self._buffer = []
+        try:
+            if self.finite and not self._closed:
+                self.median()   # kept for a summary asked for after this
+        finally:
+            self._closed = True
+            if self._file is not None:
+                try:
+                    self._file.close()
+                except OSError:
+                    pass
+                self._file = None
+            self._buffer = []

@@ -212,7 +212,11 @@ class McapFile:
         if self._mm[:len(MAGIC)] != MAGIC:
             self.close()
             raise BagError(self.path, 'not an MCAP file (bad magic)', where='byte offset 0')
-        self._scan()
+        try:
+            self._scan()
+        except BaseException:  # noqa: B902 - also Ctrl-C: the descriptor is not left open
+            self.close()
+            raise
         # The scan touched a record header every few kB (and the kernel maps the pages around
         # each): without this, a long bag's RSS would start about half its size high.
         self._release(0, self.size)
@@ -415,22 +419,26 @@ class McapFile:
             If the chunk cannot be decompressed or fails its size or CRC check.
 
         """
-        return _decompress(chunk, self._pread(chunk.data_start, chunk.data_length))
+        return _decompress(chunk, self._pread(chunk.data_start, chunk.data_length, chunk.offset))
 
-    def _pread(self, start: int, length: int) -> bytes:
+    def _pread(self, start: int, length: int, offset: int) -> bytes:
         """
         Return ``length`` bytes at ``start``, read from the file, not through the map.
 
         Pages touched through the map stay in the resident set, and the kernel maps the
         neighbours of each one touched as well (fault-around), so reading a long bag's chunks
         through it grows the RSS with the bag however often they are dropped (``madvise``).
-        ``os.pread`` needs no position: safe on the decompressing thread.
+        ``os.pread`` needs no position: safe on the decompressing thread. A read that fails
+        is a :class:`ChunkError` at ``offset`` (the chunk's), as a damaged chunk is.
         """
         parts = []
         while length > 0:
-            part = os.pread(self._fd, length, start)
+            try:
+                part = os.pread(self._fd, length, start)
+            except OSError as err:
+                raise ChunkError(offset, f'cannot read ({err.strerror or err})') from err
             if not part:
-                raise ChunkError(start, 'the file ends inside the record (truncated file)')
+                raise ChunkError(offset, 'the file ends inside the chunk (truncated file)')
             parts.append(part)
             start += len(part)
             length -= len(part)
@@ -478,7 +486,7 @@ class McapFile:
         """Locate messages through the MessageIndex records; None when they do not fit."""
         parts_t, parts_o, parts_c = [], [], []
         for channel, (pos, length) in chunk.indexes.items():
-            record = self._pread(pos, 9 + length)
+            record = self._pread(pos, 9 + length, chunk.offset)
             (nbytes,) = _U32.unpack_from(record, 11)
             if nbytes % 16 or 6 + nbytes > length:
                 return None
