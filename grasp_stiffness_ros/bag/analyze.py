@@ -341,12 +341,6 @@ class _Outputs:
             self._count()
             self._pending.clear()   # never written (a write failed)
 
-    @property
-    def seconds(self) -> float:
-        """Time the run spent on writing so far, besides what overlapped the evaluation [s]."""
-        timings = self.files.timings
-        return timings['write_wait'] + timings['write_plot']
-
 
 def _guarded(windows: Iterable[Any], broke: list[BaseException]) -> Iterator[Any]:
     """Yield from ``windows``; a BagError raised while reading ends it, stored in ``broke``."""
@@ -510,7 +504,7 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
         if done or interrupted or not isinstance(err, OSError):
             raise   # done: the outputs and summary.json are complete, nothing to undo
         return analysis, 1   # writing failed part-way: what was written stays .partial
-    timings.update(writer.files.timings, write=writer.seconds)
+    timings.update(writer.files.timings)
     writer.stats.close()
     progress.finish()
     return analysis, 0 if error is None else 1

@@ -140,6 +140,9 @@ class IndexStats:
 
     def _fail(self, err: OSError) -> None:
         self.error = f'index median not computed: temporary file: {err.strerror or err}'
+        self._drop_file()
+
+    def _drop_file(self) -> None:
         if self._file is not None:
             try:
                 self._file.close()
@@ -198,10 +201,5 @@ class IndexStats:
                 self.median()   # kept for a summary asked for after this
         finally:
             self._closed = True
-            if self._file is not None:
-                try:
-                    self._file.close()
-                except OSError:
-                    pass
-                self._file = None
+            self._drop_file()
             self._buffer = []

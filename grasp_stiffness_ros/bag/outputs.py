@@ -516,11 +516,13 @@ class AnalysisOutputs:
         Return the writing times [s].
 
         Each file's own (``write_samples`` and ``write_results`` on their threads, overlapping
-        the evaluation; ``write_plot``) and ``write_wait``, the time the caller waited for the
-        writers.
+        the evaluation; ``write_plot``), ``write_wait``, the time the caller waited for the
+        writers, and ``write`` = ``write_wait + write_plot``, the run's time spent on writing
+        besides what overlapped the evaluation.
         """
         return {key: lane.seconds for key, lane in self._lanes.items()} | {
-            'write_plot': self._plot_seconds, 'write_wait': self._waited}
+            'write_plot': self._plot_seconds, 'write_wait': self._waited,
+            'write': self._waited + self._plot_seconds}
 
     def _partial(self, name: str) -> Path:
         return self.dir / f'{name}.partial'
@@ -616,8 +618,7 @@ class AnalysisOutputs:
 
         ``summary`` (:func:`bag.analyze.summary_dict`) gains ``complete: true``,
         ``interrupted: false``, ``analysed_until_ns`` (last sample's stamp), ``partial_files: []``
-        and the writers' timings under ``timings_s`` (``write_samples``, ``write_results``,
-        ``write_plot`` and their sum ``write``, in seconds).
+        and the writers' timings under ``timings_s`` (:attr:`timings`).
         """
         self.finish()
         for name in self.names:
@@ -665,9 +666,7 @@ class AnalysisOutputs:
         summary = dict(summary)
         timings = summary.get('timings_s')
         if isinstance(timings, dict):
-            mine = self.timings
-            summary['timings_s'] = dict(timings) | mine | {
-                'write': mine['write_wait'] + mine['write_plot']}
+            summary['timings_s'] = dict(timings) | self.timings
         summary['complete'] = complete
         summary['interrupted'] = interrupted
         summary['analysed_until_ns'] = self.last_ns
