@@ -253,14 +253,22 @@ class TestSqueeze:
         from grasp_stiffness_ros.ros.diagnostics import diagnostic_array
         h, rows, reference, core = run
         node = h.node
-        n = len(h.diagnostics)
-        node._publish_diagnostics()
-        assert h.spin_until(lambda: len(h.diagnostics) > n)
+        # The timers run in the spin below: the diagnostics timer would close a rate period
+        # (and publish its own array) between the node's publication and the reference.
+        node._diag_timer.cancel()
+        try:
+            h.spin_for(0.3)  # an array the timer published before it stopped arrives first
+            n = len(h.diagnostics)
+            node._publish_diagnostics()
+            expected = diagnostic_array(
+                node.get_clock().now().to_msg(), node.get_name(), node.config, node.monitor,
+                node.monitor.last_state, node._alerts, node._rate.rates, node._rate.counts,
+                node.topics, node._watchdog)
+            assert h.spin_until(lambda: len(h.diagnostics) > n)
+        finally:
+            node._diag_timer.reset()
+        assert len(h.diagnostics) == n + 1
         got = h.diagnostics[-1]
-        expected = diagnostic_array(
-            got.header.stamp, node.get_name(), node.config, node.monitor,
-            node.monitor.last_state, node._alerts, node._rate.rates, node._rate.counts,
-            node.topics, node._watchdog)
 
         def fields(msg):
             return [(s.level, s.name, s.message, s.hardware_id,

@@ -124,26 +124,49 @@ def test_signal_under_a_flood_exits_0_without_a_trace(flood, probe, sig, executo
 
 
 def _replay(*args: str) -> subprocess.Popen:
+    env = node_env(DOMAIN)
+    env['PYTHONFAULTHANDLER'] = '1'  # SIGABRT on a hang prints every thread's stack
     return subprocess.Popen(
-        [sys.executable, '-m', 'grasp_stiffness_ros', 'replay', *args], env=node_env(DOMAIN),
+        [sys.executable, '-m', 'grasp_stiffness_ros', 'replay', *args], env=env,
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+
+
+def _finish(proc: subprocess.Popen, timeout: float = 30.0) -> str:
+    """Wait for ``proc``; on a hang, fail with its output and the stacks of its threads."""
+    try:
+        out, _ = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.send_signal(signal.SIGABRT)
+        try:
+            out, _ = proc.communicate(timeout=10)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            out, _ = proc.communicate()
+        pytest.fail(f'still running {timeout:g} s after the signal:\n{out}')
+    return out
 
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_replay_signalled_while_it_plays_into_the_node_exits_0(probe, sig):
     bag = bundled_bag('three_finger_hold')
+    config = load_config(bag / 'grasp_monitor.yaml')
+    # The node's topics only: the bag's ground-truth topics have no subscriber to wait for.
+    wrenches = ['/' + f.wrench_topic.lstrip('/') for f in config.contacts]
     node = start_node(DOMAIN, '--params-file', str(bag / 'grasp_monitor.yaml'))
     lines = read_until(node, 'monitoring 3 fingers')
     try:
         for _ in range(REPEATS):
-            replay = _replay(str(bag), '--loop', '--wait-subscribers', '1')
+            replay = _replay(str(bag), '--loop', '--wait-subscribers', '1', '--topics',
+                             *wrenches)
             try:
-                assert probe.wait_for(300), 'the node computed nothing from the replay'
+                computed = probe.wait_for(300)
             finally:
                 replay.send_signal(sig)
-                out, _ = replay.communicate(timeout=30)
+                out = _finish(replay)
+            assert computed, f'the node computed nothing from the replay:\n{out}'
             _assert_clean(replay.returncode, out)
             assert 'stopped' in out, out
+            assert 'not every topic' not in out, out
     finally:
         code, out = stop_node(node, signal.SIGINT)
     _assert_clean(code, ''.join(lines) + out)
@@ -162,7 +185,7 @@ def test_demo_signalled_while_it_plays_stops_the_node_and_says_so(probe, sig):
         assert probe.wait_for(300), 'the demo node computed nothing'
     finally:
         proc.send_signal(sig)
-        out, _ = proc.communicate(timeout=60)
+        out = _finish(proc, timeout=60.0)
     text = ''.join(lines) + out
     assert proc.returncode == 130, text
     assert 'Traceback' not in text and 'FATAL' not in text, text

@@ -35,7 +35,7 @@ import signal
 import sys
 import threading
 import time
-from typing import Any, Sequence
+from typing import Any, Iterable, Sequence
 
 from ..bag.errors import BagError, BagTopicError, BagTruncatedError
 from ..bag.reader import BagSource, normalize_msgtype
@@ -144,7 +144,8 @@ def replay(bag: str | Path, *, rate: float = 1.0, loop: bool = False, clock: boo
     node_name : str
         Name of the replay node.
     flush_timeout : float
-        Seconds to wait at the end for reliable subscribers to acknowledge everything.
+        Seconds to wait at the end, for all publishers together, for reliable subscribers to
+        acknowledge everything.
 
     Returns
     -------
@@ -227,12 +228,7 @@ def _run(source: BagSource, classes: dict[str, Any], *, rate: float, loop: bool,
             stop.set()
         finally:
             if context.ok():
-                deadline = Duration(seconds=max(flush_timeout, 0.0))
-                for pub in pubs.values():
-                    try:
-                        pub.wait_for_all_acked(deadline)
-                    except Exception:  # noqa: BLE001 - context torn down under us
-                        break
+                _flush(pubs.values(), flush_timeout, Duration)
     finally:
         if node is not None:
             try:
@@ -245,6 +241,19 @@ def _run(source: BagSource, classes: dict[str, Any], *, rate: float, loop: bool,
             except Exception:  # noqa: BLE001
                 pass
     return published
+
+
+def _flush(publishers: Iterable[Any], timeout: float, duration: Any) -> None:
+    """Wait for reliable subscribers to acknowledge, ``timeout`` seconds for all together."""
+    deadline = time.monotonic() + max(timeout, 0.0)
+    for pub in publishers:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            break
+        try:
+            pub.wait_for_all_acked(duration(seconds=left))
+        except Exception:  # noqa: BLE001 - context torn down under us
+            break
 
 
 def _one_pass(source: BagSource, pubs: dict[str, Any], ticker: _Clock | None, rate: float,
