@@ -41,8 +41,13 @@ SUBCOMMANDS = {
 }
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """Build the top-level parser with one sub-parser per subcommand."""
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """
+    Build the top-level parser with one sub-parser per subcommand.
+
+    ``only``: fill in that subcommand's arguments alone (the others keep their help line). The
+    command line names one subcommand, and importing the other modules costs some 0.4 s.
+    """
     parser = argparse.ArgumentParser(
         prog='grasp-stiffness',
         description='Grasp stability from fingertip F/T sensors: offline tools and the node.')
@@ -51,6 +56,8 @@ def build_parser() -> argparse.ArgumentParser:
     for name, (module, help_text) in SUBCOMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
         p.set_defaults(_module=module, _name=name)
+        if only is not None and name != only:
+            continue
         if name == 'monitor':
             p.add_argument('ros_args', nargs=argparse.REMAINDER,
                            help='--ros-args --params-file FILE ...')
@@ -87,7 +94,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if argv[:1] == ['--version']:  # before the parser: no subcommand module is imported
         print(f'grasp-stiffness {__version__}')
         return 0
-    parser = build_parser()
+    parser = build_parser(argv[0] if argv and argv[0] in SUBCOMMANDS else None)
     args = parser.parse_args(argv)
     if not getattr(args, 'command', None):
         parser.print_help()

@@ -28,6 +28,7 @@ import subprocess
 import sys
 import sysconfig
 
+from grasp_stiffness_ros.cli import SUBCOMMANDS
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -106,6 +107,22 @@ def test_grasp_stiffness_info_flags_exit_0_without_ros(tmp_path, flag):
     else:
         assert proc.stdout.startswith('usage: grasp-stiffness')
         assert '--version' in proc.stdout
+
+
+def test_a_subcommand_imports_its_own_module_and_not_the_others(tmp_path):
+    # Start-up is part of what analyze's user waits for: no other subcommand's module, and
+    # neither matplotlib (index.png is drawn at the end) nor scipy.spatial (epsilon, area).
+    code = ('import sys\nfrom grasp_stiffness_ros.cli import main\ntry:\n    main()\n'
+            'except SystemExit:\n    pass\nprint("MODULES", *sorted(sys.modules))')
+    proc = run_python(code, 'analyze', '--help', cwd=tmp_path, importtime=False)
+    assert proc.returncode == 0, proc.stderr
+    usage, _, modules = proc.stdout.partition('MODULES ')
+    assert usage.startswith('usage: grasp-stiffness analyze')
+    names = set(modules.split())
+    assert 'grasp_stiffness_ros.bag.analyze' in names
+    others = {module for command, (module, _) in SUBCOMMANDS.items() if command != 'analyze'}
+    assert not names & others, names & others
+    assert not {'matplotlib', 'scipy.spatial', 'rclpy'} & names
 
 
 def test_ros_arguments_are_not_the_programs_own():

@@ -58,7 +58,6 @@ import math
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.spatial import ConvexHull, QhullError
 
 __all__ = [
     'DEFAULT_EDGES',
@@ -185,6 +184,9 @@ def epsilon_of_wrenches(wrenches: ArrayLike) -> float:
     w = np.asarray(wrenches, dtype=float)
     if w.shape[0] < 7 or not np.all(np.isfinite(w)):
         return 0.0
+    # imported here: scipy.spatial is ~0.3 s of every start, and epsilon is off by default
+    from scipy.spatial import ConvexHull, QhullError
+
     try:
         hull = ConvexHull(w)
     except QhullError:

@@ -31,7 +31,6 @@ import math
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.spatial import ConvexHull, QhullError
 
 #: K counts as positive definite when lambda_min > PD_RTOL * lambda_max (round-off floor).
 PD_RTOL = 1e-9
@@ -164,6 +163,9 @@ def grasp_area(points: ArrayLike) -> float:
     centred = p - p.mean(axis=0)
     _, _, vt = np.linalg.svd(centred)
     planar = centred @ vt[:2].T
+    # imported here: scipy.spatial is ~0.3 s of every start, and only this area needs it
+    from scipy.spatial import ConvexHull, QhullError
+
     try:
         return float(ConvexHull(planar).volume)  # in 2-D, 'volume' is the area
     except QhullError:
