@@ -87,20 +87,25 @@ def monitor_main(argv: Sequence[str] | None = None) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``grasp-stiffness`` and ``python -m grasp_stiffness_ros``."""
+    """
+    Entry point of ``grasp-stiffness`` and ``python -m grasp_stiffness_ros``.
+
+    A Ctrl-C that reaches Python's default handler (while the subcommand's module is still
+    being imported, or one the command does not handle itself) is status 130, no stack trace.
+    """
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] == 'monitor':
         return monitor_main(argv[1:])
     if argv[:1] == ['--version']:  # before the parser: no subcommand module is imported
         print(f'grasp-stiffness {__version__}')
         return 0
-    parser = build_parser(argv[0] if argv and argv[0] in SUBCOMMANDS else None)
-    args = parser.parse_args(argv)
-    if not getattr(args, 'command', None):
-        parser.print_help()
-        return 2
-    mod = importlib.import_module(args._module)
     try:
+        parser = build_parser(argv[0] if argv and argv[0] in SUBCOMMANDS else None)
+        args = parser.parse_args(argv)
+        if not getattr(args, 'command', None):
+            parser.print_help()
+            return 2
+        mod = importlib.import_module(args._module)
         return int(getattr(mod, f"run_{args._name.replace('-', '_')}")(args) or 0)
     except KeyboardInterrupt:
         return 130

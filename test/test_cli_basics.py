@@ -24,6 +24,7 @@ import os
 from pathlib import Path
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import sysconfig
@@ -123,6 +124,27 @@ def test_a_subcommand_imports_its_own_module_and_not_the_others(tmp_path):
     others = {module for command, (module, _) in SUBCOMMANDS.items() if command != 'analyze'}
     assert not names & others, names & others
     assert not {'matplotlib', 'scipy.spatial', 'rclpy'} & names
+
+
+def test_ctrl_c_while_the_subcommand_is_imported_is_status_130_without_a_trace(tmp_path):
+    # The signal is sent once -X importtime shows numpy imported: analyze's own modules are
+    # still loading (scipy, pyarrow, rosbags follow). Before the fix: a KeyboardInterrupt
+    # stack trace and death by SIGINT. Later, analyze's own handling is 130 as well.
+    bag = ROOT / 'bags' / 'three_finger_hold'
+    proc = subprocess.Popen(
+        [sys.executable, '-X', 'importtime', '-c', CLI, 'analyze', str(bag), '--params',
+         str(bag / 'grasp_monitor.yaml'), '--out', str(tmp_path / 'out'), '--quiet'],
+        cwd=tmp_path, env=env_for(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    seen = []
+    for line in proc.stderr:
+        seen.append(line)
+        if re.search(r'\|\s*numpy$', line.rstrip()):
+            proc.send_signal(signal.SIGINT)
+            break
+    rest, more = proc.communicate(timeout=120)
+    text = ''.join(seen) + more
+    assert proc.returncode == 130, text[-3000:]
+    assert 'Traceback' not in text and 'KeyboardInterrupt' not in text, text[-3000:]
 
 
 def test_ros_arguments_are_not_the_programs_own():

@@ -74,6 +74,18 @@ class Probe:
             self.executor.spin_once(timeout_sec=0.05)
         return self.count >= target
 
+    def wait_quiet(self, quiet: float = 0.5, timeout: float = 30.0) -> bool:
+        """Spin until no index message came for ``quiet`` s (the node's backlog is done)."""
+        end = time.monotonic() + timeout
+        last, since = self.count, time.monotonic()
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.05)
+            if self.count != last:
+                last, since = self.count, time.monotonic()
+            elif time.monotonic() - since >= quiet:
+                return True
+        return False
+
     def close(self) -> None:
         self.executor.shutdown(timeout_sec=1.0)
         self.node.destroy_node()
@@ -156,6 +168,9 @@ def test_replay_signalled_while_it_plays_into_the_node_exits_0(probe, sig):
     lines = read_until(node, 'monitoring 3 fingers')
     try:
         for _ in range(REPEATS):
+            # The node may still be computing the last replay's backlog: its index messages
+            # must not count as this replay's (the signal would land in its start-up).
+            assert probe.wait_quiet(), 'the node kept publishing with no input'
             replay = _replay(str(bag), '--loop', '--wait-subscribers', '1', '--topics',
                              *wrenches)
             try:

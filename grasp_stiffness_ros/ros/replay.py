@@ -31,12 +31,12 @@ import argparse
 import importlib
 import logging
 from pathlib import Path
-import signal
 import sys
 import threading
 import time
 from typing import Any, Iterable, Sequence
 
+from .usage import StopRequest
 from ..bag.errors import BagError, BagTopicError, BagTruncatedError
 from ..bag.reader import BagSource, normalize_msgtype
 
@@ -330,35 +330,25 @@ def run_replay(args: argparse.Namespace) -> int:
     """
     if not logging.getLogger().handlers:
         logging.basicConfig(level=logging.INFO, format='%(message)s', stream=sys.stderr)
-    stop = threading.Event()
-    previous = {}
-
-    def on_signal(signum: int, frame: Any) -> None:
-        stop.set()
-
-    in_main = threading.current_thread() is threading.main_thread()
-    if in_main:
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            previous[sig] = signal.signal(sig, on_signal)
-    try:
-        count = replay(args.bag, rate=args.rate, loop=args.loop, clock=args.clock is not None,
-                       clock_rate=args.clock or 40.0, topics=args.topics,
-                       qos_depth=args.qos_depth, stop_event=stop,
-                       wait_for_subscribers=args.wait_subscribers,
-                       wait_timeout=args.wait_timeout)
-    except BagTruncatedError as err:
-        print(f'grasp-stiffness replay: {err} (published {getattr(err, "published", 0)} '
-              f'messages before the break)', file=sys.stderr)
-        return 1
-    except (BagError, BagTopicError, ValueError) as err:
-        print(f'grasp-stiffness replay: error: {err}', file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        return 0
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
-    state = 'stopped' if stop.is_set() else 'done'
+    # A signal sets the event through StopRequest's wakeup pipe: a handler calling
+    # Event.set() while the main thread waits on that event can deadlock (ros/usage.py).
+    with StopRequest() as stop:
+        try:
+            count = replay(args.bag, rate=args.rate, loop=args.loop,
+                           clock=args.clock is not None, clock_rate=args.clock or 40.0,
+                           topics=args.topics, qos_depth=args.qos_depth, stop_event=stop.event,
+                           wait_for_subscribers=args.wait_subscribers,
+                           wait_timeout=args.wait_timeout)
+        except BagTruncatedError as err:
+            print(f'grasp-stiffness replay: {err} (published {getattr(err, "published", 0)} '
+                  f'messages before the break)', file=sys.stderr)
+            return 1
+        except (BagError, BagTopicError, ValueError) as err:
+            print(f'grasp-stiffness replay: error: {err}', file=sys.stderr)
+            return 2
+        except KeyboardInterrupt:   # a second Ctrl-C while stopping
+            return 0
+    state = 'stopped' if stop.requested() else 'done'
     print(f'grasp-stiffness replay: {state}, published {count} messages', file=sys.stderr)
     return 0
 

@@ -28,6 +28,7 @@ the executor logs as ``[FATAL] Exception in 'subscriptions' callback`` with a st
 """
 from __future__ import annotations
 
+import os
 import signal
 import sys
 import threading
@@ -94,16 +95,23 @@ class StopRequest:
     SIGINT / SIGTERM as a request to stop: handlers that set a flag and never raise.
 
     Use as a context manager around the program's run (it restores the previous handlers on
-    exit); the run polls :meth:`requested` (or waits on :attr:`event`). The first signal sets
-    the flag and puts the previous handlers back, so that a second Ctrl-C interrupts a stop
-    that hangs (Python's ``KeyboardInterrupt``; SIGTERM's default: terminate). Outside the main
-    thread (where Python cannot install handlers) nothing is installed.
+    exit); the run polls :meth:`requested` or waits on :attr:`event`, from any thread. The
+    first signal sets the flag and puts the previous handlers back, so that a second Ctrl-C
+    interrupts a stop that hangs (Python's ``KeyboardInterrupt``; SIGTERM's default:
+    terminate). Outside the main thread (where Python cannot install handlers) nothing is
+    installed.
+
+    The Python handler does not set :attr:`event` itself: it runs in the main thread between
+    two bytecodes, possibly inside ``event.wait()`` while that holds the event's lock, and
+    ``Event.set()`` would then wait for the lock forever (the replay hung so, once in ~40
+    signals). Python's C-level handler writes the signal number to a wakeup pipe
+    (:func:`signal.set_wakeup_fd`) and a thread reading the pipe calls :meth:`request`.
 
     Parameters
     ----------
     on_stop : callable or None
-        Called (in the main thread, from the handler) after the flag is set, e.g. to wake a
-        waiting loop; it must not raise.
+        Called after the flag is set (on the pipe's reading thread for a signal), e.g. to wake
+        a waiting loop; it must not raise.
 
     """
 
@@ -114,13 +122,14 @@ class StopRequest:
         self.signum: int | None = None
         self._on_stop = on_stop
         self._previous: dict[int, object] = {}
+        self._wakeup: tuple[int, int] | None = None   # (write end, the previous wakeup fd)
 
     def requested(self) -> bool:
         """Tell whether a stop has been asked for (by a signal or by :meth:`request`)."""
         return self.event.is_set()
 
     def request(self, signum: int | None = None) -> None:
-        """Request the stop (what the handlers do)."""
+        """Request the stop (what a signal does); not from a signal handler."""
         if self.signum is None:
             self.signum = signum
         self.event.set()
@@ -128,12 +137,34 @@ class StopRequest:
             self._on_stop()
 
     def _handle(self, signum: int, frame: FrameType | None) -> None:
-        self.restore()  # a second signal takes the previous way
-        self.request(signum)
+        self.restore()  # a second signal takes the previous way; the pipe has the number
+
+    def _relay(self, read_fd: int) -> None:
+        try:
+            while True:
+                data = os.read(read_fd, 64)
+                if not data:            # the write end closed: restore() ran
+                    return
+                for signum in data:
+                    if signum in self.SIGNALS:
+                        self.request(signum)
+        finally:
+            os.close(read_fd)
 
     def install(self) -> StopRequest:
         """Install the handlers (main thread only); return self."""
         if threading.current_thread() is threading.main_thread() and not self._previous:
+            read_fd, write_fd = os.pipe()
+            os.set_blocking(write_fd, False)
+            try:
+                previous_fd = signal.set_wakeup_fd(write_fd, warn_on_full_buffer=False)
+            except ValueError:  # not the main interpreter
+                os.close(read_fd)
+                os.close(write_fd)
+                return self
+            self._wakeup = (write_fd, previous_fd)
+            threading.Thread(target=self._relay, args=(read_fd,), name='stop-request',
+                             daemon=True).start()
             for sig in self.SIGNALS:
                 self._previous[sig] = signal.signal(sig, self._handle)
         return self
@@ -143,6 +174,11 @@ class StopRequest:
         previous, self._previous = self._previous, {}
         for sig, handler in previous.items():
             signal.signal(sig, handler if handler is not None else signal.SIG_DFL)
+        wakeup, self._wakeup = self._wakeup, None
+        if wakeup is not None:
+            write_fd, previous_fd = wakeup
+            signal.set_wakeup_fd(previous_fd)
+            os.close(write_fd)   # the relay reads what is left, then ends
 
     def __enter__(self) -> StopRequest:
         return self.install()
