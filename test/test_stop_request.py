@@ -76,13 +76,14 @@ with StopRequest() as stop:
 
 
 def test_other_signals_through_the_wakeup_pipe_are_not_a_stop():
+    # The pipe keeps the numbers in order: SIGUSR1's byte is read (and ignored) before
+    # SIGINT's, so the stop is SIGINT's whatever the load.
     proc = run("""
-import time
 signal.signal(signal.SIGUSR1, lambda *a: None)   # its number goes through the pipe too
 with StopRequest() as stop:
     os.kill(os.getpid(), signal.SIGUSR1)
-    time.sleep(0.5)
-    print(stop.requested(), flush=True)
+    os.kill(os.getpid(), signal.SIGINT)
+    print(stop.event.wait(10.0), stop.signum == signal.SIGINT, flush=True)
 """)
     assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.strip() == 'False'
+    assert proc.stdout.strip() == 'True True'

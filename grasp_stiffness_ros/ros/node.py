@@ -77,6 +77,10 @@ from rclpy.qos import (
     DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from rclpy.signals import SignalHandlerOptions
+# Imported here, at start-up: the convex hulls (grasp area with four fingers or more,
+# Ferrari-Canny epsilon) import it lazily, which in a callback would stall the input
+# ~0.3 s (the offline commands keep it lazy).
+import scipy.spatial  # noqa: F401
 from std_msgs.msg import Float64, Float64MultiArray
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray

@@ -153,32 +153,41 @@ class StopRequest:
 
     def install(self) -> StopRequest:
         """Install the handlers (main thread only); return self."""
-        if threading.current_thread() is threading.main_thread() and not self._previous:
-            read_fd, write_fd = os.pipe()
-            os.set_blocking(write_fd, False)
-            try:
-                previous_fd = signal.set_wakeup_fd(write_fd, warn_on_full_buffer=False)
-            except ValueError:  # not the main interpreter
-                os.close(read_fd)
-                os.close(write_fd)
-                return self
-            self._wakeup = (write_fd, previous_fd)
-            threading.Thread(target=self._relay, args=(read_fd,), name='stop-request',
-                             daemon=True).start()
+        if threading.current_thread() is not threading.main_thread() or self._previous:
+            return self
+        read_fd, write_fd = os.pipe()
+        os.set_blocking(write_fd, False)
+        try:
+            previous_fd = signal.set_wakeup_fd(write_fd, warn_on_full_buffer=False)
+        except ValueError:  # not the main interpreter
+            os.close(read_fd)
+            os.close(write_fd)
+            return self
+        self._wakeup = (write_fd, previous_fd)
+        try:
+            # The handlers before the relay: the pipe keeps a signal's number until it reads.
             for sig in self.SIGNALS:
                 self._previous[sig] = signal.signal(sig, self._handle)
+            threading.Thread(target=self._relay, args=(read_fd,), name='stop-request',
+                             daemon=True).start()
+        except BaseException:   # a Ctrl-C before the handlers were in place
+            self.restore()
+            os.close(read_fd)
+            raise
         return self
 
     def restore(self) -> None:
         """Put the previous handlers back (idempotent)."""
-        previous, self._previous = self._previous, {}
-        for sig, handler in previous.items():
-            signal.signal(sig, handler if handler is not None else signal.SIG_DFL)
+        # The wakeup fd first: a signal in between finds this handler, whose restore() is a
+        # no-op by then, rather than the default one raising inside this method.
         wakeup, self._wakeup = self._wakeup, None
         if wakeup is not None:
             write_fd, previous_fd = wakeup
             signal.set_wakeup_fd(previous_fd)
             os.close(write_fd)   # the relay reads what is left, then ends
+        previous, self._previous = self._previous, {}
+        for sig, handler in previous.items():
+            signal.signal(sig, handler if handler is not None else signal.SIG_DFL)
 
     def __enter__(self) -> StopRequest:
         return self.install()
