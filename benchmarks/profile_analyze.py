@@ -19,7 +19,10 @@ Runs read + :func:`bag.analyze.run_pipeline` ``--runs`` times in one process (ea
 released before the next) and prints, per run, the wall time of: reading and decoding,
 :meth:`MonitorCore.ingest_recording` (gate + grouping), :meth:`GraspPipeline.update_many` and,
 inside it, the main thread's blocks (``_batch_block``) and the alerts (``_batch_alerts``).
-The first run also pays for first-touching fresh memory.
+Then each output of that result written alone in this thread (samples.csv, results.mcap,
+index.png: the classes ``analyze`` writes them with), CPU seconds beside wall, which is what
+the work costs however it is overlapped. The first run also pays for first-touching fresh
+memory (and the first index.png for importing matplotlib).
 
     .venv/bin/python benchmarks/profile_analyze.py [--minutes 10] [--runs 3]
 """
@@ -38,6 +41,7 @@ sys.path.insert(0, str(ROOT / 'benchmarks'))
 
 import bench_analyze  # noqa: E402
 from grasp_stiffness_ros.bag import analyze as an  # noqa: E402
+from grasp_stiffness_ros.bag import outputs  # noqa: E402
 from grasp_stiffness_ros.bag.reader import read_wrenches  # noqa: E402
 from grasp_stiffness_ros.core import monitor, pipeline  # noqa: E402
 from grasp_stiffness_ros.core.param_file import load_config  # noqa: E402
@@ -57,6 +61,32 @@ def timed(totals: dict[str, float], cls, name: str) -> None:
         finally:
             totals[name] = totals.get(name, 0.0) + time.perf_counter() - t0
     setattr(cls, name, wrapper)
+
+
+def write_alone(config, result, tmp: Path) -> dict[str, tuple[float, float]]:
+    """Write each output of ``result`` alone; return {file: (CPU s, wall s)}."""
+    def samples() -> None:
+        writer = outputs.SamplesCsv(tmp / 'samples.csv', outputs.sample_columns(config))
+        writer.write(result)
+        writer.close()
+
+    def results() -> None:
+        writer = outputs.ResultsMcap(tmp / 'results.mcap', config.grasp_frame)
+        writer.write(result)
+        writer.close()
+
+    def plot() -> None:
+        writer = outputs.IndexPlot(config)
+        writer.add(result)
+        writer.draw(tmp / 'index.png')
+
+    times = {}
+    for name, write in (('samples.csv', samples), ('results.mcap', results),
+                        ('index.png', plot)):
+        c0, w0 = time.process_time(), time.perf_counter()
+        write()
+        times[name] = (time.process_time() - c0, time.perf_counter() - w0)
+    return times
 
 
 def main() -> int:
@@ -83,6 +113,9 @@ def main() -> int:
             print(f'run {k + 1}: read {t1 - t0:.2f} s, run_pipeline {t2 - t1:.2f} s ('
                   + ', '.join(f'{name} {totals.get(name, 0.0):.2f} s' for _, name in PHASES)
                   + f') -> {total / (t2 - t0):,.0f} messages/s')
+            print('         alone: ' + ', '.join(
+                f'{name} {cpu:.2f} s CPU ({wall:.2f} s wall)'
+                for name, (cpu, wall) in write_alone(config, result, tmp).items()))
             del records, result, core
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

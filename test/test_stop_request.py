@@ -14,11 +14,11 @@
 """
 ros/usage.py StopRequest: a signal that lands while the main thread waits on the event.
 
-The replay hung once in ~40 Ctrl-C's (CI, and 2 of 250 runs here, py-spy: ``Event.set`` in the
-handler waiting for the lock that the interrupted ``Event.wait`` held). The state is made
-exactly here: the main thread holds the event's condition lock, as ``Event.wait`` does between
-its checks, when the signal's handler runs. Each case runs in a subprocess, so a hang is a
-timeout, not a hung suite.
+The replay hung on Ctrl-C (in CI, and 3 times in ~250 runs under load here; py-spy:
+``Event.set`` in the handler waiting for the lock that the interrupted ``Event.wait`` held).
+The state is made exactly here: the main thread holds the event's condition lock, as
+``Event.wait`` does between its checks, when the signal's handler runs. Each case runs in a
+subprocess, so a hang is a timeout, not a hung suite.
 """
 from __future__ import annotations
 

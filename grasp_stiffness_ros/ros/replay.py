@@ -194,7 +194,6 @@ def _run(source: BagSource, classes: dict[str, Any], *, rate: float, loop: bool,
          wait_timeout: float, clock_rate: float, node_name: str, flush_timeout: float) -> int:
     import rclpy
     from rclpy.context import Context
-    from rclpy.duration import Duration
     from rclpy.node import Node
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
@@ -228,7 +227,7 @@ def _run(source: BagSource, classes: dict[str, Any], *, rate: float, loop: bool,
             stop.set()
         finally:
             if context.ok():
-                _flush(pubs.values(), flush_timeout, Duration)
+                _flush(pubs.values(), flush_timeout)
     finally:
         if node is not None:
             try:
@@ -243,15 +242,17 @@ def _run(source: BagSource, classes: dict[str, Any], *, rate: float, loop: bool,
     return published
 
 
-def _flush(publishers: Iterable[Any], timeout: float, duration: Any) -> None:
+def _flush(publishers: Iterable[Any], timeout: float) -> None:
     """Wait for reliable subscribers to acknowledge, ``timeout`` seconds for all together."""
+    from rclpy.duration import Duration
+
     deadline = time.monotonic() + max(timeout, 0.0)
     for pub in publishers:
         left = deadline - time.monotonic()
         if left <= 0:
             break
         try:
-            pub.wait_for_all_acked(duration(seconds=left))
+            pub.wait_for_all_acked(Duration(seconds=left))
         except Exception:  # noqa: BLE001 - context torn down under us
             break
 

@@ -103,9 +103,10 @@ class StopRequest:
 
     The Python handler does not set :attr:`event` itself: it runs in the main thread between
     two bytecodes, possibly inside ``event.wait()`` while that holds the event's lock, and
-    ``Event.set()`` would then wait for the lock forever (the replay hung so, once in ~40
-    signals). Python's C-level handler writes the signal number to a wakeup pipe
-    (:func:`signal.set_wakeup_fd`) and a thread reading the pipe calls :meth:`request`.
+    ``Event.set()`` would then wait for the lock forever (the replay hung so: in CI, and 3
+    times in ~250 signals under load here). Python's C-level handler writes the signal number
+    to a wakeup pipe (:func:`signal.set_wakeup_fd`) and a thread reading the pipe calls
+    :meth:`request`.
 
     Parameters
     ----------
@@ -164,15 +165,17 @@ class StopRequest:
             os.close(write_fd)
             return self
         self._wakeup = (write_fd, previous_fd)
+        relay = threading.Thread(target=self._relay, args=(read_fd,), name='stop-request',
+                                 daemon=True)
         try:
             # The handlers before the relay: the pipe keeps a signal's number until it reads.
             for sig in self.SIGNALS:
                 self._previous[sig] = signal.signal(sig, self._handle)
-            threading.Thread(target=self._relay, args=(read_fd,), name='stop-request',
-                             daemon=True).start()
+            relay.start()
         except BaseException:   # a Ctrl-C before the handlers were in place
             self.restore()
-            os.close(read_fd)
+            if relay.ident is None:   # never started: its read end is still ours to close
+                os.close(read_fd)
             raise
         return self
 
