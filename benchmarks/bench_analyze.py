@@ -162,7 +162,7 @@ def run_compute_process(bag: Path) -> float:
             'cfg = load_config(sys.argv[2]); '
             'topics = [a.resolve_topic(c.wrench_topic) for c in cfg.contacts]; '
             't0 = time.perf_counter(); '
-            'n = sum(len(r.stamp_ns) for r, _ in a.iter_pipeline('
+            'n = sum(len(w.result.stamp_ns) for w in a.iter_pipeline('
             'cfg, iter_wrench_windows(Path(sys.argv[1]), topics), topics)); '
             'print(time.perf_counter() - t0, n)')
     out = subprocess.run([sys.executable, '-c', code, str(bag), str(PARAMS), str(ROOT)],

@@ -31,6 +31,7 @@ import pytest
 rosbags_typesys = pytest.importorskip('rosbags.typesys')
 rosbag2 = pytest.importorskip('rosbags.rosbag2')
 pytest.importorskip('mcap')
+from rosbags.highlevel import AnyReader, AnyReaderError  # noqa: E402, I100
 
 TS = rosbags_typesys.get_typestore(rosbags_typesys.Stores.ROS2_JAZZY)
 T = TS.types
@@ -233,6 +234,22 @@ def test_sqlite_bag_goes_through_rosbags(tmp_path):
     assert_matches(records, messages)
     with pytest.raises(BagError, match='fast path'):
         read_wrenches(bag, TOPICS, engine='fast')
+
+
+def test_bag_without_message_definitions_reads_with_the_jazzy_types(tmp_path):
+    # An older rosbag2 sqlite3 bag carries no definitions: rosbags needs a default typestore,
+    # which BagSource builds only then (it costs ~0.3 s that a bag with definitions skips).
+    import sqlite3
+    messages = make_messages(count=300, ties=False)
+    bag = write_rosbags(tmp_path / 'bag', messages, storage='sqlite3')
+    with sqlite3.connect(next(bag.glob('*.db3'))) as db:
+        db.execute('DELETE FROM message_definitions')
+    with pytest.raises(AnyReaderError, match='no type definitions'):
+        with AnyReader([bag]):
+            pass
+    records = read_wrenches(bag, TOPICS)
+    assert records.engine == 'rosbags'
+    assert_matches(records, messages)
 
 
 def test_time_range_is_inclusive_in_ns_and_relative_in_s(tmp_path):

@@ -19,6 +19,7 @@ robustness of the hot path.
 """
 import math
 
+from grasp_stiffness_ros.core.batch import concatenate_results
 from grasp_stiffness_ros.core.config import config_from_parameters
 from grasp_stiffness_ros.core.monitor import MonitorCore
 from grasp_stiffness_ros.core.pipeline import GraspPipeline
@@ -271,6 +272,41 @@ def test_mixing_update_and_update_many_equals_all_per_sample(model):
     assert mixed._contact_run == reference._contact_run
     for a, b in zip(mixed._previous_x, reference._previous_x):
         np.testing.assert_allclose(a, b, atol=1e-15)
+
+
+def test_batches_begun_before_the_previous_completes_equal_one_batch():
+    # iter_pipeline begins a window's batch before it completes the previous one, so the eigen
+    # worker still holds the previous window's blocks: the results and the state handed back
+    # must be those of one batch over all the samples.
+    rng = np.random.default_rng(37)
+    n = 900
+    W, stale = random_sample_wrenches(rng, n)
+    rejected = rng.random((n, 3)) < 0.02
+    cfg = config_from_parameters(paper_grasp_parameters(characteristic_length=0.0,
+                                                        alert_clear_samples=3))
+    whole = GraspPipeline(cfg)
+    want = whole.update_many(np.arange(n), W, stale, rejected, chunk_size=n,
+                             raw_min_eigenvalue=True)
+    overlapped = GraspPipeline(cfg)
+    bounds = [0, 250, 251, 640, n]
+    parts, waiting = [], None
+    for lo, hi in zip(bounds, bounds[1:]):
+        begun = overlapped.begin_many(np.arange(lo, hi), W[lo:hi], stale[lo:hi],
+                                      rejected[lo:hi], chunk_size=16, raw_min_eigenvalue=True)
+        if waiting is not None:
+            parts.append(waiting.complete())
+        waiting = begun
+    parts.append(waiting.complete())
+    with pytest.raises(RuntimeError):
+        waiting.complete()
+    got = concatenate_results(parts)
+    for name in ('stiffness', 'index', 'raw_min', 'eigenvalues', 'positive_definite', 'status',
+                 'in_contact', 'frame_grasp', 'level', 'alerts_changed', 'hertz_caveat'):
+        np.testing.assert_array_equal(getattr(got, name), getattr(want, name), err_msg=name)
+    assert got.alerts == want.alerts
+    assert overlapped.tracker.state() == whole.tracker.state()
+    assert overlapped._contact_run == whole._contact_run
+    assert overlapped._previous_x == whole._previous_x
 
 
 @pytest.mark.parametrize('model,geometric', [('soft_finger', False), ('paper', False),

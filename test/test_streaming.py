@@ -27,6 +27,7 @@ from grasp_stiffness_ros.bag.analyze import alert_events, AlertEvents, iter_pipe
 from grasp_stiffness_ros.bag.reader import iter_wrench_windows, read_wrenches
 from grasp_stiffness_ros.core.batch import concatenate_results
 from grasp_stiffness_ros.core.config import config_from_parameters
+from grasp_stiffness_ros.core.eigen_worker import BATCH_CHUNK
 from grasp_stiffness_ros.core.monitor import MonitorCore
 from grasp_stiffness_ros.core.param_file import load_config, load_parameters
 from grasp_stiffness_ros.core.state import GatheredWrenches
@@ -224,20 +225,27 @@ def test_pipeline_and_alert_events_window_by_window(bag):
     topics = ['/' + f.wrench_topic.lstrip('/') for f in config.contacts]
     records = read_wrenches(bag, topics)
     want, ref_core = run_pipeline(config, records, topics)
+    want_monitor = ref_core.watch.take_events()
     rng = np.random.default_rng(7)
-    sizes = random_sizes(rng, len(records), 1, 3000)
-    results = []
-    events = AlertEvents()
-    got_events = []
-    core = None
-    for result, core in iter_pipeline(config, records_windows(records, sizes), topics):
-        results.append(result)
-        got_events += events.add(result)
-    got = concatenate_results(results)
-    assert_results_equal(got, want)
-    assert got_events == alert_events(want, config.fingers)
-    assert dict(core.rejected) == dict(ref_core.rejected)
-    assert core.samples == ref_core.samples == len(want.stamp_ns)
+    # small windows, and windows of more than a block (BATCH_CHUNK samples): their eigenvalues
+    # are still on the eigen worker when the next window begins
+    for sizes in (random_sizes(rng, len(records), 1, 3000),
+                  random_sizes(rng, len(records), 3 * BATCH_CHUNK + 1, 5 * BATCH_CHUNK)):
+        results = []
+        events = AlertEvents()
+        got_events, got_monitor = [], []
+        core = None
+        for result, core, monitor_events in iter_pipeline(
+                config, records_windows(records, sizes), topics):
+            results.append(result)
+            got_events += events.add(result)
+            got_monitor += monitor_events
+        got = concatenate_results(results)
+        assert_results_equal(got, want)
+        assert got_events == alert_events(want, config.fingers)
+        assert got_monitor == want_monitor
+        assert dict(core.rejected) == dict(ref_core.rejected)
+        assert core.samples == ref_core.samples == len(want.stamp_ns)
 
 
 def test_window_reader_equals_the_whole_read(tmp_path):

@@ -54,7 +54,7 @@ import math
 from pathlib import Path
 import sys
 import time
-from typing import Any, Iterable, Iterator, Sequence
+from typing import Any, Iterable, Iterator, NamedTuple, Sequence
 
 import numpy as np
 
@@ -66,7 +66,7 @@ from .outputs import AnalysisOutputs, clear_outputs, FORMATS, Progress, write_su
 from .poses import feed_poses, read_finger_poses
 from .reader import DEFAULT_WINDOW_MESSAGES, iter_wrench_windows, WrenchRecords
 from ..core.alerts import alert_message
-from ..core.batch import concatenate_results
+from ..core.batch import concatenate_results, PendingBatch
 from ..core.config import GraspConfig
 from ..core.conventions import ALERT_LEVELS, FINGER_STATUS_NAMES
 from ..core.errors import GraspConfigError
@@ -123,15 +123,20 @@ def _window_inputs(config: GraspConfig, records: WrenchRecords, topics: Sequence
             order_finger[keep], records.order_index[keep], logs, logs)
 
 
-def _evaluate(core: MonitorCore, rec: Any) -> BatchResult:
-    """Evaluate grouped samples (``RecordingSamples``), continuing the pipeline's state."""
+def _begin(core: MonitorCore, rec: Any) -> PendingBatch:
+    """Begin evaluating grouped samples (``RecordingSamples``), continuing the pipeline's state."""
     samples = rec.samples
     # Gathered block by block (no (N, F, 6) copy); lambda_min(K) is a samples.csv column,
     # computed here with the rest, not while writing.
-    result = core.pipeline.update_many(
+    return core.pipeline.begin_many(
         samples.stamp_ns, GatheredWrenches(rec.corrected, samples.index), samples.stale,
         rec.rejected, raw_min_eigenvalue=True, poses=core.sample_poses(samples))
-    core.samples += len(samples)
+
+
+def _complete(core: MonitorCore, pending: PendingBatch) -> BatchResult:
+    """Complete :func:`_begin`'s batch and count its samples and rejections in ``core``."""
+    result = pending.complete()
+    core.samples += len(result.stamp_ns)
     for j in range(len(core.names)):
         codes = result.status[:, j]
         for code, name in enumerate(FINGER_STATUS_NAMES):
@@ -142,6 +147,11 @@ def _evaluate(core: MonitorCore, rec: Any) -> BatchResult:
                 core.rejected[name] += n
                 core.finger_rejected[j][name] += n
     return result
+
+
+def _evaluate(core: MonitorCore, rec: Any) -> BatchResult:
+    """Evaluate grouped samples (``RecordingSamples``), continuing the pipeline's state."""
+    return _complete(core, _begin(core, rec))
 
 
 def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
@@ -178,22 +188,46 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
 
 
 def iter_pipeline(config: GraspConfig, windows: Iterable[WrenchRecords], topics: Sequence[str],
-                  poses: dict | None = None) -> Iterator[tuple[BatchResult, MonitorCore]]:
+                  poses: dict | None = None) -> Iterator[Window]:
     """
     Gate, synchronise and evaluate a recording window by window; yield each window's result.
 
     ``windows``: consecutive pieces of the recording (:func:`bag.reader.iter_wrench_windows`).
-    Yields ``(BatchResult of the samples decided in that window, core)``, then once more for
-    the samples decided at the end; concatenated (:func:`core.batch.concatenate_results`)
-    they equal :func:`run_pipeline` on the whole recording, and the core ends with the same
+    Yields a :class:`Window` (the ``BatchResult`` of the samples decided in that window, the
+    core, the monitor's own alert events of that window), then one more for the samples
+    decided at the end; the results concatenated (:func:`core.batch.concatenate_results`)
+    equal :func:`run_pipeline` on the whole recording, and the core ends with the same
     counters.
+
+    A window's eigenvalues are decomposed on the eigen worker while this thread reads, gates
+    and assembles the next window: each window is yielded once the next has begun.
     """
     core = MonitorCore(config)
     feed_poses(core, poses or {})  # contacts.<f>.pose_topic (bag/poses.py)
+    waiting: tuple[PendingBatch, list] | None = None
     for records in windows:
         rec = core.ingest_window(*_window_inputs(config, records, topics))
-        yield _evaluate(core, rec), core
-    yield _evaluate(core, core.finish()), core
+        begun = (_begin(core, rec), core.watch.take_events())
+        if waiting is not None:
+            yield Window(_complete(core, waiting[0]), core, waiting[1])
+        waiting = begun
+    rec = core.finish()
+    begun = (_begin(core, rec), core.watch.take_events())
+    if waiting is not None:
+        yield Window(_complete(core, waiting[0]), core, waiting[1])
+    yield Window(_complete(core, begun[0]), core, begun[1])
+
+
+class Window(NamedTuple):
+    """One window of :func:`iter_pipeline`."""
+
+    #: The samples decided in the window.
+    result: BatchResult
+    #: The monitor core. Its sample and status counts end with this window; what the gates
+    #: count while ingesting includes the next window, already begun.
+    core: MonitorCore
+    #: The monitor's own alert events of the window (not_monitored, clock_jump), in order.
+    monitor_events: list[dict[str, Any]]
 
 
 class AlertEvents:
@@ -452,11 +486,11 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
         source = _timed(_guarded(windows, broke), timings, 'read_decode')
         t1 = time.perf_counter()
         poses = read_finger_poses(Path(bag), config, remap, start_s=start_s, end_s=end_s)
-        for result, core in iter_pipeline(config, source, topics, poses):
+        for result, core, monitor_events in iter_pipeline(config, source, topics, poses):
             t2 = time.perf_counter()
             timings['compute'] += t2 - t1
             # the sample alerts' events and the monitor's own (not_monitored, clock_jump)
-            events = tracker.add(result) + core.watch.take_events()
+            events = tracker.add(result) + monitor_events
             events.sort(key=lambda e: e['stamp_ns'])
             with deferred_signals():   # a window is written whole, or not at all
                 writer.write_window(result, events)

@@ -178,16 +178,21 @@ class BagSource:
         raise BagError(path, f'unrecognised storage file {path.suffix!r} (expected .mcap or .db3)')
 
     def _open(self) -> None:
-        from rosbags.highlevel import AnyReader
+        from rosbags.highlevel import AnyReader, AnyReaderError
         bound_rosbags_decompressors()   # rosbags may decompress chunks while opening
-        default = _jazzy_typestore()
         try:
-            reader = AnyReader([self._open_path], default_typestore=default)
-            reader.open()
+            try:
+                # A bag that carries its message definitions (MCAP) needs no default types:
+                # building rosbags' Jazzy store takes ~0.3 s, so only a bag without them pays.
+                reader = AnyReader([self._open_path])
+                reader.open()
+            except AnyReaderError:  # e.g. a sqlite3 bag of an older ROS, without definitions
+                reader = AnyReader([self._open_path], default_typestore=_jazzy_typestore())
+                reader.open()
         except Exception as err:  # noqa: BLE001 - rosbags raises many kinds here
             if not self.fast_capable:
                 raise BagError(self.path, f'cannot open ({err})') from err
-            self.typestore = default
+            self.typestore = _jazzy_typestore()
             self._open_damaged(err)
             return
         self._reader = reader

@@ -84,6 +84,27 @@ def _elliptic_block(fm, P, Q, tau, point, cfg) -> tuple:
         partial_slip=cfg.partial_slip, normal=cfg.normal_stiffness) + (d1,)
 
 
+@dataclasses.dataclass
+class PendingBatch:
+    """A batch begun by :meth:`BatchPath.begin_many`; :meth:`complete` it once."""
+
+    pipeline: BatchPath
+    result: BatchResult
+    blocks: list[slice]
+    jobs: list[tuple[Future, Callable[[], None]]]
+    wrenches: NDArray[np.float64] | GatheredWrenches
+    rejected: NDArray[np.bool_] | None
+    poses: SamplePoses | None
+    done: bool = False
+
+    def complete(self) -> BatchResult:
+        """Wait for the eigenvalues, evaluate the measures and alerts; return the result."""
+        if self.done:
+            raise RuntimeError('this batch is already complete')
+        self.done = True
+        return self.pipeline._complete_many(self)
+
+
 class BatchPath:
     """
     The batch twin of the per-sample path, mixed into ``GraspPipeline``.
@@ -101,6 +122,9 @@ class BatchPath:
                     poses: SamplePoses | None = None) -> BatchResult:
         """
         Evaluate N samples at once; same numbers as N calls of :meth:`update`.
+
+        :meth:`begin_many` then :meth:`PendingBatch.complete`; a caller with more work
+        for this thread (the next window of a recording) may do it between the two.
 
         Continues from (and updates) the pipeline's state — alerts, contact counts and the
         contact-frame memory — so batches and per-sample updates can be mixed.
@@ -123,6 +147,25 @@ class BatchPath:
             Per-sample sensor poses, pose_stale and rejected-pose flags (:mod:`poses`); without
             it every sample uses the parameter poses.
 
+        """
+        return self.begin_many(stamps_ns, wrenches, stale, rejected, chunk_size=chunk_size,
+                               raw_min_eigenvalue=raw_min_eigenvalue, poses=poses).complete()
+
+    def begin_many(self, stamps_ns: Sequence[int],
+                   wrenches: NDArray[np.float64] | GatheredWrenches,
+                   stale: NDArray[np.bool_] | None = None,
+                   rejected: NDArray[np.bool_] | None = None, *,
+                   chunk_size: int = BATCH_CHUNK,
+                   raw_min_eigenvalue: bool = False,
+                   poses: SamplePoses | None = None) -> PendingBatch:
+        """
+        Start :meth:`update_many` (same arguments): every block but eigenvalues and alerts.
+
+        The eigenvalue jobs are queued on the eigen worker; :meth:`PendingBatch.complete`
+        waits for them and evaluates the measures and the alerts. What the next batch's blocks
+        use (contact-frame memory) is updated here, what they do not (alerts, contact counts,
+        the Hertz caveat) by ``complete``: a second batch may begin before the first
+        completes, as long as they complete in the order they began.
         """
         cfg = self.config
         if not isinstance(wrenches, GatheredWrenches):
@@ -182,11 +225,17 @@ class BatchPath:
                     job()
                 else:
                     jobs.append((pool.submit(job), job))
-        finish(jobs)
-        if measures is not None:
-            self._batch_measures(r, blocks, wrenches)
         self._batch_memory = (tuple(self._previous_x), tuple(carry))
+        return PendingBatch(self, r, blocks, jobs, wrenches, rejected, poses)
+
+    def _complete_many(self, pending: PendingBatch) -> BatchResult:
+        """Finish :meth:`update_many`: await the eigenvalues, evaluate measures and alerts."""
+        r, blocks = pending.result, pending.blocks
+        finish(pending.jobs)
+        if self._measures is not None:
+            self._batch_measures(r, blocks, pending.wrenches)
         # The alerts need the index: block after block, carrying their state.
+        rejected, poses = pending.rejected, pending.poses
         for rows in blocks:
             self._batch_alerts(r, rows, None if rejected is None else rejected[rows],
                                None if poses is None else poses.stale[rows])
