@@ -17,14 +17,18 @@ Where ``analyze``'s time goes: its phases on the bench_analyze bag (not a benchm
 
 Runs read + :func:`bag.analyze.run_pipeline` ``--runs`` times in one process (each run's arrays
 released before the next) and prints, per run, the wall time of: reading and decoding,
-:meth:`MonitorCore.ingest_recording` (gate + grouping), :meth:`GraspPipeline.update_many` and,
-inside it, the main thread's blocks (``_batch_block``) and the alerts (``_batch_alerts``).
+:meth:`MonitorCore.ingest_recording` (gate + grouping), :meth:`GraspPipeline.begin_many` and,
+inside it, the main thread's blocks (``_batch_block``), :meth:`PendingBatch.complete` (waiting
+for the eigen worker, taking back its blocks not started) and, inside it, the alerts
+(``_batch_alerts``); read + run_pipeline's CPU seconds (both threads) beside its wall.
 Then each output of that result written alone in this thread (samples.csv, results.mcap,
 index.png: the classes ``analyze`` writes them with), CPU seconds beside wall, which is what
 the work costs however it is overlapped. The first run also pays for first-touching fresh
 memory (and the first index.png for importing matplotlib).
 
-    .venv/bin/python benchmarks/profile_analyze.py [--minutes 10] [--runs 3]
+    .venv/bin/python benchmarks/profile_analyze.py [--minutes 10] [--runs 3] [--bag BAG]
+
+``--bag`` takes a bag bench_analyze generated (``--keep``) instead of generating one.
 """
 from __future__ import annotations
 
@@ -43,11 +47,12 @@ import bench_analyze  # noqa: E402
 from grasp_stiffness_ros.bag import analyze as an  # noqa: E402
 from grasp_stiffness_ros.bag import outputs  # noqa: E402
 from grasp_stiffness_ros.bag.reader import read_wrenches  # noqa: E402
-from grasp_stiffness_ros.core import monitor, pipeline  # noqa: E402
+from grasp_stiffness_ros.core import batch, monitor, pipeline  # noqa: E402
 from grasp_stiffness_ros.core.param_file import load_config  # noqa: E402
 
-PHASES = ((monitor.MonitorCore, 'ingest_recording'), (pipeline.GraspPipeline, 'update_many'),
-          (pipeline.GraspPipeline, '_batch_block'), (pipeline.GraspPipeline, '_batch_alerts'))
+PHASES = ((monitor.MonitorCore, 'ingest_recording'), (pipeline.GraspPipeline, 'begin_many'),
+          (pipeline.GraspPipeline, '_batch_block'), (batch.PendingBatch, 'complete'),
+          (pipeline.GraspPipeline, '_batch_alerts'))
 
 
 def timed(totals: dict[str, float], cls, name: str) -> None:
@@ -93,6 +98,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
     parser.add_argument('--minutes', type=float, default=10.0)
     parser.add_argument('--runs', type=int, default=3)
+    parser.add_argument('--bag', type=Path, help='a bag of bench_analyze (default: generate)')
     args = parser.parse_args()
     config = load_config(bench_analyze.SOURCE / 'grasp_monitor.yaml')
     totals: dict[str, float] = {}
@@ -100,19 +106,26 @@ def main() -> int:
         timed(totals, cls, name)
     tmp = Path(tempfile.mkdtemp(prefix='profile_analyze_'))
     try:
-        bag = tmp / 'bag'
-        total = bench_analyze.generate(bag, args.minutes)
+        bag = args.bag or tmp / 'bag'
+        if args.bag is None:
+            total = bench_analyze.generate(bag, args.minutes)
+        else:
+            total = sum(len(t.stamp_ns) for t in read_wrenches(
+                bag, list(bench_analyze.TOPICS)).topics.values())
         print(f'bag: {total:,} messages')
         for k in range(args.runs):
             totals.clear()
+            c0 = time.process_time()
             t0 = time.perf_counter()
             records = read_wrenches(bag, list(bench_analyze.TOPICS))
             t1 = time.perf_counter()
             result, core = an.run_pipeline(config, records, bench_analyze.TOPICS)
             t2 = time.perf_counter()
+            cpu = time.process_time() - c0
             print(f'run {k + 1}: read {t1 - t0:.2f} s, run_pipeline {t2 - t1:.2f} s ('
                   + ', '.join(f'{name} {totals.get(name, 0.0):.2f} s' for _, name in PHASES)
-                  + f') -> {total / (t2 - t0):,.0f} messages/s')
+                  + f') -> {total / (t2 - t0):,.0f} messages/s; read + run_pipeline '
+                  f'{cpu:.2f} s CPU ({t2 - t0:.2f} s wall)')
             print('         alone: ' + ', '.join(
                 f'{name} {cpu:.2f} s CPU ({wall:.2f} s wall)'
                 for name, (cpu, wall) in write_alone(config, result, tmp).items()))
