@@ -154,6 +154,44 @@ def feed_offline(core, msgs):
         rec.rejected, poses=core.sample_poses(samples))
 
 
+def feed_windowed(core, msgs, size: int):
+    """Run :func:`feed_offline` window by window (``size`` wrench messages each), joined."""
+    from grasp_stiffness_ros.core.batch import concatenate_results
+    from grasp_stiffness_ros.core.state import GatheredWrenches
+    F = len(core.names)
+    for j in range(F):
+        rows = [m for m in msgs if m[0] == 'pose' and m[1] == j]
+        if core.pose_histories[j] is not None:
+            core.add_recorded_poses(
+                j, np.array([m[2] for m in rows], np.int64),
+                np.array([m[3] == core.config.grasp_frame for m in rows], bool),
+                np.array([m[4] for m in rows], float).reshape(-1, 3),
+                np.array([m[5] for m in rows], float).reshape(-1, 4))
+    wrench_msgs = [m for m in msgs if m[0] == 'wrench']
+
+    def evaluate(rec):
+        samples = rec.samples
+        return core.pipeline.update_many(
+            samples.stamp_ns, GatheredWrenches(rec.corrected, samples.index), samples.stale,
+            rec.rejected, poses=core.sample_poses(samples))
+    parts = []
+    for lo in range(0, len(wrench_msgs), size):
+        window = wrench_msgs[lo:lo + size]
+        rows = [[m for m in window if m[1] == j] for j in range(F)]
+        order, seen = [], [0] * F
+        for m in window:
+            order.append((m[1], seen[m[1]]))
+            seen[m[1]] += 1
+        stamps = [np.array([m[2] for m in r], np.int64) for r in rows]
+        parts.append(evaluate(core.ingest_window(
+            stamps, [np.ones(len(t), bool) for t in stamps],
+            [np.array([m[3] for m in r], float).reshape(-1, 6) for r in rows],
+            np.array([o[0] for o in order], np.int64), np.array([o[1] for o in order], np.int64),
+            None)))
+    parts.append(evaluate(core.finish()))
+    return concatenate_results(parts)
+
+
 def fixed_pose_parameters(cfg, poses) -> dict[str, object]:
     """Give the scenario's parameters with ``poses`` [(p, q) per finger] as parameter poses."""
     values = parameters()

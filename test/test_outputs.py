@@ -303,6 +303,23 @@ def test_interruption_leaves_partial_files_and_says_how_far(analysed, tmp_path):
         assert reader.topics['/grasp_monitor/stability_index'].msgcount == 2500
 
 
+def test_small_windows_write_the_same_files_as_one_window(tmp_path):
+    # corrupt_input rejects messages for several reasons on several fingers: the counts arrive
+    # window by window in another order than in one window, but the files are the same bytes
+    # (summary.json's timings aside).
+    bag = ROOT / 'bags' / 'corrupt_input'
+    texts = {}
+    for size in (10**9, 2000):
+        out = tmp_path / str(size)
+        analyze(bag, bag / 'grasp_monitor.yaml', out, window_messages=size)
+        summary = json.loads((out / 'summary.json').read_text())
+        assert summary['rejected_per_finger'] and summary['complete'] is True
+        del summary['timings_s']
+        texts[size] = (json.dumps(summary), (out / 'samples.csv').read_bytes(),
+                       (out / 'results.mcap').read_bytes())
+    assert texts[2000] == texts[10**9]
+
+
 def test_ctrl_c_while_writing_keeps_partial_files(tmp_path, monkeypatch):
     # Ctrl-C (a real SIGINT: it reaches the main thread) while results.mcap's writer thread
     # writes the second window. The windows already handed to the writers are written whole.

@@ -274,7 +274,17 @@ def test_mixing_update_and_update_many_equals_all_per_sample(model):
         np.testing.assert_allclose(a, b, atol=1e-15)
 
 
-def test_batches_begun_before_the_previous_completes_equal_one_batch():
+def _with_measures(**extra):
+    params = paper_grasp_parameters(**extra)
+    for f in params['fingers']:
+        params[f'contacts.{f}.force_noise_std'] = 0.05
+        params[f'contacts.{f}.torque_noise_std'] = 0.002
+    params.update({'object.mass': 0.2, 'object.inertia': [2e-4, 1.5e-4, 1e-4, 1e-5, 0.0, 0.0]})
+    return params
+
+
+@pytest.mark.parametrize('measures', [False, True], ids=['default', 'index_std+frequency'])
+def test_batches_begun_before_the_previous_completes_equal_one_batch(measures):
     # iter_pipeline begins a window's batch before it completes the previous one, so the eigen
     # worker still holds the previous window's blocks: the results and the state handed back
     # must be those of one batch over all the samples.
@@ -282,8 +292,9 @@ def test_batches_begun_before_the_previous_completes_equal_one_batch():
     n = 900
     W, stale = random_sample_wrenches(rng, n)
     rejected = rng.random((n, 3)) < 0.02
-    cfg = config_from_parameters(paper_grasp_parameters(characteristic_length=0.0,
-                                                        alert_clear_samples=3))
+    params = (_with_measures if measures else paper_grasp_parameters)(
+        characteristic_length=0.0, alert_clear_samples=3)
+    cfg = config_from_parameters(params)
     whole = GraspPipeline(cfg)
     want = whole.update_many(np.arange(n), W, stale, rejected, chunk_size=n,
                              raw_min_eigenvalue=True)
@@ -300,13 +311,30 @@ def test_batches_begun_before_the_previous_completes_equal_one_batch():
     with pytest.raises(RuntimeError):
         waiting.complete()
     got = concatenate_results(parts)
-    for name in ('stiffness', 'index', 'raw_min', 'eigenvalues', 'positive_definite', 'status',
-                 'in_contact', 'frame_grasp', 'level', 'alerts_changed', 'hertz_caveat'):
+    names = ['stiffness', 'index', 'raw_min', 'eigenvalues', 'positive_definite', 'status',
+             'in_contact', 'frame_grasp', 'level', 'alerts_changed', 'hertz_caveat']
+    if measures:
+        names += ['index_std', 'natural_frequency_min']
+        assert np.isfinite(want.index_std).any() and np.isfinite(want.natural_frequency_min).any()
+    for name in names:
         np.testing.assert_array_equal(getattr(got, name), getattr(want, name), err_msg=name)
     assert got.alerts == want.alerts
     assert overlapped.tracker.state() == whole.tracker.state()
     assert overlapped._contact_run == whole._contact_run
+    assert overlapped._caveat == whole._caveat
     assert overlapped._previous_x == whole._previous_x
+
+
+def test_batches_complete_in_the_order_they_began():
+    rng = np.random.default_rng(41)
+    W, stale = random_sample_wrenches(rng, 40)
+    pipe = GraspPipeline(config_from_parameters(paper_grasp_parameters()))
+    first = pipe.begin_many(np.arange(20), W[:20], stale[:20])
+    second = pipe.begin_many(np.arange(20, 40), W[20:], stale[20:])
+    with pytest.raises(RuntimeError, match='order they began'):
+        second.complete()
+    first.complete()
+    second.complete()
 
 
 @pytest.mark.parametrize('model,geometric', [('soft_finger', False), ('paper', False),

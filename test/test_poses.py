@@ -27,8 +27,8 @@ from grasp_stiffness_ros.core.poses import (
     check_pose, pose_from_quaternion, PoseHistory, recorded_poses, sample_pose_index)
 import numpy as np
 from pose_scenario import (
-    alert_runs, config, DT_NS, feed_live, feed_offline, fixed_pose_parameters, GRASP_FRAME,
-    messages, pose_at, POSE_EVERY, T0_NS, wrench_at)
+    alert_runs, config, DT_NS, feed_live, feed_offline, feed_windowed, fixed_pose_parameters,
+    GRASP_FRAME, messages, pose_at, POSE_EVERY, T0_NS, wrench_at)
 import pytest
 from scipy.spatial.transform import Rotation
 
@@ -215,6 +215,20 @@ def test_rejected_poses_are_counted_not_applied_and_raise_bad_input():
     ref = pipe.update(0, [wrench_at(cfg, j, 205) for j in range(2)], poses=poses)
     assert offline.index[205] == pytest.approx(ref.index, rel=1e-12)
     assert live[205].index == pytest.approx(ref.index, rel=1e-12)
+
+
+def test_rejected_poses_flag_the_same_sample_whole_or_window_by_window():
+    # A recording's rejected poses are known from the start: each flags bad_input at one
+    # sample, the first newer than it, however the recording is cut into windows.
+    cfg = config(alert_clear_samples=3)
+    bad = {20: ('world', pose_at(cfg, 0, 200)[1]), 30: (GRASP_FRAME, (0.0, 0.0, 0.0, 2.0))}
+    msgs = messages(cfg, 400, bad_poses=bad)
+    whole = feed_offline(MonitorCore(cfg), msgs)
+    for size in (100, 333, 1000):
+        windowed = feed_windowed(MonitorCore(cfg), msgs, size)
+        assert alert_runs(windowed.alerts, 'bad_input', 'left') == [(201, 203), (301, 303)]
+        assert windowed.alerts == whole.alerts
+        np.testing.assert_array_equal(windowed.index, whole.index)
 
 
 def test_a_late_pose_serves_the_samples_of_its_stamp_evaluated_after_it_arrives():

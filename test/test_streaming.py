@@ -23,11 +23,11 @@ window, an alert's clearing count, a dropout).
 """
 from pathlib import Path
 
-from grasp_stiffness_ros.bag.analyze import alert_events, AlertEvents, iter_pipeline, run_pipeline
+from grasp_stiffness_ros.bag.analyze import (
+    _window_inputs, alert_events, AlertEvents, iter_pipeline, run_pipeline)
 from grasp_stiffness_ros.bag.reader import iter_wrench_windows, read_wrenches
 from grasp_stiffness_ros.core.batch import concatenate_results
 from grasp_stiffness_ros.core.config import config_from_parameters
-from grasp_stiffness_ros.core.eigen_worker import BATCH_CHUNK
 from grasp_stiffness_ros.core.monitor import MonitorCore
 from grasp_stiffness_ros.core.param_file import load_config, load_parameters
 from grasp_stiffness_ros.core.state import GatheredWrenches
@@ -227,16 +227,16 @@ def test_pipeline_and_alert_events_window_by_window(bag):
     want, ref_core = run_pipeline(config, records, topics)
     want_monitor = ref_core.watch.take_events()
     rng = np.random.default_rng(7)
-    # small windows, and windows of more than a block (BATCH_CHUNK samples): their eigenvalues
-    # are still on the eigen worker when the next window begins
     for sizes in (random_sizes(rng, len(records), 1, 3000),
-                  random_sizes(rng, len(records), 3 * BATCH_CHUNK + 1, 5 * BATCH_CHUNK)):
+                  random_sizes(rng, len(records), 3000, 12000)):
         results = []
         events = AlertEvents()
         got_events, got_monitor = [], []
         core = None
+        # blocks of 64 samples: each window's eigenvalues queue on the eigen worker, still
+        # there when the next window begins (the bundled bags' windows are < BATCH_CHUNK)
         for result, core, monitor_events in iter_pipeline(
-                config, records_windows(records, sizes), topics):
+                config, records_windows(records, sizes), topics, chunk_size=64):
             results.append(result)
             got_events += events.add(result)
             got_monitor += monitor_events
@@ -246,6 +246,30 @@ def test_pipeline_and_alert_events_window_by_window(bag):
         assert got_monitor == want_monitor
         assert dict(core.rejected) == dict(ref_core.rejected)
         assert core.samples == ref_core.samples == len(want.stamp_ns)
+
+
+def test_monitor_events_come_with_the_window_that_raised_them():
+    # Every finger's stamps step back 5 s (more than stale_timeout) halfway: clock_jump. Each
+    # Window carries the monitor's events of its own ingest, as one window at a time would.
+    bag = ROOT / 'bags' / 'three_finger_hold'
+    config = load_config(bag / 'grasp_monitor.yaml')
+    topics = ['/' + f.wrench_topic.lstrip('/') for f in config.contacts]
+    records = read_wrenches(bag, topics)
+    middle = int(np.median(records.topics[topics[0]].stamp_ns))
+    for r in records.topics.values():
+        r.stamp_ns[r.stamp_ns > middle] -= 5_000_000_000
+    sizes = random_sizes(np.random.default_rng(11), len(records), 500, 4000)
+    reference = MonitorCore(config)
+    want = []
+    for window in records_windows(records, sizes):
+        reference.ingest_window(*_window_inputs(config, window, topics))
+        want.append(reference.watch.take_events())
+    reference.finish()
+    want.append(reference.watch.take_events())
+    got = [w.monitor_events for w in iter_pipeline(config, records_windows(records, sizes),
+                                                   topics, chunk_size=64)]
+    assert got == want
+    assert any(e['kind'] == 'clock_jump' for events in got for e in events)
 
 
 def test_window_reader_equals_the_whole_read(tmp_path):

@@ -68,7 +68,8 @@ from .reader import DEFAULT_WINDOW_MESSAGES, iter_wrench_windows, WrenchRecords
 from ..core.alerts import alert_message
 from ..core.batch import concatenate_results, PendingBatch
 from ..core.config import GraspConfig
-from ..core.conventions import ALERT_LEVELS, FINGER_STATUS_NAMES
+from ..core.conventions import ALERT_LEVELS, FINGER_STATUS_NAMES, REJECT_REASONS
+from ..core.eigen_worker import BATCH_CHUNK
 from ..core.errors import GraspConfigError
 from ..core.monitor import MonitorCore
 from ..core.param_file import load_config
@@ -123,14 +124,15 @@ def _window_inputs(config: GraspConfig, records: WrenchRecords, topics: Sequence
             order_finger[keep], records.order_index[keep], logs, logs)
 
 
-def _begin(core: MonitorCore, rec: Any) -> PendingBatch:
+def _begin(core: MonitorCore, rec: Any, chunk_size: int = BATCH_CHUNK) -> PendingBatch:
     """Begin evaluating grouped samples (``RecordingSamples``), continuing the pipeline's state."""
     samples = rec.samples
     # Gathered block by block (no (N, F, 6) copy); lambda_min(K) is a samples.csv column,
     # computed here with the rest, not while writing.
     return core.pipeline.begin_many(
         samples.stamp_ns, GatheredWrenches(rec.corrected, samples.index), samples.stale,
-        rec.rejected, raw_min_eigenvalue=True, poses=core.sample_poses(samples))
+        rec.rejected, chunk_size=chunk_size, raw_min_eigenvalue=True,
+        poses=core.sample_poses(samples))
 
 
 def _complete(core: MonitorCore, pending: PendingBatch) -> BatchResult:
@@ -188,7 +190,8 @@ def run_pipeline(config: GraspConfig, records: Any, topics: Sequence[str],
 
 
 def iter_pipeline(config: GraspConfig, windows: Iterable[WrenchRecords], topics: Sequence[str],
-                  poses: dict | None = None) -> Iterator[Window]:
+                  poses: dict | None = None, *, core: MonitorCore | None = None,
+                  chunk_size: int = BATCH_CHUNK) -> Iterator[Window]:
     """
     Gate, synchronise and evaluate a recording window by window; yield each window's result.
 
@@ -201,18 +204,21 @@ def iter_pipeline(config: GraspConfig, windows: Iterable[WrenchRecords], topics:
 
     A window's eigenvalues are decomposed on the eigen worker while this thread reads, gates
     and assembles the next window: each window is yielded once the next has begun.
+
+    ``core``: a new ``MonitorCore(config)`` to use (the caller keeps its counters should the
+    iteration be interrupted); ``chunk_size``: samples per block (a speed setting).
     """
-    core = MonitorCore(config)
+    core = MonitorCore(config) if core is None else core
     feed_poses(core, poses or {})  # contacts.<f>.pose_topic (bag/poses.py)
     waiting: tuple[PendingBatch, list] | None = None
     for records in windows:
         rec = core.ingest_window(*_window_inputs(config, records, topics))
-        begun = (_begin(core, rec), core.watch.take_events())
+        begun = (_begin(core, rec, chunk_size), core.watch.take_events())
         if waiting is not None:
             yield Window(_complete(core, waiting[0]), core, waiting[1])
         waiting = begun
     rec = core.finish()
-    begun = (_begin(core, rec), core.watch.take_events())
+    begun = (_begin(core, rec, chunk_size), core.watch.take_events())
     if waiting is not None:
         yield Window(_complete(core, waiting[0]), core, waiting[1])
     yield Window(_complete(core, begun[0]), core, begun[1])
@@ -269,6 +275,12 @@ def alert_events(result: BatchResult, fingers: Sequence[str]) -> list[dict[str, 
     return AlertEvents().add(result)
 
 
+def _in_reason_order(counts: dict[str, int]) -> dict[str, int]:
+    """Return ``counts`` ordered as REJECT_REASONS (then any other key by name)."""
+    rank = {reason: k for k, reason in enumerate(REJECT_REASONS)}
+    return {k: int(counts[k]) for k in sorted(counts, key=lambda k: (rank.get(k, len(rank)), k))}
+
+
 def _json_safe(value: Any) -> Any:
     if isinstance(value, float):
         return value if math.isfinite(value) else None
@@ -294,8 +306,8 @@ def summary_dict(analysis: Analysis) -> dict[str, Any]:
         'fingers': list(analysis.config.fingers),
         'topics': list(analysis.topics),
         'rejected_per_finger': {
-            name: dict(c) for name, c in zip(analysis.config.fingers,
-                                             analysis.core.finger_rejected)},
+            name: _in_reason_order(c) for name, c in zip(analysis.config.fingers,
+                                                         analysis.core.finger_rejected)},
         'error': '; '.join(filter(None, [analysis.error, stats.error])) or None,
         'timings_s': analysis.timings,
     }
@@ -486,7 +498,8 @@ def analyze(bag: str | Path, params: str | Path, out_dir: str | Path, *,
         source = _timed(_guarded(windows, broke), timings, 'read_decode')
         t1 = time.perf_counter()
         poses = read_finger_poses(Path(bag), config, remap, start_s=start_s, end_s=end_s)
-        for result, core, monitor_events in iter_pipeline(config, source, topics, poses):
+        for result, core, monitor_events in iter_pipeline(config, source, topics, poses,
+                                                          core=core):
             t2 = time.perf_counter()
             timings['compute'] += t2 - t1
             # the sample alerts' events and the monitor's own (not_monitored, clock_jump)

@@ -186,7 +186,11 @@ class BagSource:
                 # building rosbags' Jazzy store takes ~0.3 s, so only a bag without them pays.
                 reader = AnyReader([self._open_path])
                 reader.open()
-            except AnyReaderError:  # e.g. a sqlite3 bag of an older ROS, without definitions
+            except AnyReaderError as err:
+                # a bag without definitions (a sqlite3 bag of an older ROS); another refusal
+                # (a truncated file) is not opened twice
+                if 'no type definitions' not in str(err):
+                    raise
                 reader = AnyReader([self._open_path], default_typestore=_jazzy_typestore())
                 reader.open()
         except Exception as err:  # noqa: BLE001 - rosbags raises many kinds here

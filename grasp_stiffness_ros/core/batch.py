@@ -95,13 +95,20 @@ class PendingBatch:
     wrenches: NDArray[np.float64] | GatheredWrenches
     rejected: NDArray[np.bool_] | None
     poses: SamplePoses | None
+    #: this batch's place among the pipeline's batches (they complete in that order)
+    sequence: int
     done: bool = False
 
     def complete(self) -> BatchResult:
         """Wait for the eigenvalues, evaluate the measures and alerts; return the result."""
         if self.done:
             raise RuntimeError('this batch is already complete')
+        completed = getattr(self.pipeline, '_batches_completed', 0)
+        if self.sequence != completed + 1:
+            raise RuntimeError('batches must complete in the order they began '
+                               f'(batch {self.sequence}, {completed} completed)')
         self.done = True
+        self.pipeline._batches_completed = self.sequence
         return self.pipeline._complete_many(self)
 
 
@@ -226,7 +233,9 @@ class BatchPath:
                 else:
                     jobs.append((pool.submit(job), job))
         self._batch_memory = (tuple(self._previous_x), tuple(carry))
-        return PendingBatch(self, r, blocks, jobs, wrenches, rejected, poses)
+        self._batches_begun = getattr(self, '_batches_begun', 0) + 1
+        return PendingBatch(self, r, blocks, jobs, wrenches, rejected, poses,
+                            self._batches_begun)
 
     def _complete_many(self, pending: PendingBatch) -> BatchResult:
         """Finish :meth:`update_many`: await the eigenvalues, evaluate measures and alerts."""

@@ -93,6 +93,8 @@ class MonitorCore:
         self._posed = any(h is not None for h in self.pose_histories)
         self._pose_timeout_ns = _seconds_to_ns(config.pose_timeout)
         self._recorded_poses: list[RecordedPoses | None] = [None] * len(self.names)
+        #: per finger, which recorded rejected poses have not flagged a sample yet
+        self._pose_rejects_open: list[np.ndarray] = [np.zeros(0, bool) for _ in self.names]
         self._window: WindowState | None = None
         F = len(self.names)
         self._stale_ns = _seconds_to_ns(config.stale_timeout)
@@ -387,6 +389,7 @@ class MonitorCore:
             if count:
                 self._count(j, reason, count)
         self._recorded_poses[j] = rec
+        self._pose_rejects_open[j] = np.ones(len(rec.rejected_stamps), bool)
 
     def sample_poses(self, samples: SampleArrays) -> SamplePoses | None:
         """
@@ -417,10 +420,14 @@ class MonitorCore:
             tables.append(np.vstack([rec.poses, fixed[None]]))
             index[:, j], stale[:, j] = sample_pose_index(rec.stamps, samples.stamp_ns,
                                                          self._pose_timeout_ns)
-            if len(rec.rejected_stamps):
-                s = np.searchsorted(refs, rec.rejected_stamps, side='right')
-                rejected[s[s < N], j] = True
-                self._pending[j].extend(rec.rejected_stamps[s >= N].tolist())
+            # Each rejected pose flags one sample, the first newer than it, in whichever batch
+            # (window of a recording) that sample is: once flagged it is done.
+            still = np.flatnonzero(self._pose_rejects_open[j])
+            if still.size:
+                s = np.searchsorted(refs, rec.rejected_stamps[still], side='right')
+                hit = s < N
+                rejected[s[hit], j] = True
+                self._pose_rejects_open[j][still[hit]] = False
         return SamplePoses(tables, index, stale, rejected)
 
     # -------------------------------------------------------------- offline (whole recording)
