@@ -101,9 +101,11 @@ class Listener:
         self._thread.start()
 
     def _callback(self, topic):
-        def store(raw):
+        def store(raw, info):
+            # the publisher's DDS write time [s]: the replay's pacing, whatever delays this
+            # thread's spinning (it shares the GIL and the cores with the replay)
             with self._lock:
-                self.received[topic].append((time.monotonic(), bytes(raw)))
+                self.received[topic].append((info['source_timestamp'] * 1e-9, bytes(raw)))
         return store
 
     def _spin(self):
@@ -158,8 +160,8 @@ def test_every_message_arrives_unchanged_and_roughly_on_time(tmp_path, listener_
     for topic, raws in sent.items():
         assert [raw for _, raw in listener.received[topic]] == raws, topic
     # 1.95 s at rate 10 is 0.195 s: never faster; generous above (discovery, loaded CI).
-    arrivals = [t for t, _ in listener.received['/f1/wrench']]
-    assert arrivals[-1] - arrivals[0] >= 0.15
+    written = [t for t, _ in listener.received['/f1/wrench']]
+    assert written[-1] - written[0] >= 0.15
     assert elapsed >= 0.19
     assert elapsed < 30
 
