@@ -18,9 +18,11 @@ The paper's symmetric grasp against closed forms, frame invariance, batch == per
 robustness of the hot path.
 """
 import math
+import threading
 
 from grasp_stiffness_ros.core.batch import concatenate_results
 from grasp_stiffness_ros.core.config import config_from_parameters
+from grasp_stiffness_ros.core.eigen_worker import eigen_worker
 from grasp_stiffness_ros.core.monitor import MonitorCore
 from grasp_stiffness_ros.core.pipeline import GraspPipeline
 from hypothesis import given, settings, strategies as st
@@ -323,6 +325,27 @@ def test_batches_begun_before_the_previous_completes_equal_one_batch(measures):
     assert overlapped._contact_run == whole._contact_run
     assert overlapped._caveat == whole._caveat
     assert overlapped._previous_x == whole._previous_x
+
+
+def test_a_cancelled_batch_leaves_its_jobs_unrun_and_cannot_complete():
+    rng = np.random.default_rng(43)
+    W, stale = random_sample_wrenches(rng, 900)
+    pipe = GraspPipeline(config_from_parameters(paper_grasp_parameters()))
+    blocker = threading.Event()
+    worker = eigen_worker()
+    if worker is None:
+        pytest.skip('one core: no eigen worker, the jobs run at once')
+    held = worker.submit(blocker.wait, 10.0)   # the worker is busy: nothing else starts
+    pending = pipe.begin_many(np.arange(900), W, stale, chunk_size=16)
+    pending.cancel()
+    blocker.set()
+    held.result(timeout=10)
+    assert pending.jobs and all(future.cancelled() for future, _ in pending.jobs)
+    with pytest.raises(RuntimeError):
+        pending.complete()
+    later = pipe.begin_many(np.arange(900, 920), W[:20], stale[:20])
+    with pytest.raises(RuntimeError, match='order they began'):
+        later.complete()
 
 
 def test_batches_complete_in_the_order_they_began():

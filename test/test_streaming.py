@@ -26,7 +26,7 @@ from pathlib import Path
 from grasp_stiffness_ros.bag.analyze import (
     _window_inputs, alert_events, AlertEvents, iter_pipeline, run_pipeline)
 from grasp_stiffness_ros.bag.reader import iter_wrench_windows, read_wrenches
-from grasp_stiffness_ros.core.batch import concatenate_results
+from grasp_stiffness_ros.core.batch import concatenate_results, PendingBatch
 from grasp_stiffness_ros.core.config import config_from_parameters
 from grasp_stiffness_ros.core.monitor import MonitorCore
 from grasp_stiffness_ros.core.param_file import load_config, load_parameters
@@ -270,6 +270,27 @@ def test_monitor_events_come_with_the_window_that_raised_them():
                                                    topics, chunk_size=64)]
     assert got == want
     assert any(e['kind'] == 'clock_jump' for events in got for e in events)
+
+
+def test_an_abandoned_iteration_cancels_the_window_in_flight(monkeypatch):
+    bag = ROOT / 'bags' / 'three_finger_hold'
+    config = load_config(bag / 'grasp_monitor.yaml')
+    topics = ['/' + f.wrench_topic.lstrip('/') for f in config.contacts]
+    records = read_wrenches(bag, topics)
+    cancelled = []
+    original = PendingBatch.cancel
+
+    def cancel(self):
+        cancelled.append(self.sequence)
+        original(self)
+    monkeypatch.setattr(PendingBatch, 'cancel', cancel)
+    windows = iter_pipeline(config, records_windows(records, [3000] * 20), topics,
+                            chunk_size=16)
+    first = next(windows)
+    assert len(first.result.stamp_ns) and np.isfinite(first.result.index).all()
+    windows.close()   # the second window had begun: cancelled, not left to the worker
+    assert cancelled == [2]
+    assert first.core.pipeline._batches_completed == 1
 
 
 def test_window_reader_equals_the_whole_read(tmp_path):

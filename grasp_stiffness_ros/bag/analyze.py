@@ -210,18 +210,24 @@ def iter_pipeline(config: GraspConfig, windows: Iterable[WrenchRecords], topics:
     """
     core = MonitorCore(config) if core is None else core
     feed_poses(core, poses or {})  # contacts.<f>.pose_topic (bag/poses.py)
-    waiting: tuple[PendingBatch, list] | None = None
-    for records in windows:
-        rec = core.ingest_window(*_window_inputs(config, records, topics))
-        begun = (_begin(core, rec, chunk_size), core.watch.take_events())
-        if waiting is not None:
-            yield Window(_complete(core, waiting[0]), core, waiting[1])
-        waiting = begun
-    rec = core.finish()
-    begun = (_begin(core, rec, chunk_size), core.watch.take_events())
-    if waiting is not None:
-        yield Window(_complete(core, waiting[0]), core, waiting[1])
-    yield Window(_complete(core, begun[0]), core, begun[1])
+    begun: list[tuple[PendingBatch, list]] = []   # at most two: the one waiting, the next
+    try:
+        for records in windows:
+            rec = core.ingest_window(*_window_inputs(config, records, topics))
+            begun.append((_begin(core, rec, chunk_size), core.watch.take_events()))
+            if len(begun) == 2:
+                pending, events = begun.pop(0)
+                yield Window(_complete(core, pending), core, events)
+        rec = core.finish()
+        begun.append((_begin(core, rec, chunk_size), core.watch.take_events()))
+        while begun:
+            pending, events = begun.pop(0)
+            yield Window(_complete(core, pending), core, events)
+    finally:
+        # Abandoned (an error, Ctrl-C, the caller stopped): the worker skips what it has not
+        # started of the window that will never be completed.
+        for pending, _ in begun:
+            pending.cancel()
 
 
 class Window(NamedTuple):

@@ -111,6 +111,17 @@ class PendingBatch:
         self.pipeline._batches_completed = self.sequence
         return self.pipeline._complete_many(self)
 
+    def cancel(self) -> None:
+        """
+        Abandon the batch: the eigen worker skips its jobs not started; it cannot complete.
+
+        The pipeline has carried its contact-frame memory past these samples, so no later batch
+        of it completes either (they must complete in order).
+        """
+        for future, _ in self.jobs:
+            future.cancel()
+        self.done = True
+
 
 class BatchPath:
     """
